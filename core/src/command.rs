@@ -1,0 +1,112 @@
+//! The motion command the control loop sends to the robot's gait each tick.
+
+use serde::{Deserialize, Serialize};
+
+/// Gait target vector, normalised: each component in [-1, 1], 1 being the robot's
+/// maximal speed on that axis (the robot's description says what that is in SI).
+///
+/// Axis order is robotics order, `[v_x, v_y, v_θ]`: x forward (sagittal), y left
+/// (lateral), θ turning left (counter-clockwise seen from above). The paper writes
+/// its support speeds lateral × sagittal × rotational; the paper's speed
+/// `(0, 0.5, 0)` is our `[0.5, 0, 0]`.
+pub type GaitTarget = [f64; 3];
+
+/// What the gait should do during the next control tick.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MotionCommand {
+    /// Desired gait target vector, normalised, in [-1, 1]³ (see [`GaitTarget`]).
+    pub target: GaitTarget,
+    /// Factor applied to `target`, in [0, 1]; 1 leaves the speed unchanged. The
+    /// slow-down reflex lowers it to at most 0.5.
+    pub speed_scale: f64,
+    /// When true the gait finishes its current step, places the feet for a stand and
+    /// stops stepping; walking resumes when it turns false again.
+    pub stop: bool,
+    /// Crouch depth while stopped, in [0, 1]: 0 upright stand, 1 the robot's deepest
+    /// crouch (legs shortened, trunk bent forward). Ignored while walking.
+    pub crouch: f64,
+}
+
+impl Default for MotionCommand {
+    fn default() -> Self {
+        Self {
+            target: [0.0; 3],
+            speed_scale: 1.0,
+            stop: false,
+            crouch: 0.0,
+        }
+    }
+}
+
+impl MotionCommand {
+    /// A command to walk at `target` with no reflex applied.
+    pub fn walk(target: GaitTarget) -> Self {
+        Self {
+            target,
+            ..Self::default()
+        }
+    }
+
+    /// The gait target after the speed scale, each component clamped to [-1, 1].
+    pub fn scaled_target(&self) -> GaitTarget {
+        let s = sanitize_unit(self.speed_scale, 1.0);
+        self.target
+            .map(|v| (sanitize_signed(v) * s).clamp(-1.0, 1.0))
+    }
+
+    /// The same command with every field forced into its documented range; NaN in
+    /// any field falls back to the safe value (zero speed, scale 1, no crouch).
+    pub fn sanitized(&self) -> Self {
+        Self {
+            target: self.target.map(sanitize_signed),
+            speed_scale: sanitize_unit(self.speed_scale, 1.0),
+            stop: self.stop,
+            crouch: sanitize_unit(self.crouch, 0.0),
+        }
+    }
+}
+
+fn sanitize_signed(v: f64) -> f64 {
+    if v.is_finite() {
+        v.clamp(-1.0, 1.0)
+    } else {
+        0.0
+    }
+}
+
+fn sanitize_unit(v: f64, fallback: f64) -> f64 {
+    if v.is_finite() {
+        v.clamp(0.0, 1.0)
+    } else {
+        fallback
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn scaled_target_applies_scale_and_clamps() {
+        let c = MotionCommand {
+            target: [0.8, -2.0, f64::NAN],
+            speed_scale: 0.5,
+            ..MotionCommand::default()
+        };
+        assert_eq!(c.scaled_target(), [0.4, -0.5, 0.0]);
+    }
+
+    #[test]
+    fn sanitized_replaces_nan() {
+        let c = MotionCommand {
+            target: [0.1, 0.2, 0.3],
+            speed_scale: f64::NAN,
+            stop: true,
+            crouch: 7.0,
+        }
+        .sanitized();
+        assert_eq!(c.speed_scale, 1.0);
+        assert_eq!(c.crouch, 1.0);
+        assert!(c.stop);
+    }
+}

@@ -1,0 +1,55 @@
+//! # upright-core
+//!
+//! The skeleton of upright: the [`Robot`], [`Sensor`], [`InstabilityIndicator`] and
+//! [`Reflex`] traits and the types they exchange; the plugin [`Registry`]; the RON
+//! [`Scenario`] schema; and the control loop ([`Run`]) that drives a robot through
+//! sensors, indicators and reflexes, records every signal and judges the run against
+//! ground truth. No physics here: simulated robots live in `upright-robots`.
+//!
+//! Conventions everywhere: SI units; z up, x forward, y left; roll about x (positive
+//! leaning right), pitch about y (positive leaning forward); gait target
+//! `[v_x, v_y, v_θ]` normalised to [-1, 1].
+
+pub mod command;
+pub mod config;
+pub mod disturbance;
+pub mod error;
+pub mod ground_truth;
+pub mod observation;
+pub mod pipeline;
+pub mod plugin;
+pub mod readings;
+pub mod recorder;
+pub mod reflex_output;
+pub mod registry;
+pub mod robot;
+pub mod run;
+pub mod scenario;
+pub mod signals;
+pub mod summary;
+pub mod synthetic_robot;
+
+pub use command::{GaitTarget, MotionCommand};
+pub use config::{ConfigError, ConfigSource, Validate};
+pub use disturbance::{Disturbance, Push, Wall};
+pub use error::{
+    CoreError, FieldError, Location, PluginError, RegistryError, RobotError, ScenarioError,
+};
+pub use ground_truth::GroundTruth;
+pub use observation::{AttitudeEstimate, Observation};
+pub use pipeline::Pipeline;
+pub use plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
+pub use readings::{FootForceReading, GaitReading, ImuReading, RawReadings};
+pub use recorder::TimeSeries;
+pub use reflex_output::ReflexOutput;
+pub use registry::{BuildContext, Built, PluginFactory, PluginKind, PluginRegistration, Registry};
+pub use robot::{Kinematics, Robot, RobotInfo, SoleGeometry};
+pub use run::{PushTiming, Run, RunEnd};
+pub use scenario::Scenario;
+pub use signals::{SignalId, SignalLayout};
+pub use summary::RunSummary;
+
+/// Re-exported so plugin crates can register without naming `inventory` themselves.
+pub use inventory;
+/// Re-exported for plugin crates that use the math types of [`Kinematics`].
+pub use nalgebra;

@@ -1,0 +1,106 @@
+//! The `Robot` trait: something that advances time under a motion command and yields
+//! raw readings. A physically simulated humanoid and a replayed log are both robots.
+
+use std::fmt::Debug;
+use std::sync::Arc;
+
+use dyn_clone::DynClone;
+use nalgebra::Isometry3;
+
+use crate::command::MotionCommand;
+use crate::disturbance::Disturbance;
+use crate::error::RobotError;
+use crate::ground_truth::GroundTruth;
+use crate::readings::RawReadings;
+
+/// Forward kinematics of a robot from its *measured* joint angles, which is what a
+/// real robot can compute on board. Frames: the trunk frame of [`crate::readings`].
+pub trait Kinematics: Send + Sync + Debug {
+    /// Whole-body centre of mass in the trunk frame, m, for joint angles `q` (rad, in
+    /// the order of [`RobotInfo::joint_names`]).
+    fn com_in_trunk(&self, q: &[f64]) -> [f64; 3];
+    /// Poses of the left and right sole frames in the trunk frame. A sole frame has
+    /// its origin at the centre of the sole's bottom face, x forward, z out of the
+    /// foot (up when the foot is flat).
+    fn soles_in_trunk(&self, q: &[f64]) -> [Isometry3<f64>; 2];
+}
+
+/// Size of a rectangular sole, centred on its sole frame.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SoleGeometry {
+    /// Length along sole x, m.
+    pub length: f64,
+    /// Width along sole y, m.
+    pub width: f64,
+}
+
+/// Static facts about a robot that plugins may use.
+#[derive(Clone, Debug)]
+pub struct RobotInfo {
+    /// Robot name, e.g. `"jupp"`.
+    pub name: String,
+    /// Identifies the robot's body and gait for learned models: a model learned on
+    /// one `model_key` is refused by a robot with another.
+    pub model_key: String,
+    /// Joint names in the order of [`RawReadings::joint_positions`].
+    pub joint_names: Vec<String>,
+    /// Names of the points a [`crate::disturbance::Push`] may act on.
+    pub push_points: Vec<String>,
+    /// Whether [`RawReadings::feet`] is filled.
+    pub has_foot_forces: bool,
+    /// Sole size, if the robot has rectangular soles.
+    pub sole: Option<SoleGeometry>,
+    /// Forward kinematics from measured joint angles, if available.
+    pub kinematics: Option<Arc<dyn Kinematics>>,
+    /// Speeds reached at normalised command 1 on each axis: m/s forward, m/s left,
+    /// rad/s turning left.
+    pub max_speed: [f64; 3],
+    /// Nominal gait frequency (gait periods per second, two steps each), Hz.
+    pub gait_frequency: f64,
+    /// Nominal height of the centre of mass above the ground while walking, m.
+    pub com_height: f64,
+}
+
+/// A robot the control loop can drive.
+///
+/// Each call to [`Robot::step`] advances the robot by one control tick (the duration
+/// given when it was built); afterwards [`Robot::readings`] holds the sensor readings
+/// at the end of that tick. Implementations must be deterministic: the same
+/// construction, seed and commands give the same readings bit for bit. `Clone` (via
+/// [`dyn_clone`]) copies the complete state, so a trial can branch from a snapshot.
+pub trait Robot: DynClone + Send {
+    /// Static facts about this robot.
+    fn info(&self) -> &RobotInfo;
+
+    /// Sensor readings at the current time.
+    fn readings(&self) -> &RawReadings;
+
+    /// The true state, for judging only.
+    fn ground_truth(&self) -> GroundTruth;
+
+    /// The true support polygon (world frame, ground plane, counter-clockwise), for
+    /// judging only. Empty if unknown or in the air.
+    fn support_polygon(&self) -> Vec<[f64; 2]> {
+        Vec::new()
+    }
+
+    /// Advances one control tick under `cmd`.
+    ///
+    /// # Errors
+    /// [`RobotError::Diverged`] if the simulation state became invalid (the trial must
+    /// not be counted), [`RobotError::EndOfData`] when a replayed log is exhausted.
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError>;
+
+    /// Applies a disturbance now (a push starts now and lasts its duration).
+    ///
+    /// # Errors
+    /// [`RobotError::Unsupported`] if this robot cannot be disturbed this way, or
+    /// [`RobotError::UnknownPushPoint`].
+    fn apply(&mut self, disturbance: &Disturbance) -> Result<(), RobotError>;
+
+    /// Re-seeds the sensor noise, so that trials branched from one snapshot see
+    /// independent noise. Robots without noise ignore it.
+    fn reseed(&mut self, _seed: u64) {}
+}
+
+dyn_clone::clone_trait_object!(Robot);

@@ -1,0 +1,393 @@
+//! Judging a run against ground truth, and the summary it produces
+//! (`summary.json`; the schema is documented in the README).
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::ground_truth::GroundTruth;
+use crate::reflex_output::ReflexOutput;
+use crate::scenario::Judge;
+
+/// One push that happened during a run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PushRecord {
+    /// Onset time, s.
+    pub t_s: f64,
+    /// Push point.
+    pub point: String,
+    /// Impulse, N·s.
+    pub impulse_ns: f64,
+    /// Gait phase Θ at onset, rad.
+    pub phase_rad: f64,
+}
+
+/// Per-indicator figures of a run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct IndicatorSummary {
+    /// Share of undisturbed control ticks with τ above the alarm threshold
+    /// (ticks after `judge.settle_time`, outside every push's disturbed window and
+    /// before the tilt passes `judge.forewarn_tilt_deg`).
+    pub false_alarm_rate: f64,
+    /// Number of undisturbed ticks counted.
+    pub undisturbed_ticks: u64,
+    /// Of those, ticks with τ above the threshold.
+    pub false_alarm_ticks: u64,
+    /// Per push, in order: delay from the push onset to the first tick with τ above
+    /// the threshold within the push's disturbed window, s; `null` if none.
+    pub detection_delay_s: Vec<Option<f64>>,
+    /// Time from the first alarm (after the last push before the tilt limit, or after
+    /// `settle_time` without pushes) to the tilt passing `forewarn_tilt_deg`, s;
+    /// negative if the alarm came later; `null` if the tilt limit was never passed
+    /// or no alarm was raised.
+    pub forewarn_s: Option<f64>,
+    /// Largest τ of the run.
+    pub max_tau: f64,
+}
+
+/// Per-reflex figures of a run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct ReflexSummary {
+    /// Largest activation.
+    pub max_activation: f64,
+    /// Share of ticks with activation > 0.
+    pub active_share: f64,
+    /// Number of times the activation rose from 0.
+    pub activations: u64,
+}
+
+/// The headline figures of one run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct RunSummary {
+    /// Scenario name.
+    pub scenario: String,
+    /// Seed used.
+    pub seed: u64,
+    /// Simulated time actually run, s.
+    pub duration_s: f64,
+    /// Control period, s.
+    pub control_dt_s: f64,
+    /// False if the simulation became invalid: then no figure may be counted.
+    pub valid: bool,
+    /// Why the run is invalid.
+    pub invalid_reason: Option<String>,
+    /// Whether the robot fell (tilt beyond `judge.fall_tilt_deg`).
+    pub fell: bool,
+    /// When it fell, s.
+    pub fall_time_s: Option<f64>,
+    /// When the tilt first passed `judge.forewarn_tilt_deg`, s.
+    pub tilt_limit_time_s: Option<f64>,
+    /// Largest trunk tilt, degrees.
+    pub max_tilt_deg: f64,
+    /// The pushes applied.
+    pub pushes: Vec<PushRecord>,
+    /// Per indicator id.
+    pub indicators: BTreeMap<String, IndicatorSummary>,
+    /// Per reflex id.
+    pub reflexes: BTreeMap<String, ReflexSummary>,
+}
+
+#[derive(Clone, Debug)]
+struct IndicatorState {
+    undisturbed: u64,
+    alarms: u64,
+    delays: Vec<Option<f64>>,
+    /// First alarm time since the current "watch" start (last push or settle).
+    first_alarm_in_watch: Option<f64>,
+    forewarn: Option<f64>,
+    max_tau: f64,
+}
+
+#[derive(Clone, Debug, Default)]
+struct ReflexState {
+    max: f64,
+    active_ticks: u64,
+    activations: u64,
+    was_active: bool,
+}
+
+/// Judges a run tick by tick, without storing the time series.
+#[derive(Clone, Debug)]
+pub struct RunJudge {
+    cfg: Judge,
+    indicator_ids: Vec<String>,
+    reflex_ids: Vec<String>,
+    indicators: Vec<IndicatorState>,
+    reflexes: Vec<ReflexState>,
+    pushes: Vec<PushRecord>,
+    disturbed_until: f64,
+    ticks: u64,
+    fall_time: Option<f64>,
+    tilt_limit_time: Option<f64>,
+    max_tilt: f64,
+    last_t: f64,
+}
+
+impl RunJudge {
+    /// A judge for a pipeline with these indicator and reflex ids.
+    pub fn new(cfg: Judge, indicator_ids: Vec<String>, reflex_ids: Vec<String>) -> Self {
+        Self {
+            indicators: vec![
+                IndicatorState {
+                    undisturbed: 0,
+                    alarms: 0,
+                    delays: Vec::new(),
+                    first_alarm_in_watch: None,
+                    forewarn: None,
+                    max_tau: 0.0,
+                };
+                indicator_ids.len()
+            ],
+            reflexes: vec![ReflexState::default(); reflex_ids.len()],
+            cfg,
+            indicator_ids,
+            reflex_ids,
+            pushes: Vec::new(),
+            disturbed_until: f64::NEG_INFINITY,
+            ticks: 0,
+            fall_time: None,
+            tilt_limit_time: None,
+            max_tilt: 0.0,
+            last_t: 0.0,
+        }
+    }
+
+    /// The judge's settings.
+    pub fn config(&self) -> &Judge {
+        &self.cfg
+    }
+
+    /// Records the onset of a push at time `t`.
+    pub fn push_started(&mut self, push: PushRecord) {
+        self.disturbed_until = push.t_s + self.cfg.disturbed_window;
+        for s in &mut self.indicators {
+            s.delays.push(None);
+            if self.tilt_limit_time.is_none() {
+                s.first_alarm_in_watch = None;
+            }
+        }
+        self.pushes.push(push);
+    }
+
+    /// Observes one tick.
+    pub fn observe(&mut self, truth: &GroundTruth, tau: &[f64], reflexes: &[ReflexOutput]) {
+        let t = truth.t;
+        self.last_t = t;
+        self.ticks += 1;
+        let tilt_deg = truth.tilt.to_degrees();
+        if tilt_deg.is_finite() {
+            self.max_tilt = self.max_tilt.max(tilt_deg);
+        }
+        let newly_tilted = self.tilt_limit_time.is_none() && tilt_deg > self.cfg.forewarn_tilt_deg;
+        if newly_tilted {
+            self.tilt_limit_time = Some(t);
+        }
+        if self.fall_time.is_none() && (tilt_deg > self.cfg.fall_tilt_deg || truth.fallen) {
+            self.fall_time = Some(t);
+        }
+        let disturbed = t <= self.disturbed_until;
+        let counting = t >= self.cfg.settle_time && !disturbed && self.tilt_limit_time.is_none();
+        let watching = self.tilt_limit_time.is_none() || newly_tilted;
+        let th = self.cfg.alarm_threshold;
+        let last_push = self.pushes.last().map(|p| p.t_s);
+        for (s, &tau) in self.indicators.iter_mut().zip(tau) {
+            s.max_tau = s.max_tau.max(tau);
+            let alarm = tau > th;
+            if counting {
+                s.undisturbed += 1;
+                s.alarms += u64::from(alarm);
+            }
+            if alarm {
+                if disturbed {
+                    if let (Some(d), Some(p)) = (s.delays.last_mut(), last_push) {
+                        if d.is_none() {
+                            *d = Some(t - p);
+                        }
+                    }
+                }
+                let in_watch = last_push.is_some() || t >= self.cfg.settle_time;
+                if watching && in_watch && s.first_alarm_in_watch.is_none() {
+                    s.first_alarm_in_watch = Some(t);
+                }
+            }
+            if newly_tilted {
+                s.forewarn = s.first_alarm_in_watch.map(|a| t - a);
+            } else if self.tilt_limit_time.is_some() && s.forewarn.is_none() && alarm && disturbed {
+                // Alarm after the tilt limit: a negative forewarn time.
+                if let Some(limit) = self.tilt_limit_time {
+                    s.forewarn = Some(limit - t);
+                }
+            }
+        }
+        for (s, o) in self.reflexes.iter_mut().zip(reflexes) {
+            s.max = s.max.max(o.activation);
+            let active = o.activation > 0.0;
+            s.active_ticks += u64::from(active);
+            s.activations += u64::from(active && !s.was_active);
+            s.was_active = active;
+        }
+    }
+
+    /// Whether the robot has fallen, and when.
+    pub fn fall_time(&self) -> Option<f64> {
+        self.fall_time
+    }
+
+    /// The summary of everything observed.
+    pub fn summary(
+        &self,
+        scenario: &str,
+        seed: u64,
+        control_dt: f64,
+        invalid: Option<String>,
+    ) -> RunSummary {
+        let indicators = self
+            .indicator_ids
+            .iter()
+            .zip(&self.indicators)
+            .map(|(id, s)| {
+                (
+                    id.clone(),
+                    IndicatorSummary {
+                        false_alarm_rate: if s.undisturbed > 0 {
+                            s.alarms as f64 / s.undisturbed as f64
+                        } else {
+                            0.0
+                        },
+                        undisturbed_ticks: s.undisturbed,
+                        false_alarm_ticks: s.alarms,
+                        detection_delay_s: s.delays.clone(),
+                        forewarn_s: s.forewarn,
+                        max_tau: s.max_tau,
+                    },
+                )
+            })
+            .collect();
+        let reflexes = self
+            .reflex_ids
+            .iter()
+            .zip(&self.reflexes)
+            .map(|(id, s)| {
+                (
+                    id.clone(),
+                    ReflexSummary {
+                        max_activation: s.max,
+                        active_share: if self.ticks > 0 {
+                            s.active_ticks as f64 / self.ticks as f64
+                        } else {
+                            0.0
+                        },
+                        activations: s.activations,
+                    },
+                )
+            })
+            .collect();
+        RunSummary {
+            scenario: scenario.to_string(),
+            seed,
+            duration_s: self.ticks as f64 * control_dt,
+            control_dt_s: control_dt,
+            valid: invalid.is_none(),
+            invalid_reason: invalid,
+            fell: self.fall_time.is_some(),
+            fall_time_s: self.fall_time,
+            tilt_limit_time_s: self.tilt_limit_time,
+            max_tilt_deg: self.max_tilt,
+            pushes: self.pushes.clone(),
+            indicators,
+            reflexes,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn truth(t: f64, tilt_deg: f64) -> GroundTruth {
+        GroundTruth {
+            t,
+            tilt: tilt_deg.to_radians(),
+            ..GroundTruth::default()
+        }
+    }
+
+    fn judge() -> RunJudge {
+        let cfg = Judge {
+            settle_time: 1.0,
+            disturbed_window: 1.0,
+            ..Judge::default()
+        };
+        RunJudge::new(cfg, vec!["i".into()], vec!["r".into()])
+    }
+
+    #[test]
+    fn false_alarms_count_only_undisturbed_settled_ticks() {
+        let mut j = judge();
+        let idle = [ReflexOutput::IDLE];
+        // 0.0..1.0 s settling: alarms ignored.
+        for k in 0..100 {
+            j.observe(&truth(k as f64 * 0.01, 0.0), &[0.9], &idle);
+        }
+        // 1.0..2.0 s: 10 alarms out of 100 ticks.
+        for k in 100..200 {
+            let tau = if k % 10 == 0 { 0.9 } else { 0.1 };
+            j.observe(&truth(k as f64 * 0.01, 0.0), &[tau], &idle);
+        }
+        let s = j.summary("x", 0, 0.01, None);
+        let i = &s.indicators["i"];
+        assert_eq!(i.undisturbed_ticks, 100);
+        assert_eq!(i.false_alarm_ticks, 10);
+        assert!((i.false_alarm_rate - 0.1).abs() < 1e-12);
+    }
+
+    #[test]
+    fn detection_delay_and_forewarn_after_a_push() {
+        let mut j = judge();
+        let idle = [ReflexOutput::IDLE];
+        for k in 0..200 {
+            j.observe(&truth(k as f64 * 0.01, 0.0), &[0.0], &idle);
+        }
+        j.push_started(PushRecord {
+            t_s: 2.0,
+            point: "p".into(),
+            impulse_ns: 1.0,
+            phase_rad: 0.0,
+        });
+        for k in 200..400 {
+            let t = k as f64 * 0.01;
+            let tau = if t >= 2.05 { 0.9 } else { 0.0 };
+            let tilt = if t >= 2.5 { 60.0 } else { 0.0 };
+            j.observe(&truth(t, tilt), &[tau], &idle);
+        }
+        let s = j.summary("x", 0, 0.01, None);
+        let i = &s.indicators["i"];
+        let d = i.detection_delay_s[0].expect("detected");
+        assert!((d - 0.05).abs() < 1e-9, "{d}");
+        let f = i.forewarn_s.expect("forewarn");
+        assert!((f - 0.45).abs() < 1e-9, "{f}");
+        assert!(s.fell);
+        assert_eq!(i.false_alarm_ticks, 0);
+    }
+
+    #[test]
+    fn reflex_activations_are_counted_on_rising_edges() {
+        let mut j = judge();
+        let on = [ReflexOutput {
+            activation: 0.5,
+            ..ReflexOutput::IDLE
+        }];
+        let off = [ReflexOutput::IDLE];
+        for k in 0..10 {
+            let o = if (2..4).contains(&k) || k == 7 {
+                &on
+            } else {
+                &off
+            };
+            j.observe(&truth(k as f64, 0.0), &[0.0], o);
+        }
+        let s = j.summary("x", 0, 1.0, None);
+        assert_eq!(s.reflexes["r"].activations, 2);
+        assert!((s.reflexes["r"].active_share - 0.3).abs() < 1e-12);
+    }
+}

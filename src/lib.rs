@@ -1,0 +1,3 @@
+//! # upright
+//!
+//! The command-line program and experiment runner of upright.

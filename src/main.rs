@@ -1,1 +1,165 @@
-fn main() {}
+//! `upright`: instability detection and fall-avoiding reflexes for walking humanoids.
+//!
+//! Run `upright --help` for the verbs. Without a verb, `upright` runs the built-in
+//! default scenario.
+
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+use upright::error::AppError;
+use upright::single_run::{RunOptions, format_summary, run_single};
+use upright::{load_scenario, registry};
+use upright_core::{PluginKind, Run};
+
+#[derive(Parser)]
+#[command(
+    name = "upright",
+    version,
+    about = "Instability detection and fall-avoiding reflexes for walking humanoids"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Option<Command>,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List every registered plugin by kind, with a one-line description.
+    List {
+        /// Also print each plugin's default config (RON).
+        #[arg(long)]
+        configs: bool,
+    },
+    /// Validate scenario files: parse them and build every plugin. Exit status 1 if
+    /// any file has an error.
+    Check {
+        /// Scenario files.
+        #[arg(required = true)]
+        files: Vec<PathBuf>,
+    },
+    /// Run a scenario: print a summary and write signals.csv, summary.json and
+    /// run.png into the output directory.
+    Run {
+        /// Scenario file (default: the built-in demo scenario).
+        scenario: Option<PathBuf>,
+        /// Output directory (default out/<scenario name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed overriding the scenario's.
+        #[arg(long)]
+        seed: Option<u64>,
+    },
+    /// Plots.
+    Plot {
+        #[command(subcommand)]
+        what: PlotCommand,
+    },
+}
+
+#[derive(Subcommand)]
+enum PlotCommand {
+    /// Time series of recorded runs (tilt, τ per indicator, reflex activations),
+    /// side by side.
+    Run {
+        /// Run output directories (each with signals.csv and summary.json).
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output PNG (default: run.png in the first directory).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        None => cmd_run(None, None, None),
+        Some(Command::List { configs }) => cmd_list(configs),
+        Some(Command::Check { files }) => cmd_check(&files),
+        Some(Command::Run {
+            scenario,
+            out,
+            seed,
+        }) => cmd_run(scenario, out, seed),
+        Some(Command::Plot { what }) => match what {
+            PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
+        },
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+fn cmd_list(configs: bool) -> Result<ExitCode, AppError> {
+    let reg = registry()?;
+    for kind in PluginKind::ALL {
+        println!("{kind} plugins:");
+        for e in reg.entries().iter().filter(|e| e.kind == kind) {
+            println!("  {:<18} {}", e.name, e.description);
+            if configs {
+                for line in (e.default_config)().lines() {
+                    println!("      {line}");
+                }
+            }
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
+    let reg = registry()?;
+    let mut failed = 0;
+    for f in files {
+        let result = load_scenario(Some(f))
+            .map_err(AppError::from)
+            .and_then(|s| {
+                Run::from_scenario(&s, reg)
+                    .map(|_| ())
+                    .map_err(AppError::from)
+            });
+        match result {
+            Ok(()) => println!("ok: {}", f.display()),
+            Err(e) => {
+                failed += 1;
+                eprintln!("error: {e}");
+            }
+        }
+    }
+    if failed > 0 {
+        eprintln!("{failed} of {} scenario file(s) have errors", files.len());
+        Ok(ExitCode::from(1))
+    } else {
+        Ok(ExitCode::SUCCESS)
+    }
+}
+
+fn cmd_run(
+    scenario: Option<PathBuf>,
+    out: Option<PathBuf>,
+    seed: Option<u64>,
+) -> Result<ExitCode, AppError> {
+    let s = load_scenario(scenario.as_deref())?;
+    let opts = RunOptions {
+        out_dir: out,
+        seed,
+        progress: true,
+    };
+    let result = run_single(&s, &opts)?;
+    print!("{}", format_summary(&result.summary));
+    println!("  wrote {}", result.out_dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_plot_run(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode, AppError> {
+    let loaded = upright::plot::run_plot::load_run_dirs(dirs)?;
+    let out = out.unwrap_or_else(|| dirs[0].join("run.png"));
+    let runs: Vec<_> = loaded.iter().map(|l| l.as_plot()).collect();
+    upright::plot::run_plot::plot_runs(&runs, &out)?;
+    println!("wrote {}", out.display());
+    Ok(ExitCode::SUCCESS)
+}

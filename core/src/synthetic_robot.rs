@@ -76,6 +76,7 @@ pub struct SyntheticRobot {
     info: RobotInfo,
     dt: f64,
     t: f64,
+    tick: u64,
     phase: f64,
     period: u64,
     /// Push-response tilt `[roll, pitch]`, rad, and rates.
@@ -110,6 +111,7 @@ impl SyntheticRobot {
             info,
             dt: control_dt,
             t: 0.0,
+            tick: 0,
             phase: -PI,
             period: 0,
             tilt: [0.0; 2],
@@ -221,7 +223,8 @@ impl Robot for SyntheticRobot {
             }
         }
         self.push_rate_kick = [0.0; 2];
-        self.t += self.dt;
+        self.tick += 1;
+        self.t = self.tick as f64 * self.dt;
         self.update_readings();
         Ok(())
     }

@@ -199,7 +199,12 @@ impl CsvLog {
     ///
     /// # Errors
     /// As [`CsvLog::read`].
-    pub fn parse(text: &str, path: &Path, accel: AccelUnits, gyro: GyroUnits) -> Result<Self, CsvLogError> {
+    pub fn parse(
+        text: &str,
+        path: &Path,
+        accel: AccelUnits,
+        gyro: GyroUnits,
+    ) -> Result<Self, CsvLogError> {
         let mut reader = csv::ReaderBuilder::new()
             .trim(csv::Trim::All)
             .flexible(false)
@@ -288,9 +293,7 @@ impl CsvLog {
                     path: path.to_path_buf(),
                     row,
                     column: "t".into(),
-                    message: format!(
-                        "time {t_abs} does not increase (previous row has {last_t})"
-                    ),
+                    message: format!("time {t_abs} does not increase (previous row has {last_t})"),
                 });
             }
             last_t = t_abs;
@@ -416,7 +419,11 @@ impl CsvLogRobot {
         }
         let a = &s[self.cursor];
         let b = s.get(self.cursor + 1).unwrap_or(a);
-        let u = if b.t > a.t { ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0) } else { 0.0 };
+        let u = if b.t > a.t {
+            ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
         let prev_phase = self.readings.gait.phase;
         let dphase = wrap_phase(b.phase - a.phase);
         let phase = wrap_phase(a.phase + u * dphase);
@@ -526,7 +533,8 @@ inventory::submit!(PluginRegistration::of::<CsvLogFactory>());
 mod tests {
     use super::*;
 
-    const HEADER: &str = "t,accel_x,accel_y,gyro_roll,gyro_pitch,gait_phase,gait_v_x,gait_v_y,gait_v_theta";
+    const HEADER: &str =
+        "t,accel_x,accel_y,gyro_roll,gyro_pitch,gait_phase,gait_v_x,gait_v_y,gait_v_theta";
 
     fn parse(text: &str) -> Result<CsvLog, CsvLogError> {
         CsvLog::parse(
@@ -539,8 +547,10 @@ mod tests {
 
     #[test]
     fn parses_and_converts_units() {
-        let log = parse(&format!("{HEADER}\n10.0,0.1,0.2,180,0,0,0.5,0,0\n10.012,0,0,0,0,0.1,0.5,0,0\n"))
-            .expect("valid");
+        let log = parse(&format!(
+            "{HEADER}\n10.0,0.1,0.2,180,0,0,0.5,0,0\n10.012,0,0,0,0,0.1,0.5,0,0\n"
+        ))
+        .expect("valid");
         assert_eq!(log.samples.len(), 2);
         assert_eq!(log.samples[0].t, 0.0);
         assert!((log.samples[0].imu.gyro_roll - PI).abs() < 1e-12);
@@ -551,13 +561,19 @@ mod tests {
     fn missing_columns_are_named() {
         let e = parse("t,accel_x\n0,0\n").unwrap_err();
         let msg = e.to_string();
-        assert!(msg.contains("gyro_roll") && msg.contains("gait_phase"), "{msg}");
+        assert!(
+            msg.contains("gyro_roll") && msg.contains("gait_phase"),
+            "{msg}"
+        );
         assert!(msg.starts_with("log.csv:"), "{msg}");
     }
 
     #[test]
     fn bad_cells_name_row_and_column() {
-        let e = parse(&format!("{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,abc,0,0,0,0,0,0\n")).unwrap_err();
+        let e = parse(&format!(
+            "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,abc,0,0,0,0,0,0\n"
+        ))
+        .unwrap_err();
         assert_eq!(
             e,
             CsvLogError::Cell {
@@ -567,16 +583,28 @@ mod tests {
                 message: "\"abc\" is not a number".into()
             }
         );
-        let e = parse(&format!("{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,NaN,0,0,0,0,0\n")).unwrap_err();
+        let e = parse(&format!(
+            "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,NaN,0,0,0,0,0\n"
+        ))
+        .unwrap_err();
         assert!(e.to_string().contains("row 3, column `gyro_roll`"), "{e}");
-        let e = parse(&format!("{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,inf,0,0,0,0,0\n")).unwrap_err();
+        let e = parse(&format!(
+            "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,inf,0,0,0,0,0\n"
+        ))
+        .unwrap_err();
         assert!(e.to_string().contains("not finite"), "{e}");
     }
 
     #[test]
     fn time_must_increase() {
-        let e = parse(&format!("{HEADER}\n1,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0\n")).unwrap_err();
-        assert!(e.to_string().contains("row 3, column `t`") && e.to_string().contains("0.5"), "{e}");
+        let e = parse(&format!(
+            "{HEADER}\n1,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0\n"
+        ))
+        .unwrap_err();
+        assert!(
+            e.to_string().contains("row 3, column `t`") && e.to_string().contains("0.5"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -1,0 +1,67 @@
+//! Writing result files so that nothing is ever left half-written: every file is
+//! written to a temporary file in its directory, flushed, and renamed into place.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use crate::error::AppError;
+
+/// Writes `path` atomically with the bytes produced by `fill`.
+///
+/// # Errors
+/// [`AppError::Io`] naming the path.
+pub fn write_atomic<F>(path: &Path, fill: F) -> Result<(), AppError>
+where
+    F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
+{
+    let io = |e: std::io::Error| AppError::Io {
+        path: path.to_path_buf(),
+        source: e,
+    };
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&dir).map_err(io)?;
+    let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(io)?;
+    {
+        let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
+        fill(&mut buf).map_err(io)?;
+        buf.flush().map_err(io)?;
+    }
+    tmp.as_file().sync_all().map_err(io)?;
+    tmp.persist(path).map_err(|e| io(e.error))?;
+    Ok(())
+}
+
+/// Writes a value as pretty JSON, atomically.
+///
+/// # Errors
+/// [`AppError::Io`] naming the path.
+pub fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), AppError> {
+    write_atomic(path, |w| {
+        serde_json::to_writer_pretty(&mut *w, value).map_err(std::io::Error::other)?;
+        writeln!(w)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn atomic_write_leaves_no_partial_file_on_error() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("x.txt");
+        let r = write_atomic(&path, |w| {
+            w.write_all(b"half")?;
+            Err(std::io::Error::other("interrupted"))
+        });
+        assert!(r.is_err());
+        assert!(!path.exists());
+        let leftovers = std::fs::read_dir(dir.path()).expect("dir").count();
+        assert_eq!(leftovers, 0, "temporary file removed");
+        write_atomic(&path, |w| w.write_all(b"whole")).expect("write");
+        assert_eq!(std::fs::read_to_string(&path).expect("read"), "whole");
+    }
+}

@@ -1,0 +1,162 @@
+//! The command line reports bad scenarios with one located line and a non-zero exit
+//! status; good scenarios pass `upright check`.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn upright(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_upright"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run upright")
+}
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+const GOOD: &str = r#"Scenario(
+    name: "good",
+    robot: (type: "synthetic"),
+    indicators: [(id: "tilt", type: "tilt_threshold", config: (gyro_limit: 2.0))],
+    command: [(t: 0.0, target: (0.0, 0.0, 0.0)), (t: 1.0, target: (0.5, 0.0, 0.0))],
+    duration: 2.0,
+)
+"#;
+
+/// Writes `text` to a scenario file and runs `upright check` on it.
+fn check_text(text: &str) -> (i32, String) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let f = dir.path().join("s.ron");
+    std::fs::write(&f, text).expect("write");
+    let out = upright(&["check", "s.ron"], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
+    (out.status.code().unwrap_or(-1), stderr)
+}
+
+/// The first stderr line, which must name the file, line and column.
+fn first_line(stderr: &str) -> &str {
+    stderr.lines().next().unwrap_or("")
+}
+
+#[test]
+fn good_scenario_checks() {
+    let (code, err) = check_text(GOOD);
+    assert_eq!(code, 0, "{err}");
+}
+
+#[test]
+fn syntax_error_is_located() {
+    let (code, err) = check_text(&GOOD.replace("duration: 2.0,", "duration: 2.0,,"));
+    assert_eq!(code, 1);
+    let l = first_line(&err);
+    assert!(l.starts_with("error: s.ron:6:19:"), "{l}");
+}
+
+#[test]
+fn unknown_plugin_lists_known_ones() {
+    let (code, err) = check_text(&GOOD.replace("\"tilt_threshold\"", "\"tilt_treshold\""));
+    assert_eq!(code, 1);
+    let l = first_line(&err);
+    assert!(l.starts_with("error: s.ron:4:"), "{l}");
+    assert!(l.contains("indicators[0] (id \"tilt\""), "{l}");
+    assert!(
+        l.contains("unknown indicator plugin `tilt_treshold`"),
+        "{l}"
+    );
+    assert!(
+        l.contains("known indicator plugins:") && l.contains("tilt_threshold"),
+        "{l}"
+    );
+}
+
+#[test]
+fn unknown_field_is_named_with_its_place() {
+    let (code, err) = check_text(&GOOD.replace("gyro_limit: 2.0", "gyro_limmit: 2.0"));
+    assert_eq!(code, 1);
+    let l = first_line(&err);
+    assert!(l.starts_with("error: s.ron:4:"), "{l}");
+    assert!(
+        l.contains("gyro_limmit") && l.contains("id \"tilt\""),
+        "{l}"
+    );
+}
+
+#[test]
+fn out_of_range_value_is_named_with_field_and_value() {
+    let (code, err) = check_text(&GOOD.replace("gyro_limit: 2.0", "gyro_limit: -2.0"));
+    assert_eq!(code, 1);
+    let l = first_line(&err);
+    assert!(l.starts_with("error: s.ron:4:"), "{l}");
+    assert!(l.contains("field `gyro_limit` = -2.0"), "{l}");
+    let (code, err) = check_text(&GOOD.replace("duration: 2.0", "duration: -1.0"));
+    assert_eq!(code, 1);
+    assert!(
+        first_line(&err).contains("field `duration` = -1.0"),
+        "{err}"
+    );
+}
+
+#[test]
+fn missing_required_field_is_named() {
+    let (code, err) = check_text(&GOOD.replace("    duration: 2.0,\n", ""));
+    assert_eq!(code, 1);
+    assert!(first_line(&err).contains("duration"), "{err}");
+}
+
+#[test]
+fn one_bad_file_among_good_ones_fails_the_check() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("a.ron"), GOOD).expect("write");
+    std::fs::write(dir.path().join("b.ron"), GOOD.replace("2.0,\n)", "2.0,\n")).expect("write");
+    let out = upright(&["check", "a.ron", "b.ron"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stdout).contains("ok: a.ron"));
+}
+
+#[test]
+fn shipped_scenarios_check() {
+    let mut files: Vec<String> = std::fs::read_dir(repo().join("scenarios"))
+        .expect("scenarios dir")
+        .filter_map(|e| e.ok())
+        .map(|e| e.path())
+        .filter(|p| p.extension().is_some_and(|x| x == "ron"))
+        .map(|p| p.display().to_string())
+        .collect();
+    files.sort();
+    assert!(!files.is_empty());
+    let args: Vec<&str> = std::iter::once("check")
+        .chain(files.iter().map(String::as_str))
+        .collect();
+    let out = upright(&args, &repo());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+}
+
+#[test]
+fn list_names_every_registered_plugin() {
+    let out = upright(&["list"], &repo());
+    assert!(out.status.success());
+    let text = String::from_utf8_lossy(&out.stdout);
+    let reg = upright::registry().expect("registry");
+    assert!(reg.entries().len() >= 3);
+    for e in reg.entries() {
+        assert!(
+            text.lines().any(|l| l.trim_start().starts_with(e.name)),
+            "`{}` missing from upright list:\n{text}",
+            e.name
+        );
+    }
+    for kind in [
+        "robot plugins:",
+        "sensor plugins:",
+        "indicator plugins:",
+        "reflex plugins:",
+    ] {
+        assert!(text.contains(kind), "{text}");
+    }
+}

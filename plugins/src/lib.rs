@@ -21,3 +21,9 @@ pub use attitude_learner::{AttitudeLearner, LearnReport, LearnerConfig, PeriodOu
 pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};
 pub use speed_grid::SpeedGrid;
+
+pub mod slow_down;
+pub mod slow_down_profile;
+pub mod standstill_indicator;
+pub mod stop_walk;
+pub mod stop_walk_profile;

@@ -1,0 +1,233 @@
+//! The trunk IMU: a dual-axis accelerometer (ADXL203-like) and roll/pitch gyros
+//! (ADXRS300-like), with bandwidth, noise, bias, bias drift, range and quantisation.
+//!
+//! Default figures (data-sheet values rounded, with a 10-bit ADC over each range):
+//!
+//! | quantity | accelerometer | gyro |
+//! | --- | --- | --- |
+//! | range | ±1.5 g (±14.7 m/s²) | ±300 °/s (±5.24 rad/s) |
+//! | bandwidth (1st-order) | 50 Hz | 40 Hz |
+//! | white noise, rms at that bandwidth | 1.1 mg (0.011 m/s²) | 0.8 °/s (0.014 rad/s) |
+//! | initial bias, σ per axis | 10 mg (0.098 m/s²) | 0.5 °/s (0.0087 rad/s) |
+//! | bias random walk | 0.2 mg/√s (0.002 m/s²/√s) | 0.05 °/s/√s (0.00087 rad/s/√s) |
+//! | quantisation | 3 g / 1024 = 2.9 mg (0.0287 m/s²) | 600 °/s / 1024 = 0.59 °/s (0.0102 rad/s) |
+//!
+//! ADXL203: noise density 110 µg/√Hz; ADXRS300: 0.1 °/s/√Hz, so at the bandwidths above
+//! the rms noise is as listed (equivalent noise bandwidth 1.57 × cut-off).
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use rand_distr::{Distribution, StandardNormal};
+use serde::{Deserialize, Serialize};
+use upright_core::ImuReading;
+
+/// Noise model of one sensor axis type.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct AxisNoise {
+    /// Measurement range, ± this value (m/s² or rad/s); readings saturate there.
+    pub range: f64,
+    /// First-order low-pass cut-off of the sensor, Hz.
+    pub bandwidth_hz: f64,
+    /// White noise standard deviation of each sample, same unit as `range`.
+    pub noise: f64,
+    /// Standard deviation of the initial bias per axis, same unit as `range`.
+    pub bias: f64,
+    /// Bias random walk, unit/√s.
+    pub bias_drift: f64,
+    /// Quantisation step, same unit as `range` (0: none).
+    pub resolution: f64,
+}
+
+/// Parameters of the trunk IMU.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImuParams {
+    /// Accelerometer axes (x, y; and z if enabled), m/s².
+    pub accel: AxisNoise,
+    /// Gyro axes (roll, pitch; and yaw if enabled), rad/s.
+    pub gyro: AxisNoise,
+}
+
+impl Default for ImuParams {
+    fn default() -> Self {
+        Self {
+            accel: AxisNoise {
+                range: 1.5 * 9.81,
+                bandwidth_hz: 50.0,
+                noise: 0.011,
+                bias: 0.098,
+                bias_drift: 0.002,
+                resolution: 3.0 * 9.81 / 1024.0,
+            },
+            gyro: AxisNoise {
+                range: 300f64.to_radians(),
+                bandwidth_hz: 40.0,
+                noise: 0.8f64.to_radians(),
+                bias: 0.5f64.to_radians(),
+                bias_drift: 0.05f64.to_radians(),
+                resolution: 600f64.to_radians() / 1024.0,
+            },
+        }
+    }
+}
+
+impl ImuParams {
+    /// Checks every field; returns the offending field and a message.
+    ///
+    /// # Errors
+    /// The first bad field.
+    pub fn check(&self) -> Result<(), (String, String)> {
+        for (p, a) in [("accel", &self.accel), ("gyro", &self.gyro)] {
+            for (n, v, strict) in [
+                ("range", a.range, true),
+                ("bandwidth_hz", a.bandwidth_hz, true),
+                ("noise", a.noise, false),
+                ("bias", a.bias, false),
+                ("bias_drift", a.bias_drift, false),
+                ("resolution", a.resolution, false),
+            ] {
+                let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
+                if !ok {
+                    return Err((format!("{p}.{n}"), format!("{v} is out of range")));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// State of the simulated IMU: filters, biases and its random generator.
+#[derive(Clone, Debug)]
+pub struct ImuModel {
+    params: ImuParams,
+    noisy: bool,
+    rng: ChaCha8Rng,
+    /// Filtered true specific force (x, y, z) in the IMU frame.
+    accel_f: [f64; 3],
+    /// Filtered true rate (x, y, z) in the IMU frame.
+    gyro_f: [f64; 3],
+    accel_bias: [f64; 3],
+    gyro_bias: [f64; 3],
+    initialised: bool,
+}
+
+impl ImuModel {
+    /// A new IMU; `noisy = false` gives an ideal sensor (no noise, bias, drift or
+    /// quantisation; range limits and bandwidth stay).
+    pub fn new(params: ImuParams, noisy: bool, seed: u64) -> Self {
+        let mut m = Self {
+            params,
+            noisy,
+            rng: ChaCha8Rng::seed_from_u64(seed),
+            accel_f: [0.0; 3],
+            gyro_f: [0.0; 3],
+            accel_bias: [0.0; 3],
+            gyro_bias: [0.0; 3],
+            initialised: false,
+        };
+        m.draw_biases();
+        m
+    }
+
+    fn normal(&mut self) -> f64 {
+        StandardNormal.sample(&mut self.rng)
+    }
+
+    fn draw_biases(&mut self) {
+        if !self.noisy {
+            return;
+        }
+        for i in 0..3 {
+            self.accel_bias[i] = self.params.accel.bias * self.normal();
+            self.gyro_bias[i] = self.params.gyro.bias * self.normal();
+        }
+    }
+
+    /// Re-seeds the noise generator (biases are kept: they belong to the hardware).
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = ChaCha8Rng::seed_from_u64(seed);
+    }
+
+    /// Feeds one physics step of true specific force (m/s²) and angular rate
+    /// (rad/s), both in the IMU frame, through the sensor bandwidth.
+    pub fn filter(&mut self, specific_force: [f64; 3], rate: [f64; 3], dt: f64) {
+        if !self.initialised {
+            self.accel_f = specific_force;
+            self.gyro_f = rate;
+            self.initialised = true;
+            return;
+        }
+        let ka = 1.0 - (-std::f64::consts::TAU * self.params.accel.bandwidth_hz * dt).exp();
+        let kg = 1.0 - (-std::f64::consts::TAU * self.params.gyro.bandwidth_hz * dt).exp();
+        for i in 0..3 {
+            self.accel_f[i] += ka * (specific_force[i] - self.accel_f[i]);
+            self.gyro_f[i] += kg * (rate[i] - self.gyro_f[i]);
+        }
+    }
+
+    /// Samples the sensor at the end of a control tick of `dt` seconds (the bias
+    /// random walk advances by `dt`). `z_axes` adds the accelerometer z and yaw gyro.
+    pub fn sample(&mut self, dt: f64, z_axes: bool) -> ImuReading {
+        let mut a = [0.0; 3];
+        let mut g = [0.0; 3];
+        for i in 0..3 {
+            if self.noisy {
+                let (da, dg) = (self.normal(), self.normal());
+                self.accel_bias[i] += self.params.accel.bias_drift * dt.sqrt() * da;
+                self.gyro_bias[i] += self.params.gyro.bias_drift * dt.sqrt() * dg;
+                let (na, ng) = (self.normal(), self.normal());
+                a[i] = self.accel_f[i] + self.accel_bias[i] + self.params.accel.noise * na;
+                g[i] = self.gyro_f[i] + self.gyro_bias[i] + self.params.gyro.noise * ng;
+            } else {
+                a[i] = self.accel_f[i];
+                g[i] = self.gyro_f[i];
+            }
+            a[i] = finish(a[i], &self.params.accel, self.noisy);
+            g[i] = finish(g[i], &self.params.gyro, self.noisy);
+        }
+        ImuReading {
+            accel_x: a[0],
+            accel_y: a[1],
+            accel_z: z_axes.then_some(a[2]),
+            gyro_roll: g[0],
+            gyro_pitch: g[1],
+            gyro_yaw: z_axes.then_some(g[2]),
+        }
+    }
+}
+
+fn finish(v: f64, p: &AxisNoise, quantise: bool) -> f64 {
+    let v = v.clamp(-p.range, p.range);
+    if quantise && p.resolution > 0.0 {
+        (v / p.resolution).round() * p.resolution
+    } else {
+        v
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ideal_sensor_reads_gravity_and_saturates() {
+        let mut m = ImuModel::new(ImuParams::default(), false, 1);
+        m.filter([0.0, 0.0, 9.81], [0.0, 10.0, 0.0], 0.001);
+        let r = m.sample(0.012, true);
+        assert_eq!(r.accel_z, Some(9.81));
+        assert!((r.gyro_pitch - 300f64.to_radians()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn noise_has_the_documented_spread() {
+        let mut m = ImuModel::new(ImuParams::default(), true, 7);
+        m.filter([0.0; 3], [0.0; 3], 0.001);
+        let n = 4000;
+        let xs: Vec<f64> = (0..n).map(|_| m.sample(0.012, false).gyro_roll).collect();
+        let mean = xs.iter().sum::<f64>() / n as f64;
+        let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
+        // White noise 0.014 rad/s plus quantisation (0.0102/√12) plus a slow drift.
+        assert!(sd > 0.010 && sd < 0.03, "sd {sd}");
+    }
+}

@@ -1,0 +1,894 @@
+//! The simulated Jupp humanoid: a rapier3d multibody driven by the gait engine
+//! through position servos, with a trunk IMU, foot force sensors and encoders.
+//!
+//! Physics runs at `physics_dt` (1 ms by default) below the control tick; each
+//! [`Robot::step`] runs the gait once and `control_dt / physics_dt` physics steps.
+//!
+//! *Fallen* (ground truth): the trunk is tilted more than `fall_tilt` (default 1.0 rad,
+//! 57°) from vertical, or the trunk origin is lower than half its standing height, or
+//! the trunk, head, pelvis or an arm touches the ground. `body_contact` is any contact
+//! of a part other than the soles with the ground.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
+use upright_core::{
+    Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError, RobotInfo,
+    SoleGeometry, Wall,
+};
+
+use crate::error::RobotsError;
+use crate::foot_sensors::{ContactSum, contact_sum, foot_reading};
+use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams};
+use crate::ground_truth::{attitude, convex_hull, sole_support_part};
+use crate::imu_model::ImuModel;
+use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
+use crate::kinematics::{JuppKinematics, KinematicTree};
+use crate::leg_ik::LegKinematics;
+use crate::physics_world::PhysicsWorld3;
+use crate::push::ActivePush;
+use crate::servo::{ServoSpec, ServoState};
+
+/// Options of a simulated Jupp beyond its description.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JuppOptions {
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// Control period, s.
+    pub control_dt: f64,
+    /// Physics step, s.
+    pub physics_dt: f64,
+    /// Sensor noise, bias and quantisation on.
+    pub noise: bool,
+    /// Foot force sensors present.
+    pub foot_sensors: bool,
+    /// Accelerometer z and yaw gyro present (the paper's robot has neither).
+    pub imu_z_axes: bool,
+    /// rapier solver iterations (substeps) per physics step.
+    pub solver_iterations: usize,
+    /// rapier internal PGS iterations per solver iteration.
+    pub pgs_iterations: usize,
+    /// Tilt beyond which the robot counts as fallen, rad.
+    pub fall_tilt: f64,
+}
+
+impl Default for JuppOptions {
+    fn default() -> Self {
+        Self {
+            seed: 0,
+            control_dt: 0.012,
+            physics_dt: 0.001,
+            noise: true,
+            foot_sensors: true,
+            imu_z_axes: false,
+            solver_iterations: 1,
+            pgs_iterations: 8,
+            fall_tilt: 1.0,
+        }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Part {
+    Sole,
+    Limb,
+    Fall,
+}
+
+/// Immutable data shared between clones.
+#[derive(Debug)]
+struct Shared {
+    desc: JuppDescription,
+    legs: LegKinematics,
+    leg_idx: [[usize; 6]; 2],
+    arm_idx: [[usize; 3]; 2],
+    trunk_idx: usize,
+    specs: Vec<ServoSpec>,
+    /// Multibody link id of each joint in readings order.
+    joint_links: Vec<usize>,
+    /// Body handle of each URDF link (tree order of the kinematic tree).
+    link_bodies: Vec<RigidBodyHandle>,
+    trunk_body: RigidBodyHandle,
+    foot_bodies: [RigidBodyHandle; 2],
+    soles: [ColliderHandle; 2],
+    ground: ColliderHandle,
+    parts: Vec<(ColliderHandle, Part)>,
+    mb: MultibodyIndex,
+    push_points: Vec<(usize, Point3<f64>, Vector3<f64>)>,
+    sole_offset: Isometry3<f64>,
+    imu_pose: Isometry3<f64>,
+    stand_height: f64,
+    substeps: u32,
+    opts: JuppOptions,
+}
+
+/// The simulated Jupp robot. `Clone` copies the whole simulation.
+#[derive(Clone, Debug)]
+pub struct JuppRobot {
+    sh: Arc<Shared>,
+    info: RobotInfo,
+    world: PhysicsWorld3,
+    gait: GaitEngine,
+    imu: ImuModel,
+    servos: Vec<ServoState>,
+    goal: Vec<f64>,
+    prev_goal: Vec<f64>,
+    goal_vel: Vec<f64>,
+    push: Option<ActivePush>,
+    imu_vel: Vector3<f64>,
+    ticks: u64,
+    readings: RawReadings,
+    feet: [ContactSum; 2],
+}
+
+fn iso(p: &Pose) -> Isometry3<f64> {
+    Isometry3::from_parts(
+        Translation3::new(
+            f64::from(p.translation.x),
+            f64::from(p.translation.y),
+            f64::from(p.translation.z),
+        ),
+        UnitQuaternion::new_normalize(Quaternion::new(
+            f64::from(p.rotation.w),
+            f64::from(p.rotation.x),
+            f64::from(p.rotation.y),
+            f64::from(p.rotation.z),
+        )),
+    )
+}
+
+fn v3(v: Vector) -> Vector3<f64> {
+    Vector3::new(f64::from(v.x), f64::from(v.y), f64::from(v.z))
+}
+
+fn rv(v: &Vector3<f64>) -> Vector {
+    Vector::new(v.x as Real, v.y as Real, v.z as Real)
+}
+
+/// Gait posture → joint goals (readings order).
+fn posture_goals(sh: &Shared, out: &GaitOutput, goals: &mut [f64]) {
+    for side in 0..2 {
+        let q = sh
+            .legs
+            .leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
+        for k in 0..6 {
+            goals[sh.leg_idx[side][k]] = q[k];
+        }
+        for k in 0..3 {
+            goals[sh.arm_idx[side][k]] = out.arms[side][k];
+        }
+    }
+    goals[sh.trunk_idx] = out.trunk_joint;
+}
+
+impl JuppRobot {
+    /// Builds the robot from a description and URDF text standing on flat ground.
+    ///
+    /// # Errors
+    /// [`RobotsError`] naming the file and field at fault.
+    pub fn new(
+        desc: JuppDescription,
+        urdf_text: &str,
+        urdf_file: &str,
+        opts: JuppOptions,
+    ) -> Result<Self, RobotsError> {
+        let urdf = crate::jupp_description::parse_urdf(urdf_text, urdf_file)?;
+        let tree = KinematicTree::new(&urdf, &desc, urdf_file)?;
+        let legs = LegKinematics::new(&tree, &desc, urdf_file)?;
+        let idx = |role: JointRole| {
+            desc.joint_index(role).ok_or_else(|| {
+                RobotsError::field(
+                    "description",
+                    "joints",
+                    format!("no joint with role {role:?}"),
+                )
+            })
+        };
+        let lj = [
+            LegJoint::HipYaw,
+            LegJoint::HipRoll,
+            LegJoint::HipPitch,
+            LegJoint::Knee,
+            LegJoint::AnklePitch,
+            LegJoint::AnkleRoll,
+        ];
+        let aj = [
+            ArmJoint::ShoulderPitch,
+            ArmJoint::ShoulderRoll,
+            ArmJoint::Elbow,
+        ];
+        let mut leg_idx = [[0; 6]; 2];
+        let mut arm_idx = [[0; 3]; 2];
+        for k in 0..6 {
+            leg_idx[0][k] = idx(JointRole::LeftLeg(lj[k]))?;
+            leg_idx[1][k] = idx(JointRole::RightLeg(lj[k]))?;
+        }
+        for k in 0..3 {
+            arm_idx[0][k] = idx(JointRole::LeftArm(aj[k]))?;
+            arm_idx[1][k] = idx(JointRole::RightArm(aj[k]))?;
+        }
+        let trunk_idx = idx(JointRole::TrunkPitch)?;
+        let specs: Vec<ServoSpec> = desc
+            .joints
+            .iter()
+            .map(|j| match j.role {
+                JointRole::LeftArm(_) | JointRole::RightArm(_) => desc.arm_servo,
+                _ => desc.leg_servo,
+            })
+            .collect();
+        let n = desc.joints.len();
+
+        // Initial posture and the height that puts the soles on the ground.
+        let gait = GaitEngine::new(desc.gait);
+        let out = gait.posture();
+        let mut goals = vec![0.0; n];
+        {
+            // A temporary Shared-less computation of the goals.
+            for side in 0..2 {
+                let q = legs.leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
+                for k in 0..6 {
+                    goals[leg_idx[side][k]] = q[k];
+                }
+                for k in 0..3 {
+                    goals[arm_idx[side][k]] = out.arms[side][k];
+                }
+            }
+            goals[trunk_idx] = out.trunk_joint;
+        }
+        let mut poses = Vec::new();
+        tree.link_poses(&goals, &mut poses);
+        let trunk_rot = UnitQuaternion::from_euler_angles(0.0, out.lean, 0.0);
+        let (sl, sw) = desc.sole_size;
+        let mut min_z = f64::INFINITY;
+        for f in tree.feet {
+            let sole = poses[f] * tree.sole_offset;
+            for (x, y) in [
+                (sl / 2.0, sw / 2.0),
+                (-sl / 2.0, sw / 2.0),
+                (sl / 2.0, -sw / 2.0),
+                (-sl / 2.0, -sw / 2.0),
+            ] {
+                let p = trunk_rot * (sole * Point3::new(x, y, 0.0));
+                min_z = min_z.min(p.z);
+            }
+        }
+        let stand_height = -min_z + 0.0005;
+
+        let dt = opts.physics_dt;
+        let mut world = PhysicsWorld3::new(dt, opts.solver_iterations, opts.pgs_iterations);
+        let mu = desc.sole_friction as Real;
+        let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
+        let ground = world.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(50.0, 50.0, 0.5)
+                .translation(Vector::new(0.0, 0.0, -0.5))
+                .friction(mu),
+            ground_body,
+            &mut world.bodies,
+        );
+        let shift = Pose::from_parts(
+            Vector::new(0.0, 0.0, stand_height as Real),
+            Rotation::from_rotation_y(out.lean as Real),
+        );
+        let options = UrdfLoaderOptions {
+            squeeze_empty_fixed_links: false,
+            enable_joint_collisions: false,
+            shift,
+            collider_blueprint: ColliderBuilder::default().density(0.0).friction(mu),
+            ..UrdfLoaderOptions::default()
+        };
+        let urdf_robot = UrdfRobot::from_robot(&urdf, options, std::path::Path::new("."));
+        let handles = urdf_robot.insert_using_multibody_joints(
+            &mut world.bodies,
+            &mut world.colliders,
+            &mut world.multibody_joints,
+            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+        );
+        let urdf_err = |m: String| RobotsError::Urdf {
+            file: urdf_file.to_string(),
+            message: m,
+        };
+        // URDF link index → body handle; tree links by name.
+        let body_of = |name: &str| -> Result<RigidBodyHandle, RobotsError> {
+            let i = urdf
+                .links
+                .iter()
+                .position(|l| l.name == name)
+                .ok_or_else(|| urdf_err(format!("link `{name}` not found")))?;
+            Ok(handles.links[i].body)
+        };
+        let link_bodies = tree
+            .links
+            .iter()
+            .map(|l| body_of(&l.name))
+            .collect::<Result<Vec<_>, _>>()?;
+        let trunk_body = link_bodies[0];
+        let foot_bodies = [link_bodies[tree.feet[0]], link_bodies[tree.feet[1]]];
+        let first_collider = |b: RigidBodyHandle, what: &str| {
+            world
+                .bodies
+                .get(b)
+                .and_then(|rb| rb.colliders().first().copied())
+                .ok_or_else(|| urdf_err(format!("{what} has no collision shape")))
+        };
+        let soles = [
+            first_collider(foot_bodies[0], &desc.feet.0)?,
+            first_collider(foot_bodies[1], &desc.feet.1)?,
+        ];
+        let mut parts = Vec::new();
+        for (i, l) in tree.links.iter().enumerate() {
+            let kind = if tree.feet.contains(&i) {
+                Part::Sole
+            } else if i == 0
+                || l.name.contains("pelvis")
+                || l.name.contains("arm")
+                || l.name.contains("shoulder")
+            {
+                Part::Fall
+            } else {
+                Part::Limb
+            };
+            if let Some(rb) = world.bodies.get(link_bodies[i]) {
+                for (k, c) in rb.colliders().iter().enumerate() {
+                    let kind = if kind == Part::Sole && k > 0 {
+                        Part::Limb
+                    } else {
+                        kind
+                    };
+                    parts.push((*c, kind));
+                }
+            }
+        }
+        let mb = world
+            .multibody_joints
+            .rigid_body_link(trunk_body)
+            .map(|l| l.multibody)
+            .ok_or_else(|| urdf_err("the trunk is not part of a multibody".into()))?;
+        // Multibody link id of each joint.
+        let mut joint_links = Vec::with_capacity(n);
+        for (i, j) in desc.joints.iter().enumerate() {
+            let child = &urdf
+                .joints
+                .iter()
+                .find(|u| u.name == j.name)
+                .ok_or_else(|| urdf_err(format!("joint `{}` (joints[{i}]) not found", j.name)))?
+                .child
+                .link;
+            let b = body_of(child)?;
+            let link = world
+                .multibody_joints
+                .rigid_body_link(b)
+                .ok_or_else(|| urdf_err(format!("joint `{}` is not a multibody joint", j.name)))?;
+            joint_links.push(link.id);
+        }
+        {
+            let mbody = world
+                .multibody_joints
+                .get_multibody_mut(mb)
+                .ok_or_else(|| urdf_err("multibody missing".into()))?;
+            // Initial joint angles.
+            let mut disp = vec![0.0 as Real; mbody.ndofs()];
+            for (i, &l) in joint_links.iter().enumerate() {
+                if let Some(link) = mbody.link(l) {
+                    disp[link.assembly_id()] = goals[i] as Real;
+                }
+            }
+            mbody.apply_displacements(&disp);
+            // No default damping: the root is free, the joints have the servo's.
+            mbody.damping_mut().fill(0.0);
+            for (i, &l) in joint_links.iter().enumerate() {
+                if let Some(link) = mbody.link_mut(l) {
+                    let s = &specs[i];
+                    let d = &mut link.joint.data;
+                    d.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
+                    d.set_motor(
+                        JointAxis::AngX,
+                        goals[i] as Real,
+                        0.0,
+                        s.stiffness as Real,
+                        s.damping as Real,
+                    );
+                    d.set_motor_max_force(JointAxis::AngX, s.max_torque as Real);
+                }
+            }
+            mbody.forward_kinematics(&world.bodies, true);
+            mbody.update_rigid_bodies(&mut world.bodies, true);
+        }
+        let mut push_points = Vec::new();
+        for (i, p) in desc.push_points.iter().enumerate() {
+            let link = tree.link_index(&p.link).ok_or_else(|| {
+                RobotsError::field(
+                    "description",
+                    format!("push_points[{i}].link"),
+                    format!("link `{}` not in the URDF", p.link),
+                )
+            })?;
+            let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2).normalize();
+            push_points.push((link, Point3::new(p.point.0, p.point.1, p.point.2), d));
+        }
+        let (hx, hy) = desc.sole_size;
+        let kin = JuppKinematics::new(tree.clone());
+        let com0 = {
+            let c = tree.com_from_poses(&poses);
+            stand_height + (trunk_rot * c).z
+        };
+        let info = RobotInfo {
+            name: "jupp".into(),
+            model_key: desc.model_key.clone(),
+            joint_names: desc.joints.iter().map(|j| j.name.clone()).collect(),
+            push_points: desc.push_points.iter().map(|p| p.name.clone()).collect(),
+            has_foot_forces: opts.foot_sensors,
+            sole: Some(SoleGeometry {
+                length: hx,
+                width: hy,
+            }),
+            kinematics: Some(Arc::new(kin)),
+            max_speed: desc.gait.max_speed,
+            gait_frequency: desc.gait.frequency_hz,
+            com_height: com0,
+        };
+        let substeps = ((opts.control_dt / opts.physics_dt).round() as u32).max(1);
+        let imu = ImuModel::new(desc.imu, opts.noise, opts.seed);
+        let imu_pose = desc.imu_pose();
+        let sole_offset = tree.sole_offset;
+        let servos = goals
+            .iter()
+            .map(|&g| ServoState {
+                setpoint: g,
+                setpoint_vel: 0.0,
+            })
+            .collect();
+        let sh = Shared {
+            desc,
+            legs,
+            leg_idx,
+            arm_idx,
+            trunk_idx,
+            specs,
+            joint_links,
+            link_bodies,
+            trunk_body,
+            foot_bodies,
+            soles,
+            ground,
+            parts,
+            mb,
+            push_points,
+            sole_offset,
+            imu_pose,
+            stand_height,
+            substeps,
+            opts,
+        };
+        let mut r = Self {
+            sh: Arc::new(sh),
+            info,
+            world,
+            gait,
+            imu,
+            servos,
+            goal: goals.clone(),
+            prev_goal: goals.clone(),
+            goal_vel: vec![0.0; n],
+            push: None,
+            imu_vel: Vector3::zeros(),
+            ticks: 0,
+            readings: RawReadings {
+                joint_positions: vec![0.0; n],
+                joint_torques: vec![0.0; n],
+                ..RawReadings::default()
+            },
+            feet: [ContactSum::default(); 2],
+        };
+        r.imu_vel = r.imu_point_velocity();
+        // Settle the sensor filters on the standing state.
+        let sf = r.imu_specific_force(Vector3::zeros());
+        let rate = r.imu_rate();
+        r.imu.filter(sf, rate, dt);
+        r.update_readings();
+        Ok(r)
+    }
+
+    /// The default Jupp (embedded description files) with `opts`.
+    ///
+    /// # Errors
+    /// Only if the embedded files are broken (a bug).
+    pub fn default_robot(opts: JuppOptions) -> Result<Self, RobotsError> {
+        let desc =
+            JuppDescription::parse(crate::jupp_description::JUPP_RON, "<embedded jupp.ron>")?;
+        Self::new(
+            desc,
+            crate::jupp_description::JUPP_URDF,
+            "<embedded jupp.urdf>",
+            opts,
+        )
+    }
+
+    /// Replaces the gait parameters (before the first step).
+    pub fn set_gait_params(&mut self, p: GaitParams) {
+        self.gait = GaitEngine::new(p);
+        self.info.max_speed = p.max_speed;
+        self.info.gait_frequency = p.frequency_hz;
+    }
+
+    /// Sets the model key reported in [`RobotInfo`].
+    pub fn set_model_key(&mut self, key: String) {
+        self.info.model_key = key;
+    }
+
+    /// The gait engine.
+    pub fn gait(&self) -> &GaitEngine {
+        &self.gait
+    }
+
+    /// The physics world (read-only), for measurement programs.
+    pub fn world(&self) -> &PhysicsWorld3 {
+        &self.world
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.ticks as f64 * self.sh.opts.control_dt
+    }
+
+    /// Trunk pose in the world.
+    pub fn trunk_pose(&self) -> Isometry3<f64> {
+        self.world
+            .bodies
+            .get(self.sh.trunk_body)
+            .map(|b| iso(b.position()))
+            .unwrap_or_else(Isometry3::identity)
+    }
+
+    /// Total linear momentum of the robot, world frame, kg·m/s.
+    pub fn linear_momentum(&self) -> Vector3<f64> {
+        let mut p = Vector3::zeros();
+        for &h in &self.sh.link_bodies {
+            if let Some(b) = self.world.bodies.get(h) {
+                p += f64::from(b.mass()) * v3(b.linvel());
+            }
+        }
+        p
+    }
+
+    /// Whole-body centre of mass and its velocity, world frame.
+    pub fn com_state(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let (mut m, mut c, mut v) = (0.0, Vector3::zeros(), Vector3::zeros());
+        for &h in &self.sh.link_bodies {
+            if let Some(b) = self.world.bodies.get(h) {
+                let mi = f64::from(b.mass());
+                m += mi;
+                c += mi * v3(b.center_of_mass());
+                v += mi * v3(b.linvel());
+            }
+        }
+        (c / m, v / m)
+    }
+
+    /// Sets gravity (m/s², world z up); for tests of the push impulse.
+    pub fn set_gravity(&mut self, g: [f64; 3]) {
+        self.world.gravity = Vector::new(g[0] as Real, g[1] as Real, g[2] as Real);
+    }
+
+    fn imu_point_velocity(&self) -> Vector3<f64> {
+        let Some(b) = self.world.bodies.get(self.sh.trunk_body) else {
+            return Vector3::zeros();
+        };
+        let p = iso(b.position()) * Point3::from(self.sh.imu_pose.translation.vector);
+        v3(b.velocity_at_point(rv(&p.coords)))
+    }
+
+    fn imu_world_rotation(&self) -> UnitQuaternion<f64> {
+        self.trunk_pose().rotation * self.sh.imu_pose.rotation
+    }
+
+    fn imu_specific_force(&self, accel: Vector3<f64>) -> [f64; 3] {
+        let g = v3(self.world.gravity);
+        let f = self.imu_world_rotation().inverse() * (accel - g);
+        [f.x, f.y, f.z]
+    }
+
+    fn imu_rate(&self) -> [f64; 3] {
+        let w = self
+            .world
+            .bodies
+            .get(self.sh.trunk_body)
+            .map(|b| v3(b.angvel()))
+            .unwrap_or_default();
+        let w = self.imu_world_rotation().inverse() * w;
+        [w.x, w.y, w.z]
+    }
+
+    fn sole_pose(&self, side: usize) -> Isometry3<f64> {
+        self.world
+            .bodies
+            .get(self.sh.foot_bodies[side])
+            .map(|b| iso(b.position()) * self.sh.sole_offset)
+            .unwrap_or_else(Isometry3::identity)
+    }
+
+    fn physics_step(&mut self) -> Result<(), RobotError> {
+        let dt = self.sh.opts.physics_dt;
+        let sh = Arc::clone(&self.sh);
+        if let Some(mb) = self.world.multibody_joints.get_multibody_mut(sh.mb) {
+            for (i, &l) in sh.joint_links.iter().enumerate() {
+                let s = &mut self.servos[i];
+                s.advance(self.goal[i], self.goal_vel[i], sh.specs[i].max_speed, dt);
+                if let Some(link) = mb.link_mut(l) {
+                    link.joint.data.set_motor(
+                        JointAxis::AngX,
+                        s.setpoint as Real,
+                        s.setpoint_vel as Real,
+                        sh.specs[i].stiffness as Real,
+                        sh.specs[i].damping as Real,
+                    );
+                }
+            }
+        }
+        let mut end_push = false;
+        if let Some(p) = &mut self.push {
+            if let Some(b) = self.world.bodies.get_mut(sh.link_bodies[p.link]) {
+                if p.steps_left > 0 {
+                    if !p.started {
+                        let wp = iso(b.position()) * p.point;
+                        b.add_force_at_point(rv(&p.force), rv(&wp.coords), true);
+                        p.started = true;
+                    }
+                    p.steps_left -= 1;
+                } else {
+                    b.reset_forces(true);
+                    b.reset_torques(true);
+                    end_push = true;
+                }
+            }
+        }
+        if end_push {
+            self.push = None;
+        }
+        self.world.step();
+        // IMU: acceleration of the sensor point by finite differences.
+        let v = self.imu_point_velocity();
+        let a = (v - self.imu_vel) / dt;
+        self.imu_vel = v;
+        let sf = self.imu_specific_force(a);
+        let rate = self.imu_rate();
+        self.imu.filter(sf, rate, dt);
+        self.check_state()
+    }
+
+    fn check_state(&self) -> Result<(), RobotError> {
+        let t = self.time();
+        let Some(b) = self.world.bodies.get(self.sh.trunk_body) else {
+            return Err(RobotError::Diverged {
+                t,
+                reason: "trunk body missing".into(),
+            });
+        };
+        let p = v3(b.position().translation);
+        let v = v3(b.linvel());
+        let w = v3(b.angvel());
+        let reason = if !p.iter().all(|x| x.is_finite()) {
+            Some(format!("trunk position is not finite: {p:?}"))
+        } else if p.norm() > 1e3 {
+            Some(format!("trunk position {:.1} m from the origin", p.norm()))
+        } else if !(v.norm() < 50.0) {
+            Some(format!("trunk speed {:.1} m/s", v.norm()))
+        } else if !(w.norm() < 500.0) {
+            Some(format!("trunk angular speed {:.1} rad/s", w.norm()))
+        } else {
+            None
+        };
+        match reason {
+            Some(reason) => Err(RobotError::Diverged { t, reason }),
+            None => Ok(()),
+        }
+    }
+
+    fn update_readings(&mut self) {
+        let sh = Arc::clone(&self.sh);
+        let dt = sh.opts.physics_dt;
+        self.readings.t = self.time();
+        if let Some(mb) = self.world.multibody_joints.get_multibody(sh.mb) {
+            for (i, &l) in sh.joint_links.iter().enumerate() {
+                if let Some(link) = mb.link(l) {
+                    let q = f64::from(link.joint.coords()[3]);
+                    let qd = mb
+                        .joint_velocity(link)
+                        .get(0)
+                        .copied()
+                        .map_or(0.0, f64::from);
+                    let s = &sh.specs[i];
+                    self.readings.joint_positions[i] = if sh.opts.noise { s.encode(q) } else { q };
+                    let sv = &self.servos[i];
+                    self.readings.joint_torques[i] = s.torque(sv.setpoint, sv.setpoint_vel, q, qd);
+                }
+            }
+        }
+        for side in 0..2 {
+            self.feet[side] = contact_sum(&self.world, sh.ground, sh.soles[side], dt);
+        }
+        self.readings.feet = sh
+            .opts
+            .foot_sensors
+            .then(|| [0, 1].map(|s| foot_reading(&self.feet[s], &self.sole_pose(s))));
+        self.readings.gait = self.gait.reading();
+        self.readings.imu = self.imu.sample(sh.opts.control_dt, sh.opts.imu_z_axes);
+    }
+
+    /// Ground contacts: (total of every part, body contact, fall contact).
+    fn ground_contacts(&self) -> (ContactSum, bool, bool) {
+        let dt = self.sh.opts.physics_dt;
+        let mut total = ContactSum::default();
+        let (mut body, mut fall) = (false, false);
+        for pair in self.world.narrow_phase.contact_pairs_with(self.sh.ground) {
+            let other = if pair.collider1 == self.sh.ground {
+                pair.collider2
+            } else {
+                pair.collider1
+            };
+            let s = contact_sum(&self.world, self.sh.ground, other, dt);
+            if s.points == 0 && !pair.has_any_active_contact() {
+                continue;
+            }
+            total.add(&s);
+            let kind = self
+                .sh
+                .parts
+                .iter()
+                .find(|(c, _)| *c == other)
+                .map_or(Part::Limb, |(_, k)| *k);
+            match kind {
+                Part::Sole => {}
+                Part::Limb => body = true,
+                Part::Fall => {
+                    body = true;
+                    fall = true;
+                }
+            }
+        }
+        (total, body, fall)
+    }
+
+    fn add_wall(&mut self, w: &Wall) -> Result<(), RobotError> {
+        let ok = w.distance.is_finite() && w.angle_deg.is_finite() && w.height > 0.0;
+        if !ok {
+            return Err(RobotError::Build(format!("bad wall {w:?}")));
+        }
+        let a = w.angle_deg.to_radians();
+        let th = 0.05;
+        let (c, s) = (a.cos(), a.sin());
+        // Face crosses the heading (x axis) at `distance`; box centre behind the face.
+        let centre = Vector3::new(w.distance + th * c, th * s, w.height / 2.0);
+        let col = ColliderBuilder::cuboid(th as Real, 3.0, (w.height / 2.0) as Real)
+            .position(Pose::from_parts(
+                rv(&centre),
+                Rotation::from_rotation_z(a as Real),
+            ))
+            .friction(0.5);
+        self.world.colliders.insert(col);
+        Ok(())
+    }
+}
+
+impl Robot for JuppRobot {
+    fn info(&self) -> &RobotInfo {
+        &self.info
+    }
+
+    fn readings(&self) -> &RawReadings {
+        &self.readings
+    }
+
+    fn ground_truth(&self) -> GroundTruth {
+        let trunk = self.trunk_pose();
+        let (roll, pitch, tilt) = attitude(&trunk.rotation);
+        let w = self
+            .world
+            .bodies
+            .get(self.sh.trunk_body)
+            .map(|b| trunk.rotation.inverse() * v3(b.angvel()))
+            .unwrap_or_default();
+        let (com, comv) = self.com_state();
+        let (contacts, body_contact, fall_contact) = self.ground_contacts();
+        let h = trunk.translation.vector.z;
+        let fallen =
+            tilt > self.sh.opts.fall_tilt || h < 0.5 * self.sh.stand_height || fall_contact;
+        GroundTruth {
+            t: self.time(),
+            roll,
+            pitch,
+            tilt,
+            roll_rate: w.x,
+            pitch_rate: w.y,
+            com: [com.x, com.y, com.z],
+            com_velocity: [comv.x, comv.y, comv.z],
+            cop: contacts.cop().map(|c| [c[0], c[1]]),
+            trunk_height: h,
+            fallen,
+            body_contact,
+        }
+    }
+
+    fn support_polygon(&self) -> Vec<[f64; 2]> {
+        let (l, w) = self.sh.desc.sole_size;
+        let mut pts = Vec::with_capacity(16);
+        for side in 0..2 {
+            sole_support_part(&self.sole_pose(side), l, w, 0.01, &mut pts);
+        }
+        convex_hull(&mut pts)
+    }
+
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        let sh = Arc::clone(&self.sh);
+        let out = self.gait.step(cmd, sh.opts.control_dt);
+        self.prev_goal.copy_from_slice(&self.goal);
+        posture_goals(&sh, &out, &mut self.goal);
+        for i in 0..self.goal.len() {
+            self.goal_vel[i] = (self.goal[i] - self.prev_goal[i]) / sh.opts.control_dt;
+        }
+        for _ in 0..sh.substeps {
+            self.physics_step()?;
+        }
+        self.ticks += 1;
+        self.update_readings();
+        Ok(())
+    }
+
+    fn apply(&mut self, disturbance: &Disturbance) -> Result<(), RobotError> {
+        match disturbance {
+            Disturbance::Push(p) => {
+                let Some(i) = self
+                    .sh
+                    .desc
+                    .push_points
+                    .iter()
+                    .position(|q| q.name == p.point)
+                else {
+                    return Err(RobotError::UnknownPushPoint {
+                        point: p.point.clone(),
+                        known: self.info.push_points.clone(),
+                    });
+                };
+                if !(p.impulse.is_finite() && p.duration.is_finite() && p.duration >= 0.0) {
+                    return Err(RobotError::Build(format!("bad push {p:?}")));
+                }
+                let (link, point, dir) = self.sh.push_points[i];
+                let pose = self
+                    .world
+                    .bodies
+                    .get(self.sh.link_bodies[link])
+                    .map(|b| iso(b.position()))
+                    .unwrap_or_else(Isometry3::identity);
+                let mut d = pose.rotation * dir;
+                d.z = 0.0;
+                let d = if d.norm() > 1e-9 {
+                    d.normalize()
+                } else {
+                    pose.rotation * dir
+                };
+                // A push still running is replaced; its force is removed first.
+                if let Some(old) = self.push.take() {
+                    if let Some(b) = self.world.bodies.get_mut(self.sh.link_bodies[old.link]) {
+                        b.reset_forces(true);
+                        b.reset_torques(true);
+                    }
+                }
+                self.push = Some(ActivePush::new(
+                    link,
+                    point,
+                    d,
+                    p.impulse,
+                    p.duration,
+                    self.sh.opts.physics_dt,
+                ));
+                Ok(())
+            }
+            Disturbance::Wall(w) => self.add_wall(w),
+        }
+    }
+
+    fn reseed(&mut self, seed: u64) {
+        self.imu.reseed(seed);
+    }
+}

@@ -1,0 +1,189 @@
+//! Forward kinematics of the URDF chain from joint angles: what the robot can compute
+//! on board from its encoders (centre of mass and sole poses in the trunk frame).
+
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use upright_core::Kinematics;
+
+use crate::error::RobotsError;
+use crate::jupp_description::{JuppDescription, urdf_pose};
+
+/// One link of the tree, in topological order (parents first).
+#[derive(Clone, Debug)]
+pub struct TreeLink {
+    /// URDF link name.
+    pub name: String,
+    /// Parent link index (None for the root).
+    pub parent: Option<usize>,
+    /// Joint frame in the parent link frame at zero angle.
+    pub origin: Isometry3<f64>,
+    /// Joint axis in the joint frame (unit), for a revolute joint.
+    pub axis: Unit<Vector3<f64>>,
+    /// Index of the joint angle in the readings order, if actuated.
+    pub joint: Option<usize>,
+    /// Link mass, kg.
+    pub mass: f64,
+    /// Centre of mass in the link frame, m.
+    pub com: Vector3<f64>,
+}
+
+/// The kinematic tree of the robot, rooted at the trunk.
+#[derive(Clone, Debug)]
+pub struct KinematicTree {
+    /// Links, parents before children; index 0 is the trunk.
+    pub links: Vec<TreeLink>,
+    /// Total mass, kg.
+    pub total_mass: f64,
+    /// Link indices of the left and right foot.
+    pub feet: [usize; 2],
+    /// Sole frame in the foot link frame.
+    pub sole_offset: Isometry3<f64>,
+}
+
+impl KinematicTree {
+    /// Builds the tree from the URDF and the joint order of the description.
+    ///
+    /// # Errors
+    /// [`RobotsError::Urdf`] if a named link or joint is missing or the tree is not
+    /// rooted at the trunk link.
+    pub fn new(
+        urdf: &rapier3d_urdf::urdf_rs::Robot,
+        desc: &JuppDescription,
+        file: &str,
+    ) -> Result<Self, RobotsError> {
+        let err = |m: String| RobotsError::Urdf {
+            file: file.to_string(),
+            message: m,
+        };
+        let mut links: Vec<TreeLink> = Vec::new();
+        let find_link = |name: &str| urdf.links.iter().find(|l| l.name == name);
+        let root = find_link(&desc.trunk_link)
+            .ok_or_else(|| err(format!("trunk link `{}` not found", desc.trunk_link)))?;
+        let inertial = |l: &rapier3d_urdf::urdf_rs::Link| {
+            let o = &l.inertial.origin.xyz;
+            (l.inertial.mass.value, Vector3::new(o[0], o[1], o[2]))
+        };
+        let (m, c) = inertial(root);
+        links.push(TreeLink {
+            name: root.name.clone(),
+            parent: None,
+            origin: Isometry3::identity(),
+            axis: Vector3::z_axis(),
+            joint: None,
+            mass: m,
+            com: c,
+        });
+        let mut frontier = 0;
+        while frontier < links.len() {
+            let parent_name = links[frontier].name.clone();
+            for j in urdf.joints.iter().filter(|j| j.parent.link == parent_name) {
+                let child = find_link(&j.child.link)
+                    .ok_or_else(|| err(format!("link `{}` not found", j.child.link)))?;
+                let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
+                let axis = Unit::try_new(axis, 1e-9).unwrap_or(Vector3::x_axis());
+                let joint = desc.joints.iter().position(|s| s.name == j.name);
+                let (m, c) = inertial(child);
+                links.push(TreeLink {
+                    name: child.name.clone(),
+                    parent: Some(frontier),
+                    origin: urdf_pose(&j.origin),
+                    axis,
+                    joint,
+                    mass: m,
+                    com: c,
+                });
+            }
+            frontier += 1;
+        }
+        for (i, s) in desc.joints.iter().enumerate() {
+            if !links.iter().any(|l| l.joint == Some(i)) {
+                return Err(err(format!(
+                    "joint `{}` (joints[{i}] of the description) is not in the URDF tree below `{}`",
+                    s.name, desc.trunk_link
+                )));
+            }
+        }
+        let foot = |n: &str| {
+            links
+                .iter()
+                .position(|l| l.name == n)
+                .ok_or_else(|| err(format!("foot link `{n}` not found")))
+        };
+        let feet = [foot(&desc.feet.0)?, foot(&desc.feet.1)?];
+        let total_mass = links.iter().map(|l| l.mass).sum();
+        let (x, y, z) = desc.sole_offset;
+        Ok(Self {
+            links,
+            total_mass,
+            feet,
+            sole_offset: Isometry3::translation(x, y, z),
+        })
+    }
+
+    /// Pose of every link in the trunk frame for joint angles `q`, written to `out`
+    /// (resized to the number of links).
+    pub fn link_poses(&self, q: &[f64], out: &mut Vec<Isometry3<f64>>) {
+        out.clear();
+        for l in &self.links {
+            let pose = match l.parent {
+                None => Isometry3::identity(),
+                Some(p) => {
+                    let angle = l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0);
+                    out[p]
+                        * l.origin
+                        * Isometry3::from_parts(
+                            Translation3::identity(),
+                            UnitQuaternion::from_axis_angle(&l.axis, angle),
+                        )
+                }
+            };
+            out.push(pose);
+        }
+    }
+
+    /// Whole-body centre of mass in the trunk frame from link poses.
+    pub fn com_from_poses(&self, poses: &[Isometry3<f64>]) -> Vector3<f64> {
+        let mut s = Vector3::zeros();
+        for (l, p) in self.links.iter().zip(poses) {
+            s += l.mass * (p * Point3::from(l.com)).coords;
+        }
+        s / self.total_mass
+    }
+
+    /// Index of a link by name.
+    pub fn link_index(&self, name: &str) -> Option<usize> {
+        self.links.iter().position(|l| l.name == name)
+    }
+}
+
+/// [`Kinematics`] of Jupp from measured joint angles.
+#[derive(Clone, Debug)]
+pub struct JuppKinematics {
+    tree: KinematicTree,
+}
+
+impl JuppKinematics {
+    /// Wraps a kinematic tree.
+    pub fn new(tree: KinematicTree) -> Self {
+        Self { tree }
+    }
+
+    /// The tree.
+    pub fn tree(&self) -> &KinematicTree {
+        &self.tree
+    }
+}
+
+impl Kinematics for JuppKinematics {
+    fn com_in_trunk(&self, q: &[f64]) -> [f64; 3] {
+        let mut poses = Vec::with_capacity(self.tree.links.len());
+        self.tree.link_poses(q, &mut poses);
+        let c = self.tree.com_from_poses(&poses);
+        [c.x, c.y, c.z]
+    }
+
+    fn soles_in_trunk(&self, q: &[f64]) -> [Isometry3<f64>; 2] {
+        let mut poses = Vec::with_capacity(self.tree.links.len());
+        self.tree.link_poses(q, &mut poses);
+        self.tree.feet.map(|f| poses[f] * self.tree.sole_offset)
+    }
+}

@@ -7,9 +7,11 @@
 pub mod tilt_threshold;
 
 pub mod attitude_error;
+pub mod attitude_fusion;
 pub mod attitude_learner;
 pub mod attitude_model;
 pub mod attitude_model_file;
+pub mod complementary_filter;
 pub mod fourier_series;
 pub mod gait_period;
 pub mod instability_filter;
@@ -17,6 +19,7 @@ pub mod speed_grid;
 pub mod symmetry;
 
 pub use attitude_error::AttitudeError;
+pub use attitude_fusion::{AttitudeFusion, AttitudeFusionConfig, AttitudeFusionSensor};
 pub use attitude_learner::{AttitudeLearner, LearnReport, LearnerConfig, PeriodOutcome};
 pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};

@@ -12,6 +12,7 @@
 
 pub mod command;
 pub mod config;
+pub mod config_patch;
 pub mod disturbance;
 pub mod error;
 pub mod ground_truth;

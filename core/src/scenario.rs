@@ -349,53 +349,16 @@ impl Scenario {
         })?;
 
         let whole = ConfigSource::inline(text);
-        let source_of = |raw: Option<&RawValue>| -> ConfigSource {
-            match raw {
-                None => ConfigSource::default(),
-                Some(r) => {
-                    let r = r.trim();
-                    let s = r.get_ron();
-                    let offset = (s.as_ptr() as usize).wrapping_sub(text.as_ptr() as usize);
-                    let origin = if offset <= text.len() {
-                        location_of_offset(text, offset)
-                    } else {
-                        Location { line: 1, col: 1 }
-                    };
-                    ConfigSource {
-                        text: s.to_string(),
-                        origin,
-                    }
-                }
-            }
+        let whole_src = SourceRef {
+            text,
+            origin: Location { line: 1, col: 1 },
         };
-        let spec_of = |section: String, entry: &RawValue| -> Result<PluginSpec, ScenarioError> {
-            let entry_src = source_of(Some(entry));
-            let p: RawPlugin<'_> = ron_options().from_str(entry.get_ron()).map_err(|e| {
-                err(
-                    entry_src.absolute(Location {
-                        line: e.span.start.line,
-                        col: e.span.start.col,
-                    }),
-                    format!("{section}: "),
-                    e.code.to_string(),
-                )
-            })?;
-            Ok(PluginSpec {
-                id: p.id.unwrap_or_else(|| p.type_name.clone()),
-                type_name: p.type_name,
-                config: source_of(p.config),
-                section,
-                location: entry_src.origin,
-            })
+        let source_of = |raw: Option<&RawValue>| sub_source(&whole_src, raw);
+        let spec_of =
+            |section: String, entry: &RawValue| plugin_spec(file, &whole_src, section, entry);
+        let list = |section: &str, entries: Vec<&RawValue>| {
+            plugin_specs(file, &whole_src, section, &entries)
         };
-        let list =
-            |section: &str, entries: Vec<&RawValue>| -> Result<Vec<PluginSpec>, ScenarioError> {
-                entries
-                    .into_iter()
-                    .enumerate()
-                    .map(|(i, e)| spec_of(format!("{section}[{i}]"), e))
-                    .collect()
-            };
 
         let scenario = Scenario {
             file: file.to_path_buf(),
@@ -565,6 +528,101 @@ pub fn target_at(keys: &[CommandKey], t: f64) -> GaitTarget {
         }
     }
     keys[keys.len() - 1].target
+}
+
+/// Borrowed text of a file (or part of one) with its place in the file.
+#[derive(Clone, Copy, Debug)]
+pub struct SourceRef<'a> {
+    /// The text.
+    pub text: &'a str,
+    /// Where it starts in the file.
+    pub origin: Location,
+}
+
+impl<'a> SourceRef<'a> {
+    /// Borrows a config source.
+    pub fn of(src: &'a ConfigSource) -> Self {
+        Self {
+            text: &src.text,
+            origin: src.origin,
+        }
+    }
+
+    fn absolute(&self, inner: Location) -> Location {
+        ConfigSource {
+            text: String::new(),
+            origin: self.origin,
+        }
+        .absolute(inner)
+    }
+}
+
+/// The part of `parent` that `raw` (borrowed from `parent.text`) covers, with its
+/// place in the file. `None` gives an empty source.
+pub fn sub_source(parent: &SourceRef<'_>, raw: Option<&RawValue>) -> ConfigSource {
+    let Some(r) = raw else {
+        return ConfigSource::default();
+    };
+    let s = r.trim().get_ron();
+    let offset = (s.as_ptr() as usize).wrapping_sub(parent.text.as_ptr() as usize);
+    let origin = if offset <= parent.text.len() {
+        parent.absolute(location_of_offset(parent.text, offset))
+    } else {
+        parent.origin
+    };
+    ConfigSource {
+        text: s.to_string(),
+        origin,
+    }
+}
+
+/// Parses one plugin entry `(id: "...", type: "...", config: (...))` borrowed from
+/// `parent.text`, named `section` (e.g. `reflexes[1]`) in messages.
+///
+/// # Errors
+/// A located [`ScenarioError`] for a malformed entry.
+pub fn plugin_spec(
+    file: &Path,
+    parent: &SourceRef<'_>,
+    section: String,
+    entry: &RawValue,
+) -> Result<PluginSpec, ScenarioError> {
+    let entry_src = sub_source(parent, Some(entry));
+    let p: RawPlugin<'_> = ron_options()
+        .from_str(entry.get_ron())
+        .map_err(|e| ScenarioError {
+            file: file.to_path_buf(),
+            location: entry_src.absolute(Location {
+                line: e.span.start.line,
+                col: e.span.start.col,
+            }),
+            context: format!("{section}: "),
+            message: e.code.to_string(),
+        })?;
+    Ok(PluginSpec {
+        id: p.id.unwrap_or_else(|| p.type_name.clone()),
+        type_name: p.type_name,
+        config: sub_source(parent, p.config),
+        section,
+        location: entry_src.origin,
+    })
+}
+
+/// Parses a list of plugin entries (see [`plugin_spec`]), named `section[i]`.
+///
+/// # Errors
+/// The first malformed entry's located error.
+pub fn plugin_specs(
+    file: &Path,
+    parent: &SourceRef<'_>,
+    section: &str,
+    entries: &[&RawValue],
+) -> Result<Vec<PluginSpec>, ScenarioError> {
+    entries
+        .iter()
+        .enumerate()
+        .map(|(i, e)| plugin_spec(file, parent, format!("{section}[{i}]"), e))
+        .collect()
 }
 
 impl Validate for Scenario {

@@ -6,8 +6,10 @@
 
 pub mod tilt_threshold;
 
+pub mod attitude_detector;
 pub mod attitude_error;
 pub mod attitude_fusion;
+pub mod attitude_indicator;
 pub mod attitude_learner;
 pub mod attitude_model;
 pub mod attitude_model_file;
@@ -20,6 +22,7 @@ pub mod symmetry;
 
 pub use attitude_error::AttitudeError;
 pub use attitude_fusion::{AttitudeFusion, AttitudeFusionConfig, AttitudeFusionSensor};
+pub use attitude_indicator::{AttitudeIndicator, AttitudeIndicatorConfig};
 pub use attitude_learner::{AttitudeLearner, LearnReport, LearnerConfig, PeriodOutcome};
 pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};

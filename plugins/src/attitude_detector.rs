@@ -1,0 +1,465 @@
+//! Instability detection with the attitude model (method.md §3.3, eqns 11–13), the
+//! state machine behind the `attitude` indicator plugin.
+//!
+//! Per tick, with Θ the gait phase:
+//!
+//! 1. At the first tick of each gait period (and whenever stepping starts), the model
+//!    is interpolated once for the gait speed `v_0` of that tick
+//!    ([`AttitudeModel::interpolate_into`]); the rest of the period only evaluates the
+//!    series.
+//! 2. When a clean period has finished, its symmetric case is decided as in learning
+//!    (eqns 7–10, against the model mean of that period) and used for the *next*
+//!    period: in case s2 the model is evaluated mirrored
+//!    ([`SpeedModel::eval_case`]).
+//! 3. `δ_x = (x − μ_x(Θ)) / max(σ_x(Θ), σ_min,x)` per sensor (11a); per plane
+//!    `δ_l = ‖(δ_φl, δ_φ̇l)‖`, `δ_s = ‖(δ_φs, δ_φ̇s)‖` — *(reading)* the Euclidean norm by
+//!    default, or the larger absolute value ([`PlaneNorm`]); `τ'_p = sig(δ_p)` (11b);
+//!    `τ' = max(τ'_l, τ'_s)` (12); `τ = max(ζ τ' + (1 − ζ) τ_{t−1}, γ τ_{t−1})` (13).
+//!
+//! While the gait is not stepping (standing, stopped by a reflex) the phase does not
+//! advance and the periodic model does not apply: *(reading, not in the paper)* each
+//! sensor is compared with its phase average instead, `μ̄ = a_0` and
+//! `σ̄ = sqrt(mean_Θ σ² + mean_Θ (μ − μ̄)²)` ([`SpeedModel::phase_average`]), the
+//! spread of the walking data around its mean.
+//!
+//! A tick without a usable attitude (no estimate, NaN/∞, NaN phase) gives no evidence:
+//! τ decays with γ and `input_fault` is set.
+
+use std::sync::Arc;
+
+use serde::{Deserialize, Serialize};
+use upright_core::{AttitudeEstimate, GaitReading};
+
+use crate::attitude_model::{AttitudeModel, MeanStd, SENSOR_COUNT, SpeedModel};
+use crate::fourier_series::{self, bin_centre};
+use crate::gait_period::{PeriodLimits, PeriodTracker};
+use crate::instability_filter::{RecursiveFilter, Sigmoid};
+use crate::symmetry::{SymmetryFilter, case_evidence};
+
+/// How the tilt and rate deviations of one plane are combined (method.md §3.3 reads
+/// the paper's "absolute value of the attitude deviation and attitude derivative
+/// deviation" as a vector norm).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PlaneNorm {
+    /// `‖(δ_φ, δ_φ̇)‖₂` (default).
+    #[default]
+    Euclidean,
+    /// `max(|δ_φ|, |δ_φ̇|)`.
+    MaxAbs,
+}
+
+impl PlaneNorm {
+    fn combine(self, a: f64, b: f64) -> f64 {
+        match self {
+            Self::Euclidean => a.hypot(b),
+            Self::MaxAbs => a.abs().max(b.abs()),
+        }
+    }
+}
+
+/// Parameters of the detector, already converted to the control period.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DetectorParams {
+    /// Floor of σ per sensor `[φ_l, φ̇_l, φ_s, φ̇_s]` (rad, rad/s, rad, rad/s), > 0.
+    pub sigma_min: [f64; SENSOR_COUNT],
+    /// The plane sigmoid (eqn 11b).
+    pub sigmoid: Sigmoid,
+    /// ζ per control tick.
+    pub zeta: f64,
+    /// γ per control tick.
+    pub gamma: f64,
+    /// Plane combination.
+    pub plane_norm: PlaneNorm,
+    /// Decide and apply the symmetric case (eqns 5–10).
+    pub symmetry_elimination: bool,
+    /// γ of eqn (10).
+    pub symmetry_gamma: f64,
+    /// Phase bins for the case decision (even).
+    pub bins: usize,
+    /// What counts as a clean period.
+    pub period: PeriodLimits,
+}
+
+/// One tick's result.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DetectorOutput {
+    /// Filtered instability τ ∈ [0, 1] (eqn 13).
+    pub tau: f64,
+    /// Instantaneous instability τ' (eqn 12); NaN if no evidence this tick.
+    pub tau_inst: f64,
+    /// `[τ'_l, τ'_s]` (eqn 11b).
+    pub tau_plane: [f64; 2],
+    /// Plane deviations `[δ_l, δ_s]`, in σ.
+    pub delta_plane: [f64; 2],
+    /// Deviation δ per sensor `[φ_l, φ̇_l, φ_s, φ̇_s]`, in σ (eqn 11a).
+    pub delta: [f64; SENSOR_COUNT],
+    /// Whether the model is applied in case s2 this period.
+    pub mirrored: bool,
+    /// Filtered probability of case s2 (eqn 10).
+    pub p_s2: f64,
+    /// No usable attitude or phase this tick.
+    pub input_fault: bool,
+    /// Whether the gait was stepping (periodic model) or not (phase average).
+    pub walking: bool,
+}
+
+/// The detector state. `Clone` copies everything (the model is shared).
+#[derive(Clone, Debug)]
+pub struct AttitudeDetector {
+    model: Arc<AttitudeModel>,
+    p: DetectorParams,
+    speed_model: SpeedModel,
+    standing: [MeanStd; SENSOR_COUNT],
+    tracker: PeriodTracker,
+    symmetry: SymmetryFilter,
+    filter: RecursiveFilter,
+    mean_bins: [Vec<f64>; SENSOR_COUNT],
+    was_walking: Option<bool>,
+}
+
+impl AttitudeDetector {
+    /// A detector using `model` at control period `dt` (s).
+    pub fn new(model: Arc<AttitudeModel>, params: DetectorParams, dt: f64) -> Self {
+        let mut speed_model = model.speed_model();
+        model.interpolate_into([0.0; 3], &mut speed_model);
+        let standing = std::array::from_fn(|i| speed_model.phase_average(i));
+        let bins = params.bins.max(2);
+        Self {
+            tracker: PeriodTracker::new(params.period.clone(), bins, dt),
+            symmetry: SymmetryFilter::new(params.symmetry_gamma),
+            filter: RecursiveFilter::new(params.zeta, params.gamma),
+            mean_bins: std::array::from_fn(|_| vec![0.0; bins]),
+            model,
+            speed_model,
+            standing,
+            p: params,
+            was_walking: None,
+        }
+    }
+
+    /// The model in use.
+    pub fn model(&self) -> &AttitudeModel {
+        &self.model
+    }
+
+    /// The model interpolated for the current period.
+    pub fn speed_model(&self) -> &SpeedModel {
+        &self.speed_model
+    }
+
+    /// The parameters.
+    pub fn params(&self) -> &DetectorParams {
+        &self.p
+    }
+
+    fn select_model(&mut self, speed: [f64; 3]) {
+        let v = speed.map(|x| if x.is_nan() { 0.0 } else { x });
+        self.model.interpolate_into(v, &mut self.speed_model);
+        for (i, s) in self.standing.iter_mut().enumerate() {
+            *s = self.speed_model.phase_average(i);
+        }
+    }
+
+    /// Decides the symmetric case of the period the tracker just finished, with the
+    /// model of that period.
+    fn decide_case(&mut self) {
+        let n = self.mean_bins[0].len();
+        for (i, mb) in self.mean_bins.iter_mut().enumerate() {
+            for (j, m) in mb.iter_mut().enumerate() {
+                *m = fourier_series::eval(&self.speed_model.mean[i], bin_centre(j, n));
+            }
+        }
+        let evidence = case_evidence(&self.tracker.finished().bins, &self.mean_bins);
+        self.symmetry.update(evidence.p_s2);
+    }
+
+    /// One control tick with the gait state and the attitude estimate (`None` if no
+    /// attitude sensor ran). No allocation.
+    pub fn step(
+        &mut self,
+        gait: &GaitReading,
+        attitude: Option<&AttitudeEstimate>,
+    ) -> DetectorOutput {
+        let values = attitude
+            .map(AttitudeEstimate::as_array)
+            .filter(|v| v.iter().all(|x| x.is_finite()));
+        let ev = self.tracker.push(gait, values);
+        if self.p.symmetry_elimination && ev.finished == Some(Ok(())) {
+            self.decide_case();
+        }
+        let walking = gait.walking;
+        let started = self.was_walking != Some(walking);
+        if ev.new_period || started {
+            self.select_model(gait.speed);
+        }
+        self.was_walking = Some(walking);
+
+        let mirrored = self.p.symmetry_elimination && self.symmetry.mirrored();
+        let mut out = DetectorOutput {
+            mirrored,
+            p_s2: self.symmetry.p_bar(),
+            walking,
+            tau_inst: f64::NAN,
+            ..DetectorOutput::default()
+        };
+        let phase_ok = gait.phase.is_finite();
+        match values {
+            Some(x) if phase_ok || !walking => {
+                let ms = if walking {
+                    self.speed_model.eval_case(gait.phase, mirrored)
+                } else {
+                    self.standing
+                };
+                for i in 0..SENSOR_COUNT {
+                    let sigma = if ms[i].std.is_finite() {
+                        ms[i].std.max(self.p.sigma_min[i])
+                    } else {
+                        self.p.sigma_min[i]
+                    };
+                    out.delta[i] = (x[i] - ms[i].mean) / sigma;
+                }
+                let norm = self.p.plane_norm;
+                out.delta_plane = [
+                    norm.combine(out.delta[0], out.delta[1]),
+                    norm.combine(out.delta[2], out.delta[3]),
+                ];
+                out.tau_plane = out.delta_plane.map(|d| self.p.sigmoid.eval(d));
+                out.tau_inst = out.tau_plane[0].max(out.tau_plane[1]);
+            }
+            _ => out.input_fault = true,
+        }
+        out.tau = self.filter.step(out.tau_inst);
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use std::f64::consts::{PI, TAU};
+
+    use super::*;
+    use crate::attitude_model::{
+        LearningMetadata, ModelStatus, PerSensor, SensorSeries, SupportModel, paper_orders,
+    };
+    use crate::fourier_series::coefficient_count;
+    use crate::speed_grid::SpeedGrid;
+
+    /// A single-speed model: roll = 0.04 sin Θ + 0.01 cos 2Θ (asymmetric), its
+    /// derivative at 1.75 Hz, pitch 0.01 cos 2Θ; σ = 0.004 rad, 0.04 rad/s.
+    pub(crate) fn model() -> Arc<AttitudeModel> {
+        let orders = paper_orders();
+        let w = TAU * 1.75;
+        let series = |i: usize| {
+            let o = orders.get(i);
+            let mut mean = vec![0.0; coefficient_count(o.mean)];
+            let mut std = vec![0.0; coefficient_count(o.std)];
+            match i {
+                0 => {
+                    mean[2] = 0.04;
+                    mean[3] = 0.01;
+                    std[0] = 0.004;
+                }
+                1 => {
+                    mean[1] = 0.04 * w;
+                    mean[4] = -0.02 * w;
+                    std[0] = 0.04;
+                }
+                2 => {
+                    mean[3] = 0.01;
+                    std[0] = 0.004;
+                }
+                _ => {
+                    mean[4] = -0.02 * w;
+                    std[0] = 0.04;
+                }
+            }
+            SensorSeries { mean, std }
+        };
+        let grid = SpeedGrid {
+            v_x: vec![0.0],
+            v_y: vec![0.0],
+            v_theta: vec![0.0],
+        };
+        let sensors = PerSensor::from_fn(series);
+        Arc::new(AttitudeModel {
+            model_key: "test".into(),
+            grid,
+            orders,
+            learning: LearningMetadata::default(),
+            models: vec![SupportModel {
+                speed: [0.0; 3],
+                weight: 10.0,
+                periods: 10,
+                status: ModelStatus::Learned,
+                sensors,
+            }],
+        })
+    }
+
+    pub(crate) fn params() -> DetectorParams {
+        DetectorParams {
+            sigma_min: [0.002, 0.01, 0.002, 0.01],
+            sigmoid: Sigmoid { a: 3.0, b: 1.4 },
+            zeta: 0.15,
+            gamma: 0.91,
+            plane_norm: PlaneNorm::Euclidean,
+            symmetry_elimination: true,
+            symmetry_gamma: 0.25,
+            bins: 64,
+            period: PeriodLimits::default(),
+        }
+    }
+
+    fn truth(m: &AttitudeModel, th: f64, mirrored: bool) -> AttitudeEstimate {
+        let sm = m.at_speed([0.0; 3]);
+        let v = sm.eval_case(th, mirrored);
+        AttitudeEstimate {
+            roll: v[0].mean,
+            roll_rate: v[1].mean,
+            pitch: v[2].mean,
+            pitch_rate: v[3].mean,
+        }
+    }
+
+    #[test]
+    fn exact_model_data_gives_zero_deviation_and_a_push_raises_tau() {
+        let m = model();
+        let mut d = AttitudeDetector::new(m.clone(), params(), 0.012);
+        let n = 48;
+        let step = TAU / n as f64;
+        let mut phase = -PI;
+        let mut period = 0;
+        let mut max_tau: f64 = 0.0;
+        for _ in 0..n * 10 {
+            let g = GaitReading {
+                phase,
+                speed: [0.1, 0.0, 0.0],
+                walking: true,
+                period,
+            };
+            let o = d.step(&g, Some(&truth(&m, phase, false)));
+            assert!(o.delta.iter().all(|x| x.abs() < 1e-9), "{o:?}");
+            max_tau = max_tau.max(o.tau);
+            phase += step;
+            if phase >= PI {
+                phase -= TAU;
+                period += 1;
+            }
+        }
+        // τ' = sig(0) = 0.105 and τ converges to it.
+        assert!((max_tau - 0.1046).abs() < 1e-3, "{max_tau}");
+        // A push: the roll rate jumps by 0.5 rad/s (12 σ) and the tilt follows.
+        let mut first = None;
+        for k in 0..20 {
+            let g = GaitReading {
+                phase,
+                speed: [0.1, 0.0, 0.0],
+                walking: true,
+                period,
+            };
+            let mut a = truth(&m, phase, false);
+            a.roll_rate += 0.5;
+            a.roll += 0.5 * 0.012 * k as f64;
+            let o = d.step(&g, Some(&a));
+            if o.tau > 0.5 && first.is_none() {
+                first = Some(k);
+            }
+            phase += step;
+        }
+        assert!(first.is_some_and(|k| k <= 5), "{first:?}");
+    }
+
+    #[test]
+    fn mirrored_gait_switches_case_after_a_period_and_is_then_matched() {
+        let m = model();
+        let mut d = AttitudeDetector::new(m.clone(), params(), 0.012);
+        let n = 48;
+        let step = TAU / n as f64;
+        let mut phase = -PI;
+        let mut period = 0;
+        let mut log = Vec::new();
+        for _ in 0..n * 8 {
+            let g = GaitReading {
+                phase,
+                speed: [0.0; 3],
+                walking: true,
+                period,
+            };
+            // Case s2 from period 3 on.
+            let o = d.step(&g, Some(&truth(&m, phase, period >= 3)));
+            log.push((period, o));
+            phase += step;
+            if phase >= PI {
+                phase -= TAU;
+                period += 1;
+            }
+        }
+        // Period 3 is judged with case s1 (the previous period's), so it deviates;
+        // from period 4 on the case is s2 and the data match again.
+        let max_delta = |p: u64| {
+            log.iter()
+                .filter(|(k, _)| *k == p)
+                .map(|(_, o)| o.delta_plane[0])
+                .fold(0.0, f64::max)
+        };
+        assert!(max_delta(2) < 1e-9);
+        assert!(max_delta(3) > 3.0, "{}", max_delta(3));
+        assert!(log.iter().filter(|(k, _)| *k >= 4).all(|(_, o)| o.mirrored));
+        assert!(max_delta(5) < 1e-9, "{}", max_delta(5));
+        // Without symmetry elimination the mismatch stays.
+        let mut p = params();
+        p.symmetry_elimination = false;
+        let mut d = AttitudeDetector::new(m.clone(), p, 0.012);
+        let mut worst: f64 = 0.0;
+        let mut phase = -PI;
+        for k in 0..n * 6 {
+            let g = GaitReading {
+                phase,
+                speed: [0.0; 3],
+                walking: true,
+                period: (k / n) as u64,
+            };
+            let o = d.step(&g, Some(&truth(&m, phase, true)));
+            if k > 4 * n {
+                worst = worst.max(o.delta_plane[0]);
+            }
+            phase += step;
+            if phase >= PI {
+                phase -= TAU;
+            }
+        }
+        assert!(worst > 3.0, "{worst}");
+    }
+
+    #[test]
+    fn standing_uses_the_phase_average_and_missing_input_decays() {
+        let m = model();
+        let mut d = AttitudeDetector::new(m.clone(), params(), 0.012);
+        let g = GaitReading {
+            phase: 0.3,
+            speed: [0.0; 3],
+            walking: false,
+            period: 0,
+        };
+        let still = AttitudeEstimate::default();
+        let o = d.step(&g, Some(&still));
+        assert!(!o.walking);
+        // Standing upright lies well inside the walking spread.
+        assert!(o.delta_plane[0] < 1.0 && o.delta_plane[1] < 1.0, "{o:?}");
+        // Leaning 0.3 rad while standing is far outside it.
+        let lean = AttitudeEstimate { roll: 0.3, ..still };
+        let mut tau = 0.0;
+        for _ in 0..20 {
+            tau = d.step(&g, Some(&lean)).tau;
+        }
+        assert!(tau > 0.9, "{tau}");
+        let o = d.step(&g, None);
+        assert!(o.input_fault && o.tau < tau && o.tau > 0.8, "{o:?}");
+        let nan = AttitudeEstimate {
+            pitch: f64::NAN,
+            ..still
+        };
+        let o2 = d.step(&g, Some(&nan));
+        assert!(o2.input_fault && (o2.tau - 0.91 * o.tau).abs() < 1e-12);
+    }
+}

@@ -693,12 +693,15 @@ mod tests {
             bias_gain: 0.0,
             ..AttitudeFusionConfig::default()
         };
-        assert_eq!(cfg.validate().unwrap_err().field, "bias_gain");
+        assert_eq!(cfg.validate().expect_err("must fail").field, "bias_gain");
         let cfg = AttitudeFusionConfig {
             time_constant: -1.0,
             ..AttitudeFusionConfig::default()
         };
-        assert_eq!(cfg.validate().unwrap_err().field, "time_constant");
+        assert_eq!(
+            cfg.validate().expect_err("must fail").field,
+            "time_constant"
+        );
         AttitudeFusionConfig::default()
             .validate()
             .expect("defaults are valid");

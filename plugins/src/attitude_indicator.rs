@@ -125,7 +125,7 @@ impl Validate for AttitudeIndicatorConfig {
         check::positive("sigma_min_tilt", self.sigma_min_tilt)?;
         check::positive("sigma_min_rate", self.sigma_min_rate)?;
         check::in_range("symmetry_gamma", self.symmetry_gamma, 0.0, 0.999)?;
-        if self.bins < 4 || self.bins % 2 != 0 || self.bins > 4096 {
+        if self.bins < 4 || !self.bins.is_multiple_of(2) || self.bins > 4096 {
             return Err(FieldError::new(
                 "bins",
                 self.bins,

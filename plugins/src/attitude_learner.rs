@@ -110,7 +110,7 @@ impl Validate for LearnerConfig {
                 highest = highest.max(v);
             }
         }
-        if self.bins % 2 != 0 || self.bins <= 2 * highest || self.bins > 4096 {
+        if !self.bins.is_multiple_of(2) || self.bins <= 2 * highest || self.bins > 4096 {
             return Err(FieldError::new(
                 "bins",
                 self.bins,
@@ -151,12 +151,8 @@ impl Accumulator {
         self.sum_p += p;
         self.sum_p2 += p * p;
         self.periods += 1;
-        for i in 0..SENSOR_COUNT {
-            for ((a, a2), s) in self.sum_ps[i]
-                .iter_mut()
-                .zip(self.sum_ps2[i].iter_mut())
-                .zip(&data[i])
-            {
+        for ((ps, ps2), d) in self.sum_ps.iter_mut().zip(&mut self.sum_ps2).zip(data) {
+            for ((a, a2), s) in ps.iter_mut().zip(ps2.iter_mut()).zip(d) {
                 *a += p * s;
                 *a2 += p * s * s;
             }
@@ -377,6 +373,24 @@ impl AttitudeLearner {
         }
         self.periods_used += 1;
         PeriodOutcome::Used { mirrored, speed }
+    }
+
+    /// Memory held by the learner's state, bytes: the running sums (per support model
+    /// `2 · 4 · bins` values), the period buffer and scratch space. Fixed at
+    /// construction; it does not grow with the length of the sequence.
+    pub fn state_bytes(&self) -> usize {
+        let vecs = |v: &[Vec<f64>]| v.iter().map(|x| x.capacity() * 8).sum::<usize>();
+        std::mem::size_of::<Self>()
+            + self.acc.capacity() * std::mem::size_of::<Accumulator>()
+            + self
+                .acc
+                .iter()
+                .map(|a| vecs(&a.sum_ps) + vecs(&a.sum_ps2))
+                .sum::<usize>()
+            + self.tracker.heap_bytes()
+            + vecs(&self.data)
+            + vecs(&self.mean)
+            + self.scratch.capacity() * 8
     }
 
     /// Coverage so far.
@@ -806,6 +820,23 @@ mod tests {
     }
 
     #[test]
+    fn memory_does_not_grow_with_the_sequence() {
+        let mut l = AttitudeLearner::new("k", LearnerConfig::default(), 0.012).expect("learner");
+        let before = l.state_bytes();
+        let mut rng = Lcg(2);
+        let mut st = (-PI, 0, 0.0);
+        drive(&mut l, &mut st, 50, 48, 0.3, 0.01, &mut rng, |k| k % 9 < 4);
+        let after_50 = l.state_bytes();
+        drive(&mut l, &mut st, 500, 48, 0.3, 0.01, &mut rng, |k| k % 9 < 4);
+        assert_eq!(before, after_50);
+        assert_eq!(before, l.state_bytes());
+        assert!(l.report().periods_used > 540);
+        // 60 models × 2 × 4 × 64 values ≈ 246 kB, plus a 5 s period buffer.
+        eprintln!("learner state: {} bytes", l.state_bytes());
+        assert!(l.state_bytes() < 400_000, "{}", l.state_bytes());
+    }
+
+    #[test]
     fn report_flags_models_with_too_little_data_and_fills_empty_ones() {
         let grid = SpeedGrid {
             v_x: vec![0.0, 0.5, 1.0],
@@ -837,12 +868,12 @@ mod tests {
             ..LearnerConfig::default()
         };
         let e = AttitudeLearner::new("k", cfg, 0.012)
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(e.contains("bins") && e.contains("12"), "{e}");
         let mut cfg = LearnerConfig::default();
         cfg.grid.v_theta = vec![1.0, 0.0];
-        let e = cfg.validate().unwrap_err();
+        let e = cfg.validate().expect_err("must fail");
         assert_eq!(e.field, "grid.v_theta");
     }
 }

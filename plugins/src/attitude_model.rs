@@ -218,12 +218,12 @@ impl AttitudeModel {
     /// A message naming the model index, sensor and series.
     pub fn check(&self) -> Result<(), String> {
         self.grid.validate().map_err(|e| e.to_string())?;
-        for i in 0..SENSOR_COUNT {
+        for (i, name) in SENSOR_NAMES.iter().enumerate() {
             let o = self.orders.get(i);
             if o.mean > MAX_ORDER || o.std > MAX_ORDER {
                 return Err(format!(
-                    "orders of `{}` ({}, {}) exceed the maximum {MAX_ORDER}",
-                    SENSOR_NAMES[i], o.mean, o.std
+                    "orders of `{name}` ({}, {}) exceed the maximum {MAX_ORDER}",
+                    o.mean, o.std
                 ));
             }
         }
@@ -245,22 +245,20 @@ impl AttitudeModel {
             if !m.weight.is_finite() || m.weight < 0.0 {
                 return Err(format!("models[{j}].weight = {} is not ≥ 0", m.weight));
             }
-            for i in 0..SENSOR_COUNT {
+            for (i, name) in SENSOR_NAMES.iter().enumerate() {
                 let s = m.sensors.get(i);
                 let o = self.orders.get(i);
                 for (what, c, order) in [("mean", &s.mean, o.mean), ("std", &s.std, o.std)] {
                     if c.len() != coefficient_count(order) {
                         return Err(format!(
-                            "models[{j}].sensors.{}.{what} has {} coefficients, order {order} needs {}",
-                            SENSOR_NAMES[i],
+                            "models[{j}].sensors.{name}.{what} has {} coefficients, order {order} needs {}",
                             c.len(),
                             coefficient_count(order)
                         ));
                     }
                     if let Some(x) = c.iter().find(|x| !x.is_finite()) {
                         return Err(format!(
-                            "models[{j}].sensors.{}.{what} has a non-finite coefficient {x}",
-                            SENSOR_NAMES[i]
+                            "models[{j}].sensors.{name}.{what} has a non-finite coefficient {x}"
                         ));
                     }
                 }
@@ -522,7 +520,7 @@ pub(crate) mod tests {
     fn check_reports_inconsistencies() {
         let mut model = affine_model(SpeedGrid::default());
         model.models[3].sensors.pitch.std.pop();
-        let e = model.check().unwrap_err();
+        let e = model.check().expect_err("must fail");
         assert!(e.contains("models[3].sensors.pitch.std"), "{e}");
         let mut model = affine_model(SpeedGrid::default());
         model.models.pop();

@@ -167,14 +167,14 @@ impl AttitudeModel {
                 expected: FORMAT_VERSION,
             });
         }
-        if let Some(want) = expected_model_key {
-            if header.model_key != want {
-                return Err(AttitudeError::ModelKey {
-                    path: path.to_path_buf(),
-                    found: header.model_key,
-                    expected: want.to_string(),
-                });
-            }
+        if let Some(want) = expected_model_key
+            && header.model_key != want
+        {
+            return Err(AttitudeError::ModelKey {
+                path: path.to_path_buf(),
+                found: header.model_key,
+                expected: want.to_string(),
+            });
         }
         let file: ModelFile = opts.from_str(text).map_err(|e| parse_error(path, e))?;
         let model = AttitudeModel {
@@ -281,7 +281,7 @@ mod tests {
         let text = model.to_ron_string().expect("text");
         let p = Path::new("x.ron");
         let e = AttitudeModel::from_ron_str(&text, p, Some("jupp-v1"))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(
             e.contains("`test`") && e.contains("`jupp-v1`") && e.contains("x.ron"),
@@ -289,7 +289,7 @@ mod tests {
         );
         let v2 = text.replace("format_version: 1,", "format_version: 2,");
         let e = AttitudeModel::from_ron_str(&v2, p, Some("test"))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(e.contains("version 2") && e.contains("version 1"), "{e}");
         let other = text.replace(FORMAT, "something-else");
@@ -355,24 +355,25 @@ mod tests {
         m2.models[2].sensors.pitch_rate.mean.push(0.0);
         let t2 = m2.to_ron_string().expect("text");
         let e = AttitudeModel::from_ron_str(&t2, p, Some("test"))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string();
         assert!(e.contains("models[2].sensors.pitch_rate.mean"), "{e}");
         // Missing file.
-        let e = AttitudeModel::load(Path::new("/nonexistent/m.ron"), "test").unwrap_err();
+        let e =
+            AttitudeModel::load(Path::new("/nonexistent/m.ron"), "test").expect_err("must fail");
         assert!(e.to_string().contains("/nonexistent/m.ron"), "{e}");
     }
 
     fn e_string(text: &str) -> String {
         AttitudeModel::from_ron_str(text, Path::new("m.ron"), Some("test"))
-            .unwrap_err()
+            .expect_err("must fail")
             .to_string()
     }
 
     #[test]
     fn no_default_model_ships_yet() {
         assert!(default_model_text("synthetic-v1").is_none());
-        let e = default_model("jupp-v1").unwrap_err().to_string();
+        let e = default_model("jupp-v1").expect_err("must fail").to_string();
         assert!(e.contains("jupp-v1") && e.contains("upright learn"), "{e}");
     }
 }

@@ -155,11 +155,11 @@ impl AxisFilter {
         }
 
         // Complementary filter.
-        if !self.initialised {
-            if let Some(a) = accel {
-                self.angle = a;
-                self.initialised = true;
-            }
+        if !self.initialised
+            && let Some(a) = accel
+        {
+            self.angle = a;
+            self.initialised = true;
         }
         self.rate = rate.map_or(0.0, |r| r - self.bias);
         let predicted = wrap(self.angle + self.rate * dt);

@@ -193,6 +193,17 @@ impl PeriodTracker {
         &self.finished
     }
 
+    /// Heap memory held, bytes (fixed at construction).
+    pub fn heap_bytes(&self) -> usize {
+        self.buf.capacity() * std::mem::size_of::<Sample>()
+            + self
+                .finished
+                .bins
+                .iter()
+                .map(|b| b.capacity() * 8)
+                .sum::<usize>()
+    }
+
     /// Number of phase bins.
     pub fn bins(&self) -> usize {
         self.finished.bins[0].len()

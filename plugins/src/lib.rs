@@ -7,6 +7,8 @@
 pub mod tilt_threshold;
 
 pub mod attitude_detector;
+#[cfg(test)]
+mod attitude_end_to_end_tests;
 pub mod attitude_error;
 pub mod attitude_fusion;
 pub mod attitude_indicator;

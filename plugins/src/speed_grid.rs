@@ -193,7 +193,7 @@ mod tests {
     fn invalid_grids_are_refused_naming_the_axis() {
         let mut g = SpeedGrid::default();
         g.v_y = vec![0.0, 0.0];
-        let e = g.validate().unwrap_err().to_string();
+        let e = g.validate().expect_err("must fail").to_string();
         assert!(e.contains("v_y") && e.contains("increasing"), "{e}");
         g.v_y = vec![];
         assert!(g.validate().is_err());

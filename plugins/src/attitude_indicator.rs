@@ -228,7 +228,14 @@ impl InstabilityIndicator for AttitudeIndicator {
                 }
                 m.clone()
             }
-            None => Arc::new(default_model(key).map_err(|e| ctx.error(e.to_string()))?),
+            None => match &self.cfg.model {
+                // Built without the factory: load the configured file now.
+                Some(p) => Arc::new(
+                    AttitudeModel::load(&resolve_model_path(ctx.base_dir, p), key)
+                        .map_err(|e| ctx.error(e.to_string()))?,
+                ),
+                None => Arc::new(default_model(key).map_err(|e| ctx.error(e.to_string()))?),
+            },
         };
         if !(ctx.control_dt.is_finite() && ctx.control_dt > 0.0) {
             return Err(ctx.error(format!("control period {} s is not usable", ctx.control_dt)));
@@ -307,6 +314,38 @@ mod tests {
     use upright_core::config::{ConfigSource, parse_config};
 
     use super::*;
+
+    #[test]
+    fn both_plugins_are_registered_and_build_from_ron() {
+        use upright_core::{PluginKind, Registry};
+        let reg = Registry::global().expect("registry");
+        let dir = std::env::temp_dir();
+        let ctx = BuildContext {
+            seed: 0,
+            control_dt: 0.012,
+            physics_dt: 0.001,
+            base_dir: &dir,
+        };
+        let fusion = reg
+            .find(PluginKind::Sensor, "attitude_fusion")
+            .expect("fusion");
+        assert!((fusion.build)(&ConfigSource::inline("(time_constant: 1.5)"), &ctx).is_ok());
+        let e = (fusion.build)(&ConfigSource::inline("(time_constant: 0.0)"), &ctx)
+            .err()
+            .expect("bad");
+        assert!(e.to_string().contains("time_constant"), "{e}");
+        let att = reg
+            .find(PluginKind::Indicator, "attitude")
+            .expect("attitude");
+        let e = (att.build)(
+            &ConfigSource::inline("(model: \"no_such_model.ron\")"),
+            &ctx,
+        )
+        .err()
+        .expect("missing file");
+        assert!(e.to_string().contains("no_such_model.ron"), "{e}");
+        assert!((att.default_config)().contains("reference_dt"));
+    }
 
     #[test]
     fn defaults_are_the_paper_values_and_valid() {

@@ -97,6 +97,11 @@ pub struct GaitParams {
     pub step_y: f64,
     /// Leg yaw amplitude at full turning command, rad.
     pub step_yaw: f64,
+    /// Outward offset of the lateral steps, as a share of their amplitude (1: the
+    /// feet never come closer than when standing).
+    pub lateral_spread: f64,
+    /// Outward (toe-out) offset of the turning steps, as a share of their amplitude.
+    pub turn_spread: f64,
     /// Trunk lean forward while walking, rad.
     pub trunk_lean: f64,
     /// Extra trunk lean per unit forward command, rad.
@@ -133,6 +138,8 @@ impl Default for GaitParams {
             step_x: 0.25,
             step_y: 0.12,
             step_yaw: 0.25,
+            lateral_spread: 1.0,
+            turn_spread: 0.0,
             trunk_lean: 0.05,
             lean_per_vx: 0.05,
             arm_swing: 0.2,
@@ -169,6 +176,8 @@ impl GaitParams {
             ("step_x", self.step_x, 0.0, 0.8),
             ("step_y", self.step_y, 0.0, 0.5),
             ("step_yaw", self.step_yaw, 0.0, 0.8),
+            ("lateral_spread", self.lateral_spread, 0.0, 1.0),
+            ("turn_spread", self.turn_spread, 0.0, 1.0),
             ("start_ramp_s", self.start_ramp_s, 0.0, 60.0),
             ("resume_ramp_s", self.resume_ramp_s, 0.0, 60.0),
             (
@@ -562,9 +571,9 @@ impl GaitEngine {
                 extension: self.p.stand_extension
                     + self.crouch * stop.crouch_extension
                     + dynamic * (self.p.shortening * lift + self.p.loading * load),
-                leg_roll: shift + s * ay + sgn * ay.abs(),
+                leg_roll: shift + s * ay + sgn * self.p.lateral_spread * ay.abs(),
                 leg_pitch: -s * self.p.step_x * v[0],
-                leg_yaw: s * ayaw + sgn * ayaw.abs(),
+                leg_yaw: s * ayaw + sgn * self.p.turn_spread * ayaw.abs(),
                 foot_roll: 0.0,
                 foot_pitch: 0.0,
             };

@@ -566,6 +566,16 @@ impl JuppRobot {
         (c / m, v / m)
     }
 
+    /// Sum of the masses of the simulated links, kg.
+    pub fn physics_mass(&self) -> f64 {
+        self.sh
+            .link_bodies
+            .iter()
+            .filter_map(|h| self.world.bodies.get(*h))
+            .map(|b| f64::from(b.mass()))
+            .sum()
+    }
+
     /// Sets gravity (m/s², world z up); for tests of the push impulse.
     pub fn set_gravity(&mut self, g: [f64; 3]) {
         self.world.gravity = Vector::new(g[0] as Real, g[1] as Real, g[2] as Real);

@@ -22,3 +22,6 @@ pub use jupp_description::JuppDescription;
 pub use jupp_robot::{JuppOptions, JuppRobot};
 pub use kinematics::{JuppKinematics, KinematicTree};
 pub use leg_ik::{LegInterface, LegKinematics};
+pub mod jupp_plugin;
+pub mod test_sequence;
+pub mod walk_stats;

@@ -1,0 +1,121 @@
+//! Walks the default Jupp for 30 s (noise on, seed = grid index) at each of the 60
+//! support speeds of method.md §3, from standstill with the start ramp, and prints
+//! falls and the speeds reached.
+//!
+//! `cargo run -p upright-robots --release --example support_grid [-- SECONDS]`
+
+use upright_core::MotionCommand;
+use upright_robots::walk_stats::walk;
+use upright_robots::{JuppOptions, JuppRobot};
+
+fn main() {
+    let secs: f64 = std::env::args()
+        .nth(1)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(30.0);
+    let mut grid = Vec::new();
+    for vx in [-0.3, 0.0, 0.25, 0.5] {
+        for vy in [-0.25, 0.0, 0.25] {
+            for vt in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                grid.push([vx, vy, vt]);
+            }
+        }
+    }
+    let subset: Option<Vec<usize>> = std::env::args()
+        .nth(2)
+        .map(|s| s.split(',').filter_map(|x| x.parse().ok()).collect());
+    if let Some(sub) = &subset {
+        grid = grid
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| sub.contains(i))
+            .map(|(_, v)| *v)
+            .collect();
+    }
+    let threads = std::thread::available_parallelism()
+        .map_or(2, |n| n.get())
+        .min(2);
+    let t0 = std::time::Instant::now();
+    let results: Vec<_> = std::thread::scope(|s| {
+        let hs: Vec<_> = (0..threads)
+            .map(|k| {
+                let grid = &grid;
+                s.spawn(move || {
+                    let mut out = Vec::new();
+                    for (i, v) in grid.iter().enumerate().skip(k).step_by(threads) {
+                        let opts = JuppOptions {
+                            seed: i as u64,
+                            ..JuppOptions::default()
+                        };
+                        let mut r = match std::env::var("JUPP_RON") {
+                            Ok(path) => {
+                                let d = upright_robots::JuppDescription::load(
+                                    std::path::Path::new(&path),
+                                )
+                                .expect("JUPP_RON");
+                                JuppRobot::new(
+                                    d,
+                                    upright_robots::jupp_description::JUPP_URDF,
+                                    "jupp.urdf",
+                                    opts,
+                                )
+                                .expect("robot")
+                            }
+                            Err(_) => JuppRobot::default_robot(opts).expect("robot"),
+                        };
+                        if let Ok(text) = std::env::var("GAIT") {
+                            let p: upright_robots::GaitParams = ron::from_str(&text).expect("GAIT");
+                            r.set_gait_params(p);
+                        }
+                        let st = walk(&mut r, secs, 10.0, |_| MotionCommand::walk(*v));
+                        out.push((i, *v, st));
+                    }
+                    out
+                })
+            })
+            .collect();
+        let mut all: Vec<_> = hs
+            .into_iter()
+            .flat_map(|h| h.join().expect("thread"))
+            .collect();
+        all.sort_by_key(|x| x.0);
+        all
+    });
+    let mut falls = 0;
+    println!(
+        "  v_x    v_y    v_th | fell_at |  fwd m/s  left m/s  turn rad/s | roll amp deg  pitch amp deg"
+    );
+    for (_, v, st) in &results {
+        match st {
+            Ok(st) => {
+                if st.fell_at.is_some() {
+                    falls += 1;
+                }
+                println!(
+                    "{:+.2} {:+.2} {:+.2} | {:>7} | {:+.3}  {:+.3}  {:+.3} | {:.2}±{:.2}  {:.2}±{:.2}",
+                    v[0],
+                    v[1],
+                    v[2],
+                    st.fell_at.map_or("-".to_string(), |t| format!("{t:.1}")),
+                    st.speed[0],
+                    st.speed[1],
+                    st.speed[2],
+                    st.roll_amplitude.0.to_degrees(),
+                    st.roll_amplitude.1.to_degrees(),
+                    st.pitch_amplitude.0.to_degrees(),
+                    st.pitch_amplitude.1.to_degrees(),
+                );
+            }
+            Err(e) => {
+                falls += 1;
+                println!("{v:?}: {e}");
+            }
+        }
+    }
+    println!(
+        "{} of {} support speeds walked {secs} s without falling ({:.0} s wall)",
+        results.len() - falls,
+        results.len(),
+        t0.elapsed().as_secs_f64()
+    );
+}

@@ -1,0 +1,163 @@
+//! The `jupp` robot plugin: typed config, factory and registration.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use upright_core::config::check;
+use upright_core::{
+    BuildContext, ConfigError, FieldError, PluginFactory, PluginRegistration, Robot, Validate,
+};
+
+use crate::gait_engine::GaitParams;
+use crate::jupp_description::{JUPP_RON, JUPP_URDF, JuppDescription};
+use crate::jupp_robot::{JuppOptions, JuppRobot};
+
+/// Config of the `jupp` robot.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct JuppConfig {
+    /// Sensor noise, bias, drift and quantisation on (default `true`). Off gives
+    /// ideal sensors (range limits and bandwidth stay).
+    pub noise: bool,
+    /// Foot force sensors present (default `true`).
+    pub foot_sensors: bool,
+    /// Report accelerometer z and the yaw gyro too (default `false`: the paper's
+    /// robot had a dual-axis accelerometer and two gyros).
+    pub imu_z_axes: bool,
+    /// RON description file, relative to the scenario's directory (default `None`:
+    /// the embedded `robots/data/jupp.ron`).
+    pub description: Option<String>,
+    /// URDF file, relative to the scenario's directory (default `None`: the embedded
+    /// `robots/data/jupp.urdf`).
+    pub urdf: Option<String>,
+    /// Gait parameters replacing the description's (default `None`). Fields left out
+    /// take the values of `GaitParams::default()`, which are those of the embedded
+    /// description. A gait differing from the description's changes `model_key`.
+    pub gait: Option<GaitParams>,
+    /// rapier solver iterations per physics step (default 1; each costs about one
+    /// step's time more).
+    pub solver_iterations: usize,
+    /// rapier internal PGS iterations per solver iteration (default 8).
+    pub pgs_iterations: usize,
+    /// Tilt from vertical beyond which the robot counts as fallen, rad (default 1.0).
+    pub fall_tilt: f64,
+}
+
+impl Default for JuppConfig {
+    fn default() -> Self {
+        let o = JuppOptions::default();
+        Self {
+            noise: o.noise,
+            foot_sensors: o.foot_sensors,
+            imu_z_axes: o.imu_z_axes,
+            description: None,
+            urdf: None,
+            gait: None,
+            solver_iterations: o.solver_iterations,
+            pgs_iterations: o.pgs_iterations,
+            fall_tilt: o.fall_tilt,
+        }
+    }
+}
+
+impl Validate for JuppConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        check::in_range(
+            "solver_iterations",
+            self.solver_iterations as f64,
+            1.0,
+            64.0,
+        )?;
+        check::in_range("pgs_iterations", self.pgs_iterations as f64, 1.0, 64.0)?;
+        check::in_range("fall_tilt", self.fall_tilt, 0.1, 3.0)?;
+        if let Some(g) = &self.gait {
+            g.check()
+                .map_err(|(f, m)| FieldError::new(format!("gait.{f}"), "see message", m))?;
+        }
+        Ok(())
+    }
+}
+
+fn read(base: &Path, rel: &str, field: &str) -> Result<(String, String), ConfigError> {
+    let path = base.join(rel);
+    std::fs::read_to_string(&path)
+        .map(|t| (t, path.display().to_string()))
+        .map_err(|e| ConfigError::Other(format!("field `{field}`: {}: {e}", path.display())))
+}
+
+/// A short stable hash (FNV-1a) for model keys.
+fn fnv(text: &str) -> u64 {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= u64::from(b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    h
+}
+
+impl JuppConfig {
+    /// Builds the robot.
+    ///
+    /// # Errors
+    /// [`ConfigError::Other`] naming the file and field at fault.
+    pub fn build_robot(&self, ctx: &BuildContext<'_>) -> Result<JuppRobot, ConfigError> {
+        let (ron_text, ron_file) = match &self.description {
+            Some(p) => read(ctx.base_dir, p, "description")?,
+            None => (JUPP_RON.to_string(), "<embedded jupp.ron>".to_string()),
+        };
+        let (urdf_text, urdf_file) = match &self.urdf {
+            Some(p) => read(ctx.base_dir, p, "urdf")?,
+            None => (JUPP_URDF.to_string(), "<embedded jupp.urdf>".to_string()),
+        };
+        let mut desc = JuppDescription::parse(&ron_text, &ron_file)
+            .map_err(|e| ConfigError::Other(e.to_string()))?;
+        let mut key = desc.model_key.clone();
+        if let Some(g) = self.gait {
+            if g != desc.gait {
+                key = format!(
+                    "{key}-gait{:016x}",
+                    fnv(&ron::to_string(&g).unwrap_or_default())
+                );
+                desc.gait = g;
+            }
+        }
+        let ratio = ctx.control_dt / ctx.physics_dt;
+        if !(ratio.is_finite() && ratio >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
+            return Err(ConfigError::Other(format!(
+                "physics_dt {} must divide control_dt {}",
+                ctx.physics_dt, ctx.control_dt
+            )));
+        }
+        let opts = JuppOptions {
+            seed: ctx.seed,
+            control_dt: ctx.control_dt,
+            physics_dt: ctx.physics_dt,
+            noise: self.noise,
+            foot_sensors: self.foot_sensors,
+            imu_z_axes: self.imu_z_axes,
+            solver_iterations: self.solver_iterations,
+            pgs_iterations: self.pgs_iterations,
+            fall_tilt: self.fall_tilt,
+        };
+        let mut r = JuppRobot::new(desc, &urdf_text, &urdf_file, opts)
+            .map_err(|e| ConfigError::Other(e.to_string()))?;
+        r.set_model_key(key);
+        Ok(r)
+    }
+}
+
+/// Factory of the `jupp` robot.
+pub struct JuppFactory;
+
+impl PluginFactory for JuppFactory {
+    const NAME: &'static str = "jupp";
+    const DESCRIPTION: &'static str = "simulated Jupp KidSize humanoid (rapier3d multibody, 19 servos, Behnke gait, trunk IMU, foot sensors)";
+    type Config = JuppConfig;
+    type Output = Box<dyn Robot>;
+
+    fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(config.build_robot(ctx)?))
+    }
+}
+
+inventory::submit!(PluginRegistration::of::<JuppFactory>());

@@ -566,6 +566,12 @@ impl JuppRobot {
         (c / m, v / m)
     }
 
+    /// Runs one bare rapier `PhysicsPipeline::step` with the motors as they are (no
+    /// gait, servos, sensors or checks): for benchmarks that time rapier alone.
+    pub fn step_physics_only(&mut self) {
+        self.world.step();
+    }
+
     /// Sum of the masses of the simulated links, kg.
     pub fn physics_mass(&self) -> f64 {
         self.sh

@@ -1,0 +1,128 @@
+//! Leg IK against the URDF forward kinematics, and the description loader's errors.
+
+use nalgebra::{Point3, Vector3};
+use upright_robots::jupp_description::{JUPP_RON, JUPP_URDF, JointRole, LegJoint, parse_urdf};
+use upright_robots::leg_ik::rot_y;
+use upright_robots::{JuppDescription, KinematicTree, LegInterface, LegKinematics, RobotsError};
+
+fn setup() -> (JuppDescription, KinematicTree, LegKinematics) {
+    let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+    let urdf = parse_urdf(JUPP_URDF, "jupp.urdf").expect("urdf");
+    let tree = KinematicTree::new(&urdf, &desc, "jupp.urdf").expect("tree");
+    let legs = LegKinematics::new(&tree, &desc, "jupp.urdf").expect("legs");
+    (desc, tree, legs)
+}
+
+#[test]
+fn ik_then_fk_reaches_the_leg_interface_target() {
+    let (desc, tree, legs) = setup();
+    let mut poses = Vec::new();
+    let mut worst: f64 = 0.0;
+    for (k, li) in [
+        LegInterface {
+            extension: 0.07,
+            ..LegInterface::default()
+        },
+        LegInterface {
+            extension: 0.15,
+            leg_pitch: -0.3,
+            leg_roll: 0.1,
+            leg_yaw: 0.2,
+            ..LegInterface::default()
+        },
+        LegInterface {
+            extension: 0.1,
+            leg_pitch: 0.25,
+            leg_roll: -0.12,
+            leg_yaw: -0.3,
+            foot_roll: 0.05,
+            foot_pitch: -0.1,
+        },
+    ]
+    .iter()
+    .enumerate()
+    {
+        for side in 0..2 {
+            let (lean, trunk) = (0.05 * k as f64, 0.1 * k as f64);
+            let q6 = legs.leg_joints(side, li, lean, trunk);
+            let mut q = vec![0.0; desc.joints.len()];
+            let roles = [
+                LegJoint::HipYaw,
+                LegJoint::HipRoll,
+                LegJoint::HipPitch,
+                LegJoint::Knee,
+                LegJoint::AnklePitch,
+                LegJoint::AnkleRoll,
+            ];
+            for (j, role) in roles.iter().enumerate() {
+                let r = if side == 0 {
+                    JointRole::LeftLeg(*role)
+                } else {
+                    JointRole::RightLeg(*role)
+                };
+                q[desc.joint_index(r).expect("role")] = q6[j];
+            }
+            q[desc.joint_index(JointRole::TrunkPitch).expect("trunk")] = trunk;
+            tree.link_poses(&q, &mut poses);
+            // Expected ankle position in the trunk frame.
+            let (ankle_l, foot_l) = legs.interface_to_ankle(side, li);
+            let hip = legs.pelvis_in_trunk(trunk) * Point3::from(legs.legs[side].hip);
+            let want = hip.coords + rot_y(-lean) * ankle_l;
+            let foot = poses[tree.feet[side]];
+            let got = foot.translation.vector;
+            worst = worst.max((got - want).norm());
+            let want_rot = rot_y(-lean) * foot_l;
+            let err = (foot.rotation.to_rotation_matrix().matrix() - want_rot).norm();
+            assert!(
+                err < 1e-9,
+                "side {side} case {k}: foot rotation off by {err}"
+            );
+        }
+    }
+    assert!(worst < 1e-9, "ankle position off by {worst} m");
+}
+
+#[test]
+fn knee_bends_forward_and_straight_leg_is_reachable() {
+    let (_, _, legs) = setup();
+    let q = legs.leg_joints(
+        0,
+        &LegInterface {
+            extension: 0.1,
+            ..LegInterface::default()
+        },
+        0.0,
+        0.0,
+    );
+    assert!(q[3] > 0.5, "knee {}", q[3]);
+    assert!(
+        q[2] < 0.0 && q[4] < 0.0,
+        "hip and ankle pitch compensate: {q:?}"
+    );
+    let q = legs.leg_joints(0, &LegInterface::default(), 0.0, 0.0);
+    assert!(q.iter().all(|v| v.abs() < 1e-3), "{q:?}");
+    let _ = Vector3::<f64>::zeros();
+}
+
+#[test]
+fn description_errors_name_file_and_field() {
+    let bad = JUPP_RON.replace("sole_size: (0.10, 0.06)", "sole_size: (-0.10, 0.06)");
+    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    let msg = e.to_string();
+    assert!(msg.contains("my.ron") && msg.contains("sole_size"), "{msg}");
+    let bad = JUPP_RON.replace("trunk_link:", "trunk_lnk:");
+    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    assert!(matches!(e, RobotsError::Parse { .. }), "{e}");
+    assert!(e.to_string().contains("my.ron:"), "{e}");
+    let bad = JUPP_RON.replace("stiffness: 60.0", "stiffness: 0.0");
+    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    assert!(e.to_string().contains("leg_servo.stiffness"), "{e}");
+    let urdf = JUPP_URDF.replace("name=\"l_knee\"", "name=\"l_knee_x\"");
+    let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+    let u = parse_urdf(&urdf, "x.urdf").expect("urdf parses");
+    let e = KinematicTree::new(&u, &desc, "x.urdf").unwrap_err();
+    assert!(
+        e.to_string().contains("x.urdf") && e.to_string().contains("l_knee"),
+        "{e}"
+    );
+}

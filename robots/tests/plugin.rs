@@ -1,0 +1,103 @@
+//! The `jupp` plugin: registration, config checks, files relative to the base dir.
+
+use std::path::Path;
+
+use upright_core::config::ConfigSource;
+use upright_core::{BuildContext, Built, ConfigError, PluginKind, Registry};
+use upright_robots as _;
+
+fn ctx(base: &Path) -> BuildContext<'_> {
+    BuildContext {
+        seed: 3,
+        control_dt: 0.012,
+        physics_dt: 0.001,
+        base_dir: base,
+    }
+}
+
+#[test]
+fn jupp_is_registered_and_builds_with_defaults() {
+    let reg = Registry::global().expect("registry");
+    let e = reg
+        .find(PluginKind::Robot, "jupp")
+        .expect("jupp registered");
+    let base = Path::new(".");
+    let Built::Robot(r) = (e.build)(&ConfigSource::inline(""), &ctx(base)).expect("build") else {
+        panic!("not a robot");
+    };
+    let info = r.info();
+    assert_eq!(info.name, "jupp");
+    assert_eq!(info.model_key, "jupp-v1");
+    assert!(info.has_foot_forces && info.kinematics.is_some());
+    assert_eq!(info.push_points.len(), 6);
+    assert!(r.readings().feet.is_some());
+    assert!(
+        r.readings().imu.accel_z.is_none(),
+        "dual-axis accelerometer"
+    );
+}
+
+#[test]
+fn config_errors_name_the_field() {
+    let reg = Registry::global().expect("registry");
+    let e = reg.find(PluginKind::Robot, "jupp").expect("jupp");
+    let base = Path::new(".");
+    let err = (e.build)(&ConfigSource::inline("(nosie: false)"), &ctx(base))
+        .err()
+        .expect("unknown field");
+    assert!(
+        matches!(err, ConfigError::Parse { .. }) && err.to_string().contains("nosie"),
+        "{err}"
+    );
+    let err = (e.build)(&ConfigSource::inline("(fall_tilt: 9.0)"), &ctx(base))
+        .err()
+        .expect("range");
+    assert!(err.to_string().contains("fall_tilt"), "{err}");
+    let err = (e.build)(
+        &ConfigSource::inline("(gait: (frequency_hz: -1.0))"),
+        &ctx(base),
+    )
+    .err()
+    .expect("gait");
+    assert!(err.to_string().contains("gait.frequency_hz"), "{err}");
+    let err = (e.build)(
+        &ConfigSource::inline("(urdf: \"missing.urdf\")"),
+        &ctx(base),
+    )
+    .err()
+    .expect("file");
+    assert!(
+        err.to_string().contains("missing.urdf") && err.to_string().contains("urdf"),
+        "{err}"
+    );
+}
+
+#[test]
+fn files_load_relative_to_the_base_dir_and_gait_override_changes_the_key() {
+    let dir = std::env::temp_dir().join(format!("upright-robots-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    std::fs::write(
+        dir.join("j.urdf"),
+        upright_robots::jupp_description::JUPP_URDF,
+    )
+    .expect("write");
+    std::fs::write(
+        dir.join("j.ron"),
+        upright_robots::jupp_description::JUPP_RON,
+    )
+    .expect("write");
+    let reg = Registry::global().expect("registry");
+    let e = reg.find(PluginKind::Robot, "jupp").expect("jupp");
+    let text = "(urdf: \"j.urdf\", description: \"j.ron\", noise: false, foot_sensors: false, gait: (frequency_hz: 1.8))";
+    let Built::Robot(r) = (e.build)(&ConfigSource::inline(text), &ctx(&dir)).expect("build") else {
+        panic!("not a robot");
+    };
+    assert!(r.readings().feet.is_none());
+    assert!(
+        r.info().model_key.starts_with("jupp-v1-gait"),
+        "{}",
+        r.info().model_key
+    );
+    assert_eq!(r.info().gait_frequency, 1.8);
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -4,6 +4,7 @@
 //! is a thin layer over this library, so integration tests can call the same code.
 
 pub mod error;
+pub mod experiment;
 pub mod output_files;
 pub mod plot;
 pub mod single_run;

@@ -8,6 +8,8 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 use upright::error::AppError;
+use upright::experiment::report::format_experiment;
+use upright::experiment::{ExperimentOptions, merge, run_experiment};
 use upright::single_run::{RunOptions, format_summary, run_single};
 use upright::{load_scenario, registry};
 use upright_core::{PluginKind, Run};
@@ -49,6 +51,29 @@ enum Command {
         /// Seed overriding the scenario's.
         #[arg(long)]
         seed: Option<u64>,
+        /// Experiments: run the small version (for CI and trying it out).
+        #[arg(long)]
+        quick: bool,
+        /// Experiments: worker threads (default: all cores).
+        #[arg(long)]
+        threads: Option<usize>,
+        /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
+        #[arg(long, value_parser = parse_shard, default_value = "1/1")]
+        shard: (usize, usize),
+    },
+    /// Join the shard directories of one experiment and write its outputs.
+    Merge {
+        /// The experiment's scenario file.
+        scenario: PathBuf,
+        /// Shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
+        /// Output directory for the merged results.
+        #[arg(long)]
+        out: PathBuf,
+        /// The shards were run with --quick.
+        #[arg(long)]
+        quick: bool,
     },
     /// Plots.
     Plot {
@@ -74,14 +99,23 @@ enum PlotCommand {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => cmd_run(None, None, None),
+        None => cmd_run(None, None, None, false, None, (1, 1)),
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
         Some(Command::Run {
             scenario,
             out,
             seed,
-        }) => cmd_run(scenario, out, seed),
+            quick,
+            threads,
+            shard,
+        }) => cmd_run(scenario, out, seed, quick, threads, shard),
+        Some(Command::Merge {
+            scenario,
+            dirs,
+            out,
+            quick,
+        }) => cmd_merge(&scenario, &dirs, &out, quick),
         Some(Command::Plot { what }) => match what {
             PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
         },
@@ -138,12 +172,44 @@ fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
     }
 }
 
+fn parse_shard(s: &str) -> Result<(usize, usize), String> {
+    let (k, n) = s.split_once('/').ok_or("expected K/N, e.g. 2/8")?;
+    let k: usize = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad shard number {k:?}"))?;
+    let n: usize = n
+        .trim()
+        .parse()
+        .map_err(|_| format!("bad shard count {n:?}"))?;
+    if n == 0 || k == 0 || k > n {
+        return Err(format!("need 1 ≤ K ≤ N, got {k}/{n}"));
+    }
+    Ok((k, n))
+}
+
 fn cmd_run(
     scenario: Option<PathBuf>,
     out: Option<PathBuf>,
     seed: Option<u64>,
+    quick: bool,
+    threads: Option<usize>,
+    shard: (usize, usize),
 ) -> Result<ExitCode, AppError> {
     let s = load_scenario(scenario.as_deref())?;
+    if s.experiment.is_some() {
+        let opts = ExperimentOptions {
+            out_dir: out,
+            quick,
+            threads,
+            shard,
+            seed,
+            progress: true,
+        };
+        let o = run_experiment(&s, &opts)?;
+        println!("{}", format_experiment(&o));
+        return Ok(ExitCode::SUCCESS);
+    }
     let opts = RunOptions {
         out_dir: out,
         seed,
@@ -152,6 +218,23 @@ fn cmd_run(
     let result = run_single(&s, &opts)?;
     print!("{}", format_summary(&result.summary));
     println!("  wrote {}", result.out_dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_merge(
+    scenario: &std::path::Path,
+    dirs: &[PathBuf],
+    out: &std::path::Path,
+    quick: bool,
+) -> Result<ExitCode, AppError> {
+    let s = load_scenario(Some(scenario))?;
+    let summary = merge(&s, dirs, out, quick)?;
+    println!(
+        "merged {} trials of {} into {}",
+        summary["trials"],
+        s.name,
+        out.display()
+    );
     Ok(ExitCode::SUCCESS)
 }
 

@@ -79,6 +79,12 @@ pub struct RunSummary {
     pub tilt_limit_time_s: Option<f64>,
     /// Largest trunk tilt, degrees.
     pub max_tilt_deg: f64,
+    /// RMS of the true trunk roll and pitch rates over the run (before any fall),
+    /// deg/s: a measure of how smoothly the robot walked.
+    pub rms_trunk_rate_deg_s: f64,
+    /// Horizontal displacement of the true centre of mass from the first to the last
+    /// judged tick (before any fall), world frame, m.
+    pub com_displacement_m: [f64; 2],
     /// The pushes applied.
     pub pushes: Vec<PushRecord>,
     /// Per indicator id.
@@ -121,6 +127,10 @@ pub struct RunJudge {
     tilt_limit_time: Option<f64>,
     max_tilt: f64,
     last_t: f64,
+    rate_sq_sum: f64,
+    rate_ticks: u64,
+    com_first: Option<[f64; 2]>,
+    com_last: [f64; 2],
 }
 
 impl RunJudge {
@@ -149,6 +159,10 @@ impl RunJudge {
             tilt_limit_time: None,
             max_tilt: 0.0,
             last_t: 0.0,
+            rate_sq_sum: 0.0,
+            rate_ticks: 0,
+            com_first: None,
+            com_last: [0.0; 2],
         }
     }
 
@@ -184,6 +198,18 @@ impl RunJudge {
         }
         if self.fall_time.is_none() && (tilt_deg > self.cfg.fall_tilt_deg || truth.fallen) {
             self.fall_time = Some(t);
+        }
+        if self.fall_time.is_none() {
+            let r2 = truth.roll_rate.powi(2) + truth.pitch_rate.powi(2);
+            if r2.is_finite() {
+                self.rate_sq_sum += r2;
+                self.rate_ticks += 1;
+            }
+            let c = [truth.com[0], truth.com[1]];
+            if c.iter().all(|v| v.is_finite()) {
+                self.com_first.get_or_insert(c);
+                self.com_last = c;
+            }
         }
         let disturbed = t <= self.disturbed_until;
         let counting = t >= self.cfg.settle_time && !disturbed && self.tilt_limit_time.is_none();
@@ -293,6 +319,15 @@ impl RunJudge {
             fall_time_s: self.fall_time,
             tilt_limit_time_s: self.tilt_limit_time,
             max_tilt_deg: self.max_tilt,
+            rms_trunk_rate_deg_s: if self.rate_ticks > 0 {
+                (self.rate_sq_sum / self.rate_ticks as f64).sqrt().to_degrees()
+            } else {
+                0.0
+            },
+            com_displacement_m: match self.com_first {
+                Some(f) => [self.com_last[0] - f[0], self.com_last[1] - f[1]],
+                None => [0.0; 2],
+            },
             pushes: self.pushes.clone(),
             indicators,
             reflexes,

@@ -1,0 +1,473 @@
+//! The headline figures of an experiment (`summary.json`), computed from its trial
+//! results. Invalid trials are counted and reported, never counted as falls or
+//! non-falls.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+use serde_json::{Value, json};
+use upright_core::Scenario;
+
+use super::spec::{ExperimentKind, ExperimentSpec};
+use super::trial::{TrialResult, sweep_variants};
+use crate::error::AppError;
+
+/// Fall counts of a set of trials.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct FallCount {
+    /// Valid trials.
+    pub n: usize,
+    /// Of those, falls.
+    pub falls: usize,
+}
+
+impl FallCount {
+    /// Adds a trial (invalid trials are ignored).
+    pub fn add(&mut self, r: &TrialResult) {
+        if r.valid {
+            self.n += 1;
+            self.falls += usize::from(r.fell);
+        }
+    }
+
+    /// Fall probability, or `None` without valid trials.
+    pub fn probability(&self) -> Option<f64> {
+        (self.n > 0).then(|| self.falls as f64 / self.n as f64)
+    }
+}
+
+/// The median of some values (`None` if empty).
+pub fn median(v: &mut [f64]) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    v.sort_by(f64::total_cmp);
+    let m = v.len() / 2;
+    Some(if v.len() % 2 == 1 {
+        v[m]
+    } else {
+        0.5 * (v[m - 1] + v[m])
+    })
+}
+
+/// Impulse at which a fall-probability curve (sorted by impulse) first reaches
+/// `level`, linearly interpolated between the two surrounding levels.
+pub fn crossing(curve: &[(f64, f64)], level: f64) -> Option<f64> {
+    if let Some(&(x0, p0)) = curve.first() {
+        if p0 >= level {
+            return Some(x0);
+        }
+    }
+    curve.windows(2).find_map(|w| {
+        let ((x0, p0), (x1, p1)) = (w[0], w[1]);
+        (p0 < level && p1 >= level).then(|| x0 + (level - p0) / (p1 - p0) * (x1 - x0))
+    })
+}
+
+/// A curve's value at `x`, linearly interpolated (clamped at the ends).
+pub fn value_at(curve: &[(f64, f64)], x: f64) -> Option<f64> {
+    let first = curve.first()?;
+    if x <= first.0 {
+        return Some(first.1);
+    }
+    for w in curve.windows(2) {
+        let ((x0, p0), (x1, p1)) = (w[0], w[1]);
+        if x <= x1 {
+            let u = if x1 > x0 { (x - x0) / (x1 - x0) } else { 1.0 };
+            return Some(p0 + u * (p1 - p0));
+        }
+    }
+    curve.last().map(|l| l.1)
+}
+
+/// Per indicator and condition: false alarms, forewarn and detection latency.
+#[derive(Clone, Debug, Default, Serialize)]
+pub struct DetectionStats {
+    /// Undisturbed ticks counted.
+    pub undisturbed_ticks: u64,
+    /// Alarms among them.
+    pub false_alarm_ticks: u64,
+    /// Their ratio.
+    pub false_alarm_rate: f64,
+    /// Mean forewarn over trials whose tilt passed 25°, s; a missed or late alarm
+    /// counts as 0.
+    pub mean_forewarn_s: Option<f64>,
+    /// Median forewarn over those trials (missed = 0), s.
+    pub median_forewarn_s: Option<f64>,
+    /// Share of those trials with an alarm before the tilt limit.
+    pub warned_share: Option<f64>,
+    /// Median push-to-alarm delay over pushed trials that raised an alarm, s.
+    pub median_detection_delay_s: Option<f64>,
+    /// Share of pushed trials with an alarm within the disturbed window.
+    pub detected_share: Option<f64>,
+    /// Trials whose tilt passed the forewarn limit.
+    pub tilted_trials: usize,
+}
+
+/// Detection statistics of one indicator over a set of trials. False alarms pool the
+/// undisturbed trials if there are any, otherwise every trial's undisturbed ticks.
+pub fn detection_stats<'a>(
+    results: impl Iterator<Item = &'a TrialResult> + Clone,
+    indicator: &str,
+) -> DetectionStats {
+    let valid = results.filter(|r| r.valid);
+    let has_undisturbed = valid.clone().any(|r| r.disturbance == "none");
+    let mut s = DetectionStats::default();
+    let mut forewarns = Vec::new();
+    let mut delays = Vec::new();
+    let (mut pushed, mut detected, mut warned) = (0usize, 0usize, 0usize);
+    for r in valid {
+        let Some(d) = r.detections.iter().find(|d| d.indicator == indicator) else {
+            continue;
+        };
+        if !has_undisturbed || r.disturbance == "none" {
+            s.undisturbed_ticks += d.undisturbed_ticks;
+            s.false_alarm_ticks += d.false_alarm_ticks;
+        }
+        if r.disturbance == "push" {
+            pushed += 1;
+            if let Some(x) = d.delay_s {
+                detected += 1;
+                delays.push(x);
+            }
+        }
+        if r.max_tilt_deg > 25.0 {
+            s.tilted_trials += 1;
+            let f = d.forewarn_s.unwrap_or(0.0).max(0.0);
+            if f > 0.0 {
+                warned += 1;
+            }
+            forewarns.push(f);
+        }
+    }
+    s.false_alarm_rate = if s.undisturbed_ticks > 0 {
+        s.false_alarm_ticks as f64 / s.undisturbed_ticks as f64
+    } else {
+        0.0
+    };
+    if !forewarns.is_empty() {
+        s.mean_forewarn_s = Some(forewarns.iter().sum::<f64>() / forewarns.len() as f64);
+        s.warned_share = Some(warned as f64 / forewarns.len() as f64);
+    }
+    s.median_forewarn_s = median(&mut forewarns);
+    s.median_detection_delay_s = median(&mut delays);
+    if pushed > 0 {
+        s.detected_share = Some(detected as f64 / pushed as f64);
+    }
+    s
+}
+
+fn by_condition<'a>(
+    spec: &ExperimentSpec,
+    results: &'a [TrialResult],
+    c: usize,
+) -> impl Iterator<Item = &'a TrialResult> + Clone {
+    let name = spec.conditions[c].name.clone();
+    results.iter().filter(move |r| r.condition == name)
+}
+
+fn indicator_ids(results: &[TrialResult], condition: &str) -> Vec<String> {
+    let mut ids: Vec<String> = results
+        .iter()
+        .filter(|r| r.condition == condition)
+        .flat_map(|r| r.detections.iter().map(|d| d.indicator.clone()))
+        .collect();
+    ids.sort();
+    ids.dedup();
+    ids
+}
+
+/// The comparison table: one row per condition and indicator.
+fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String) {
+    let mut rows = Vec::new();
+    let mut md = String::from(
+        "| condition | indicator | trials | fall probability | false alarm rate | median forewarn [ms] | median detection latency [ms] |\n\
+         | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+    );
+    for (c, cond) in spec.conditions.iter().enumerate() {
+        let mut fc = FallCount::default();
+        for r in by_condition(spec, results, c).filter(|r| r.disturbance != "none") {
+            fc.add(r);
+        }
+        for id in indicator_ids(results, &cond.name) {
+            let d = detection_stats(by_condition(spec, results, c), &id);
+            let ms = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
+            md.push_str(&format!(
+                "| {} | {} | {} | {} | {:.3}% | {} | {} |\n",
+                cond.name,
+                id,
+                fc.n,
+                fc.probability()
+                    .map_or("–".into(), |p| format!("{:.1}%", 100.0 * p)),
+                100.0 * d.false_alarm_rate,
+                ms(d.median_forewarn_s),
+                ms(d.median_detection_delay_s)
+            ));
+            rows.push(json!({
+                "condition": cond.name,
+                "indicator": id,
+                "trials": fc.n,
+                "falls": fc.falls,
+                "fall_probability": fc.probability(),
+                "false_alarm_rate": d.false_alarm_rate,
+                "median_forewarn_s": d.median_forewarn_s,
+                "median_detection_latency_s": d.median_detection_delay_s,
+                "detected_share": d.detected_share,
+            }));
+        }
+    }
+    (rows, md)
+}
+
+fn fall_curves(spec: &ExperimentSpec, results: &[TrialResult]) -> Vec<Vec<(f64, FallCount)>> {
+    (0..spec.conditions.len())
+        .map(|c| {
+            let mut m: BTreeMap<u64, (f64, FallCount)> = BTreeMap::new();
+            for r in by_condition(spec, results, c).filter(|r| r.disturbance == "push") {
+                let key = (r.impulse_ns * 1e6).round() as u64;
+                m.entry(key)
+                    .or_insert((r.impulse_ns, FallCount::default()))
+                    .1
+                    .add(r);
+            }
+            m.into_values().collect()
+        })
+        .collect()
+}
+
+/// The headline figures of an experiment.
+///
+/// # Errors
+/// If the sweep variants cannot be rebuilt from the spec.
+pub fn summarise(
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+) -> Result<Value, AppError> {
+    let invalid: Vec<&TrialResult> = results.iter().filter(|r| !r.valid).collect();
+    let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
+    for r in &invalid {
+        *reasons
+            .entry(r.invalid_reason.clone().unwrap_or_default())
+            .or_default() += 1;
+    }
+    let (table_rows, markdown) = table(spec, results);
+    let mut s = json!({
+        "scenario": scenario.name,
+        "kind": format!("{:?}", spec.kind),
+        "seed": scenario.seed,
+        "trials": results.len(),
+        "valid_trials": results.len() - invalid.len(),
+        "invalid_trials": invalid.len(),
+        "invalid_reasons": reasons,
+        "conditions": spec.conditions.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
+        "table": table_rows,
+        "matrix_markdown": markdown,
+    });
+    let obj = s
+        .as_object_mut()
+        .ok_or_else(|| AppError::Message("summary is not an object".into()))?;
+    match spec.kind {
+        ExperimentKind::Falls | ExperimentKind::Matrix => {
+            falls_summary(spec, results, obj);
+        }
+        ExperimentKind::Forewarn => {
+            obj.insert("curves".into(), forewarn_curves(spec, results)?);
+        }
+        ExperimentKind::Wall => {
+            obj.insert(
+                "wall".into(),
+                grouped(spec, results, |r| r.wall_angle_deg, "angle_deg"),
+            );
+        }
+        ExperimentKind::Overspeed => {
+            obj.insert("overspeed".into(), overspeed(spec, results));
+        }
+    }
+    Ok(s)
+}
+
+fn falls_summary(
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+    obj: &mut serde_json::Map<String, Value>,
+) {
+    let curves = fall_curves(spec, results);
+    let prob = |c: &[(f64, FallCount)]| -> Vec<(f64, f64)> {
+        c.iter()
+            .filter_map(|(x, f)| Some((*x, f.probability()?)))
+            .collect()
+    };
+    let base = spec.baseline_index();
+    let headline = if spec.conditions.len() > 1 {
+        usize::from(base == 0)
+    } else {
+        base
+    };
+    let base_curve = prob(&curves[base]);
+    let wp = crossing(&base_curve, 0.10);
+    let mut per_condition = serde_json::Map::new();
+    for (c, cond) in spec.conditions.iter().enumerate() {
+        let pc = prob(&curves[c]);
+        let levels: Vec<Value> = curves[c]
+            .iter()
+            .map(|(x, f)| {
+                let rel = match (f.probability(), value_at(&base_curve, *x)) {
+                    (Some(p), Some(b)) if b > 0.0 => Some(1.0 - p / b),
+                    _ => None,
+                };
+                json!({"impulse_ns": x, "trials": f.n, "falls": f.falls,
+                       "fall_probability": f.probability(), "relative_performance": rel})
+            })
+            .collect();
+        let zero_fall_below = curves[c]
+            .iter()
+            .take_while(|(_, f)| f.falls == 0 && f.n > 0)
+            .last()
+            .map(|(x, _)| *x);
+        per_condition.insert(
+            cond.name.clone(),
+            json!({
+                "levels": levels,
+                "fall_probability_at_wp": wp.and_then(|w| value_at(&pc, w)),
+                "zero_falls_up_to_impulse_ns": zero_fall_below,
+                "impulse_50_ns": crossing(&pc, 0.5),
+            }),
+        );
+    }
+    let at_wp = |c: usize| wp.and_then(|w| value_at(&prob(&curves[c]), w));
+    let none_wp = at_wp(base);
+    let refl_wp = at_wp(headline);
+    obj.insert(
+        "baseline_condition".into(),
+        json!(spec.conditions[base].name),
+    );
+    obj.insert(
+        "headline_condition".into(),
+        json!(spec.conditions[headline].name),
+    );
+    obj.insert("working_point_impulse_ns".into(), json!(wp));
+    obj.insert("falls_no_reaction_at_wp".into(), json!(none_wp));
+    obj.insert("falls_reflexes_at_wp".into(), json!(refl_wp));
+    obj.insert(
+        "prevented_share_at_wp".into(),
+        json!(match (none_wp, refl_wp) {
+            (Some(n), Some(r)) if n > 0.0 => Some(1.0 - r / n),
+            _ => None,
+        }),
+    );
+    obj.insert("per_condition".into(), Value::Object(per_condition));
+}
+
+fn forewarn_curves(spec: &ExperimentSpec, results: &[TrialResult]) -> Result<Value, AppError> {
+    let variants = sweep_variants(spec)?;
+    let params: BTreeMap<String, &Vec<(String, f64)>> =
+        variants.iter().map(|(p, v)| (p.id.clone(), v)).collect();
+    let bases: BTreeMap<String, String> = variants
+        .iter()
+        .map(|(p, _)| {
+            (
+                p.id.clone(),
+                p.id.rsplit_once('-')
+                    .map_or(p.id.clone(), |(b, _)| b.to_string()),
+            )
+        })
+        .collect();
+    let mut curves: BTreeMap<String, Vec<Value>> = BTreeMap::new();
+    for (c, cond) in spec.conditions.iter().enumerate() {
+        for id in indicator_ids(results, &cond.name) {
+            let d = detection_stats(by_condition(spec, results, c), &id);
+            let base = bases.get(&id).cloned().unwrap_or_else(|| id.clone());
+            let p: BTreeMap<String, f64> = params
+                .get(&id)
+                .map(|v| v.iter().cloned().collect())
+                .unwrap_or_default();
+            curves.entry(base).or_default().push(json!({
+                "indicator": id,
+                "condition": cond.name,
+                "params": p,
+                "forewarn_s": d.mean_forewarn_s,
+                "false_alarm_rate": d.false_alarm_rate,
+                "warned_share": d.warned_share,
+                "median_detection_delay_s": d.median_detection_delay_s,
+                "tilted_trials": d.tilted_trials,
+            }));
+        }
+    }
+    Ok(serde_json::to_value(curves).unwrap_or(Value::Null))
+}
+
+fn grouped(
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+    key: impl Fn(&TrialResult) -> f64,
+    key_name: &str,
+) -> Value {
+    let mut out = Vec::new();
+    for (si, v) in spec.speeds.iter().enumerate() {
+        for (c, cond) in spec.conditions.iter().enumerate() {
+            let mut m: BTreeMap<i64, (f64, FallCount)> = BTreeMap::new();
+            for r in by_condition(spec, results, c).filter(|r| r.speed == spec.speeds[si]) {
+                let k = key(r);
+                m.entry((k * 1e6).round() as i64)
+                    .or_insert((k, FallCount::default()))
+                    .1
+                    .add(r);
+            }
+            for (k, f) in m.into_values() {
+                out.push(json!({"speed": v, "condition": cond.name, key_name: k,
+                                "trials": f.n, "falls": f.falls, "fall_probability": f.probability()}));
+            }
+        }
+    }
+    Value::Array(out)
+}
+
+fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Value {
+    let mut out = Vec::new();
+    for v in &spec.speeds {
+        for (c, cond) in spec.conditions.iter().enumerate() {
+            let rs: Vec<&TrialResult> = by_condition(spec, results, c)
+                .filter(|r| &r.speed == v && r.valid)
+                .collect();
+            let mut f = FallCount::default();
+            rs.iter().for_each(|r| f.add(r));
+            let standing: Vec<&&TrialResult> = rs.iter().filter(|r| !r.fell).collect();
+            let mean = |g: &dyn Fn(&TrialResult) -> f64| {
+                (!standing.is_empty())
+                    .then(|| standing.iter().map(|r| g(r)).sum::<f64>() / standing.len() as f64)
+            };
+            out.push(json!({
+                "speed": v, "condition": cond.name, "trials": f.n, "falls": f.falls,
+                "fall_probability": f.probability(),
+                "rms_trunk_rate_deg_s": mean(&|r| r.rms_trunk_rate_deg_s),
+                "mean_speed_m_s": mean(&|r| r.mean_speed_m_s),
+                "max_tilt_deg": mean(&|r| r.max_tilt_deg),
+            }));
+        }
+    }
+    Value::Array(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn crossing_interpolates_and_value_at_clamps() {
+        let c = [(1.0, 0.0), (2.0, 0.05), (3.0, 0.25), (4.0, 0.9)];
+        let x = crossing(&c, 0.1).expect("crosses");
+        assert!((x - 2.25).abs() < 1e-12);
+        assert!((value_at(&c, 2.25).expect("v") - 0.1).abs() < 1e-12);
+        assert_eq!(value_at(&c, 0.0), Some(0.0));
+        assert_eq!(value_at(&c, 9.0), Some(0.9));
+        assert_eq!(crossing(&c, 0.95), None);
+    }
+
+    #[test]
+    fn median_of_even_and_odd() {
+        assert_eq!(median(&mut [3.0, 1.0, 2.0]), Some(2.0));
+        assert_eq!(median(&mut [4.0, 1.0, 2.0, 3.0]), Some(2.5));
+        assert_eq!(median(&mut []), None);
+    }
+}

@@ -1,0 +1,345 @@
+//! The experiment runner: sweeps of pushed, walled or over-speeding trials, run in
+//! parallel (rayon), each branching from a saved steady-walking state, stopping early
+//! once the robot has fallen or is stable again, journaled as they finish (resumable,
+//! shardable), then summarised, tabulated and plotted.
+//!
+//! Results do not depend on the thread count: every trial is a deterministic
+//! function of its warm state and its own seed.
+
+pub mod analysis;
+pub mod journal;
+pub mod plots;
+pub mod report;
+pub mod spec;
+pub mod tables;
+pub mod trial;
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use upright_core::{Run, Scenario};
+
+use crate::error::AppError;
+use journal::{Journal, JournalHeader, fnv1a};
+use spec::ExperimentSpec;
+use trial::{TrialResult, TrialSpec, enumerate, groups, run_trial, warm_up};
+
+/// Options of `upright run` on an experiment scenario.
+#[derive(Clone, Debug)]
+pub struct ExperimentOptions {
+    /// Output directory (default `out/<scenario name>/`, with `-quick` appended for
+    /// `--quick`).
+    pub out_dir: Option<PathBuf>,
+    /// Run the small version.
+    pub quick: bool,
+    /// Worker threads (default: all cores).
+    pub threads: Option<usize>,
+    /// Shard `k` of `n`, 1-based.
+    pub shard: (usize, usize),
+    /// Seed overriding the scenario's.
+    pub seed: Option<u64>,
+    /// Show progress bars on a terminal.
+    pub progress: bool,
+}
+
+impl Default for ExperimentOptions {
+    fn default() -> Self {
+        Self {
+            out_dir: None,
+            quick: false,
+            threads: None,
+            shard: (1, 1),
+            seed: None,
+            progress: false,
+        }
+    }
+}
+
+/// What an experiment run produced.
+pub struct ExperimentOutput {
+    /// Every trial of this run's shard, in trial order.
+    pub results: Vec<TrialResult>,
+    /// The headline figures (also `summary.json`).
+    pub summary: serde_json::Value,
+    /// Where the files are.
+    pub out_dir: PathBuf,
+    /// Trials run now (the rest came from the journal).
+    pub ran_now: usize,
+    /// Wall time of this invocation, s.
+    pub wall_s: f64,
+}
+
+/// The parsed experiment of a scenario, with `--quick` applied.
+///
+/// # Errors
+/// If the scenario has no experiment section or it is malformed.
+pub fn experiment_of(scenario: &Scenario, quick: bool) -> Result<ExperimentSpec, AppError> {
+    let src = scenario.experiment.as_ref().ok_or_else(|| {
+        AppError::Message(format!(
+            "{}: no `experiment` section",
+            scenario.file.display()
+        ))
+    })?;
+    let spec = ExperimentSpec::parse(&scenario.file, src)?;
+    Ok(if quick { spec.quick() } else { spec })
+}
+
+/// The default output directory of an experiment.
+pub fn default_out_dir(scenario: &Scenario, quick: bool) -> PathBuf {
+    let name = if quick {
+        format!("{}-quick", scenario.name)
+    } else {
+        scenario.name.clone()
+    };
+    Path::new("out").join(name)
+}
+
+fn header(
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    opts: &ExperimentOptions,
+    total: usize,
+) -> JournalHeader {
+    let mut s = scenario.clone();
+    s.file = PathBuf::new();
+    let def = format!("{s:?}\n{spec:?}");
+    JournalHeader {
+        format: "upright-trials-v1".into(),
+        experiment: fnv1a(&[def.as_bytes(), env!("CARGO_PKG_VERSION").as_bytes()]),
+        scenario: scenario.name.clone(),
+        quick: opts.quick,
+        shard: [opts.shard.0, opts.shard.1],
+        trials_total: total,
+    }
+}
+
+/// Runs (or resumes) an experiment and writes its outputs.
+///
+/// # Errors
+/// Scenario, plugin and I/O errors; a journal of another experiment in the output
+/// directory.
+pub fn run_experiment(
+    scenario: &Scenario,
+    opts: &ExperimentOptions,
+) -> Result<ExperimentOutput, AppError> {
+    let started = std::time::Instant::now();
+    let mut scenario = scenario.clone();
+    if let Some(seed) = opts.seed {
+        scenario.seed = seed;
+    }
+    let spec = experiment_of(&scenario, opts.quick)?;
+    let (k, n) = opts.shard;
+    if n == 0 || k == 0 || k > n {
+        return Err(AppError::Message(format!(
+            "--shard {k}/{n}: need 1 ≤ k ≤ n"
+        )));
+    }
+    let all = enumerate(&spec, scenario.seed);
+    let mine: Vec<TrialSpec> = all
+        .iter()
+        .filter(|t| t.index % n == k - 1)
+        .cloned()
+        .collect();
+    let out_dir = opts
+        .out_dir
+        .clone()
+        .unwrap_or_else(|| default_out_dir(&scenario, opts.quick));
+    let (mut journal, mut done) =
+        Journal::open(&out_dir, &header(&scenario, &spec, opts, all.len()))?;
+    let pending: Vec<&TrialSpec> = mine
+        .iter()
+        .filter(|t| !done.contains_key(&t.index))
+        .collect();
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(opts.threads.unwrap_or(0))
+        .build()
+        .map_err(|e| AppError::Message(format!("cannot start worker threads: {e}")))?;
+
+    // Warm states of the groups that still have trials to run.
+    let all_groups = groups(&spec);
+    let mut needed: Vec<usize> = pending.iter().map(|t| t.group).collect();
+    needed.sort_unstable();
+    needed.dedup();
+    let bar_style =
+        ProgressStyle::with_template("{msg:>12} [{bar:40}] {pos}/{len} ({elapsed}, eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar());
+    let bar = |len: usize, msg: &str| {
+        let b = if opts.progress {
+            ProgressBar::new(len as u64)
+        } else {
+            ProgressBar::hidden()
+        };
+        b.set_style(bar_style.clone());
+        b.set_message(msg.to_string());
+        b
+    };
+    let wbar = bar(needed.len(), "warm-up");
+    let warm: Vec<(usize, Result<Run, AppError>)> = pool.install(|| {
+        needed
+            .par_iter()
+            .map(|&g| {
+                let r = warm_up(&scenario, &spec, all_groups[g]);
+                wbar.inc(1);
+                (g, r)
+            })
+            .collect()
+    });
+    wbar.finish_and_clear();
+    let mut warm_runs: BTreeMap<usize, Mutex<Run>> = BTreeMap::new();
+    for (g, r) in warm {
+        warm_runs.insert(g, Mutex::new(r?));
+    }
+
+    // Trials, in parallel; the journal is written here as results arrive.
+    let tbar = bar(pending.len(), "trials");
+    let (tx, rx) = std::sync::mpsc::channel::<TrialResult>();
+    let mut write_error = None;
+    std::thread::scope(|scope| {
+        let scenario = &scenario;
+        let spec = &spec;
+        let warm_runs = &warm_runs;
+        let pending = &pending;
+        let pool = &pool;
+        scope.spawn(move || {
+            pool.install(|| {
+                pending.par_iter().for_each_with(tx, |tx, t| {
+                    let Some(w) = warm_runs.get(&t.group) else {
+                        return;
+                    };
+                    let base = match w.lock() {
+                        Ok(g) => g.clone(),
+                        Err(p) => p.into_inner().clone(),
+                    };
+                    let r = run_trial(&base, scenario, spec, t);
+                    let _ = tx.send(r);
+                });
+            });
+        });
+        for r in rx {
+            if write_error.is_none() {
+                if let Err(e) = journal.append(&r) {
+                    write_error = Some(e);
+                }
+            }
+            done.insert(r.trial, r);
+            tbar.inc(1);
+        }
+    });
+    tbar.finish_and_clear();
+    if let Some(e) = write_error {
+        return Err(e);
+    }
+    let ran_now = pending.len();
+    let results: Vec<TrialResult> = mine.iter().filter_map(|t| done.remove(&t.index)).collect();
+    let summary = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
+    Ok(ExperimentOutput {
+        results,
+        summary,
+        out_dir,
+        ran_now,
+        wall_s: started.elapsed().as_secs_f64(),
+    })
+}
+
+/// Writes `trials.csv`, `detections.csv`, `summary.json` and the plots of a set of
+/// trial results.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_experiment_outputs(
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+    out_dir: &Path,
+    shard: (usize, usize),
+) -> Result<serde_json::Value, AppError> {
+    tables::write_trials_csv(&out_dir.join("trials.csv"), results)?;
+    tables::write_detections_csv(&out_dir.join("detections.csv"), results)?;
+    let mut summary = analysis::summarise(scenario, spec, results)?;
+    if let Some(obj) = summary.as_object_mut() {
+        obj.insert("shard".into(), serde_json::json!([shard.0, shard.1]));
+    }
+    crate::output_files::write_json(&out_dir.join("summary.json"), &summary)?;
+    if let Some(table) = summary.get("matrix_markdown").and_then(|v| v.as_str()) {
+        crate::output_files::write_atomic(&out_dir.join("matrix.md"), |w| {
+            w.write_all(table.as_bytes())
+        })?;
+    }
+    plots::plot_experiment(spec, &summary, out_dir)?;
+    Ok(summary)
+}
+
+/// Joins the journals of several shard directories into `out_dir` and writes the
+/// whole experiment's outputs.
+///
+/// # Errors
+/// Missing or mismatched journals, duplicate or missing trials.
+pub fn merge(
+    scenario: &Scenario,
+    dirs: &[PathBuf],
+    out_dir: &Path,
+    quick: bool,
+) -> Result<serde_json::Value, AppError> {
+    let spec = experiment_of(scenario, quick)?;
+    let all = enumerate(&spec, scenario.seed);
+    let mut merged: BTreeMap<usize, TrialResult> = BTreeMap::new();
+    let mut hash: Option<String> = None;
+    for d in dirs {
+        let path = d.join(journal::JOURNAL);
+        let (h, results, _) = journal::read_journal(&path)?;
+        let h = h.ok_or_else(|| AppError::BadData {
+            path: path.clone(),
+            message: "empty journal".into(),
+        })?;
+        match &hash {
+            None => hash = Some(h.experiment.clone()),
+            Some(x) if *x != h.experiment => {
+                return Err(AppError::BadData {
+                    path,
+                    message: format!(
+                        "journal of another experiment (hash {} vs {x})",
+                        h.experiment
+                    ),
+                });
+            }
+            _ => {}
+        }
+        if h.trials_total != all.len() {
+            return Err(AppError::BadData {
+                path,
+                message: format!(
+                    "journal has {} trials in its experiment, this scenario {} (different --quick?)",
+                    h.trials_total,
+                    all.len()
+                ),
+            });
+        }
+        for (i, r) in results {
+            if merged.insert(i, r).is_some() {
+                return Err(AppError::BadData {
+                    path: path.clone(),
+                    message: format!("trial {i} appears in more than one shard"),
+                });
+            }
+        }
+    }
+    let missing: Vec<usize> = all
+        .iter()
+        .map(|t| t.index)
+        .filter(|i| !merged.contains_key(i))
+        .collect();
+    if !missing.is_empty() {
+        return Err(AppError::Message(format!(
+            "{} of {} trials are missing from the shards (first: {:?}); run the missing shards first",
+            missing.len(),
+            all.len(),
+            &missing[..missing.len().min(5)]
+        )));
+    }
+    let results: Vec<TrialResult> = merged.into_values().collect();
+    write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))
+}

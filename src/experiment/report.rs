@@ -1,0 +1,42 @@
+//! The terminal report of an experiment run.
+
+use super::ExperimentOutput;
+
+/// Headline figures and the comparison table, for the terminal.
+pub fn format_experiment(o: &ExperimentOutput) -> String {
+    let s = &o.summary;
+    let mut out = format!(
+        "experiment {} ({}): {} trials ({} valid, {} invalid), {} run now in {:.1} s ({:.2} trials/s)\n",
+        s["scenario"].as_str().unwrap_or("?"),
+        s["kind"].as_str().unwrap_or("?"),
+        s["trials"],
+        s["valid_trials"],
+        s["invalid_trials"],
+        o.ran_now,
+        o.wall_s,
+        if o.wall_s > 0.0 {
+            o.ran_now as f64 / o.wall_s
+        } else {
+            0.0
+        }
+    );
+    if let Some(wp) = s["working_point_impulse_ns"].as_f64() {
+        let pct = |v: &serde_json::Value| {
+            v.as_f64()
+                .map_or("–".to_string(), |x| format!("{:.1}%", 100.0 * x))
+        };
+        out.push_str(&format!(
+            "working point (no reaction falls 10%): {wp:.3} N·s; falls there: {} {}, {} {}; prevented {}\n",
+            s["baseline_condition"].as_str().unwrap_or(""),
+            pct(&s["falls_no_reaction_at_wp"]),
+            s["headline_condition"].as_str().unwrap_or(""),
+            pct(&s["falls_reflexes_at_wp"]),
+            pct(&s["prevented_share_at_wp"]),
+        ));
+    }
+    if let Some(md) = s["matrix_markdown"].as_str() {
+        out.push_str(md);
+    }
+    out.push_str(&format!("wrote {}", o.out_dir.display()));
+    out
+}

@@ -1,0 +1,589 @@
+//! The `experiment` section of a scenario: which factors to sweep, parsed with file
+//! positions for every error.
+//!
+//! ```ron
+//! experiment: (
+//!     kind: Falls,                       // Falls | Forewarn | Wall | Overspeed | Matrix
+//!     conditions: [
+//!         (name: "no reaction", reflexes: []),
+//!         (name: "reflexes"),            // the scenario's own reflexes
+//!         (name: "forced stop", forced_reflex: (reflex: "stop", before: 0.096)),
+//!     ],
+//!     speeds: [(0.5, 0.0, 0.0)],
+//!     pushes: (points: ["trunk_front"], impulses: Range(from: 0.1, to: 0.6, step: 0.05),
+//!              phases: [Double, SingleLeft, SingleRight]),
+//!     repetitions: 20,
+//!     quick: (repetitions: 2, impulses: List([0.2, 0.4])),
+//! )
+//! ```
+
+use std::path::Path;
+
+use ron::value::RawValue;
+use serde::{Deserialize, Serialize};
+use upright_core::config::{ConfigSource, Validate, check, ron_options};
+use upright_core::scenario::{ForcedReflex, PluginSpec, SourceRef, plugin_spec, plugin_specs};
+use upright_core::{FieldError, GaitTarget, Location, ScenarioError};
+
+/// Which of the paper's experiments this is; decides the summary and the plots.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ExperimentKind {
+    /// Fall probability against push impulse per condition (paper Fig. 9).
+    Falls,
+    /// Forewarn time against false-alarm rate per indicator setting (paper Fig. 8).
+    Forewarn,
+    /// Walking into a wall at several angles (paper Fig. 10).
+    Wall,
+    /// Walking faster than the model was learned at: falls and smoothness.
+    Overspeed,
+    /// Indicators × reflex sets × disturbances, one table.
+    Matrix,
+}
+
+/// Where in the gait cycle a push lands.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub enum SupportPhase {
+    /// Double support (Θ = −π/2, the transfer from left to right support).
+    Double,
+    /// Left single support (Θ = ±π).
+    SingleLeft,
+    /// Right single support (Θ = 0).
+    SingleRight,
+    /// Any gait phase, rad.
+    Phase(f64),
+}
+
+impl SupportPhase {
+    /// The gait phase Θ of the push, rad.
+    pub fn theta(self) -> f64 {
+        match self {
+            Self::Double => -std::f64::consts::FRAC_PI_2,
+            Self::SingleLeft => -std::f64::consts::PI,
+            Self::SingleRight => 0.0,
+            Self::Phase(p) => p,
+        }
+    }
+
+    /// Label for tables.
+    pub fn label(self) -> String {
+        match self {
+            Self::Double => "double".into(),
+            Self::SingleLeft => "single_left".into(),
+            Self::SingleRight => "single_right".into(),
+            Self::Phase(p) => format!("phase_{p:.3}"),
+        }
+    }
+}
+
+/// A list of impulses, N·s.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub enum Impulses {
+    /// Explicit values.
+    List(Vec<f64>),
+    /// `from`, `from + step`, … up to and including `to`.
+    Range {
+        /// First value.
+        from: f64,
+        /// Last value (included when hit within rounding).
+        to: f64,
+        /// Step.
+        step: f64,
+    },
+}
+
+impl Impulses {
+    /// The values.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            Self::List(v) => v.clone(),
+            Self::Range { from, to, step } => {
+                let n = ((to - from) / step + 1e-9).floor() as usize;
+                (0..=n).map(|i| from + i as f64 * step).collect()
+            }
+        }
+    }
+}
+
+/// The push factors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PushFactors {
+    /// Push points.
+    pub points: Vec<String>,
+    /// Impulse levels.
+    pub impulses: Impulses,
+    /// Support phases at impact.
+    pub phases: Vec<SupportPhase>,
+    /// Push duration, s (default 0.01).
+    #[serde(default = "default_push_duration")]
+    pub duration: f64,
+}
+
+fn default_push_duration() -> f64 {
+    0.01
+}
+
+/// The wall factors.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WallFactors {
+    /// Angles between the wall's normal and the walking direction, degrees.
+    pub angles_deg: Vec<f64>,
+    /// Distance from the robot to the wall when it is placed, m (default 0.3).
+    #[serde(default = "default_wall_distance")]
+    pub distance: f64,
+}
+
+fn default_wall_distance() -> f64 {
+    0.3
+}
+
+/// Smaller sizes for `--quick`; every field given replaces the full value.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Quick {
+    /// Gait speeds.
+    pub speeds: Option<Vec<GaitTarget>>,
+    /// Push points.
+    pub points: Option<Vec<String>>,
+    /// Impulses.
+    pub impulses: Option<Impulses>,
+    /// Support phases.
+    pub phases: Option<Vec<SupportPhase>>,
+    /// Wall angles.
+    pub angles_deg: Option<Vec<f64>>,
+    /// Repetitions.
+    pub repetitions: Option<u32>,
+    /// Undisturbed walking per group, s.
+    pub undisturbed: Option<f64>,
+    /// Trial duration, s.
+    pub trial_duration: Option<f64>,
+    /// Keep only every n-th value of each indicator sweep.
+    pub sweep_stride: Option<usize>,
+}
+
+/// One experimental condition: the scenario with some plugins replaced.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Condition {
+    /// Name used in tables and plots.
+    pub name: String,
+    /// Indicators replacing the scenario's (`None`: keep them).
+    pub indicators: Option<Vec<PluginSpec>>,
+    /// Reflexes replacing the scenario's (`None`: keep them).
+    pub reflexes: Option<Vec<PluginSpec>>,
+    /// Forced reflex before each push.
+    pub forced_reflex: Option<ForcedReflex>,
+}
+
+/// One parameter sweep of an indicator: every combination of `vary` values gives a
+/// variant, added to each condition's indicators as `<id>-<k>`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IndicatorSweep {
+    /// The base indicator entry.
+    pub base: PluginSpec,
+    /// Field (dotted path) → values.
+    pub vary: Vec<(String, Vec<f64>)>,
+}
+
+/// The parsed experiment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExperimentSpec {
+    /// Which experiment.
+    pub kind: ExperimentKind,
+    /// Conditions (at least one).
+    pub conditions: Vec<Condition>,
+    /// Indicator sweeps (forewarn).
+    pub sweeps: Vec<IndicatorSweep>,
+    /// Gait targets.
+    pub speeds: Vec<GaitTarget>,
+    /// Push factors, if the trials push.
+    pub pushes: Option<PushFactors>,
+    /// Wall factors, if the trials walk into a wall.
+    pub walls: Option<WallFactors>,
+    /// Repetitions per combination.
+    pub repetitions: u32,
+    /// Walking time before the trials branch off, s (0: every trial walks in from
+    /// standstill).
+    pub warmup: f64,
+    /// Longest trial after branching, s.
+    pub trial_duration: f64,
+    /// End a trial once the robot has been stable this long after the push, s.
+    pub stable_end: Option<f64>,
+    /// Undisturbed walking per (condition, speed) for false alarms, s (0: none).
+    pub undisturbed: f64,
+    /// Name of the condition that is the "no reaction" baseline (default: the first).
+    pub baseline: Option<String>,
+    /// The `--quick` overrides.
+    pub quick: Option<Quick>,
+    /// Stride applied to sweep values (from quick).
+    pub sweep_stride: usize,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawExperiment<'a> {
+    kind: ExperimentKind,
+    #[serde(default, borrow)]
+    conditions: Vec<&'a RawValue>,
+    #[serde(default, borrow)]
+    matrix: Option<&'a RawValue>,
+    #[serde(default, borrow)]
+    indicator_sweeps: Vec<&'a RawValue>,
+    speeds: Vec<GaitTarget>,
+    #[serde(default)]
+    pushes: Option<PushFactors>,
+    #[serde(default)]
+    walls: Option<WallFactors>,
+    #[serde(default = "one")]
+    repetitions: u32,
+    #[serde(default = "default_warmup")]
+    warmup: f64,
+    #[serde(default = "default_trial_duration")]
+    trial_duration: f64,
+    #[serde(default = "default_stable_end")]
+    stable_end: Option<f64>,
+    #[serde(default)]
+    undisturbed: f64,
+    #[serde(default)]
+    baseline: Option<String>,
+    #[serde(default)]
+    quick: Option<Quick>,
+}
+
+fn one() -> u32 {
+    1
+}
+fn default_warmup() -> f64 {
+    8.0
+}
+fn default_trial_duration() -> f64 {
+    6.0
+}
+fn default_stable_end() -> Option<f64> {
+    Some(2.0)
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawCondition<'a> {
+    name: String,
+    #[serde(default, borrow)]
+    indicators: Option<Vec<&'a RawValue>>,
+    #[serde(default, borrow)]
+    reflexes: Option<Vec<&'a RawValue>>,
+    #[serde(default)]
+    forced_reflex: Option<ForcedReflex>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMatrix<'a> {
+    #[serde(borrow)]
+    indicators: Vec<&'a RawValue>,
+    #[serde(borrow)]
+    reflex_sets: Vec<&'a RawValue>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawReflexSet<'a> {
+    name: String,
+    #[serde(default, borrow)]
+    reflexes: Vec<&'a RawValue>,
+    #[serde(default)]
+    forced_reflex: Option<ForcedReflex>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawSweep<'a> {
+    #[serde(borrow)]
+    base: &'a RawValue,
+    vary: Vec<(String, Vec<f64>)>,
+}
+
+fn parse_part<'a, T: Deserialize<'a>>(
+    file: &Path,
+    parent: &SourceRef<'a>,
+    raw: &'a RawValue,
+    what: &str,
+) -> Result<T, ScenarioError> {
+    let src = upright_core::scenario::sub_source(parent, Some(raw));
+    ron_options()
+        .from_str(raw.get_ron())
+        .map_err(|e| ScenarioError {
+            file: file.to_path_buf(),
+            location: src.absolute(Location {
+                line: e.span.start.line,
+                col: e.span.start.col,
+            }),
+            context: format!("{what}: "),
+            message: e.code.to_string(),
+        })
+}
+
+impl ExperimentSpec {
+    /// Parses the experiment section `src` of scenario file `file`.
+    ///
+    /// # Errors
+    /// Located [`ScenarioError`]s.
+    pub fn parse(file: &Path, src: &ConfigSource) -> Result<Self, ScenarioError> {
+        let parent = SourceRef::of(src);
+        let err_at = |location: Location, message: String| ScenarioError {
+            file: file.to_path_buf(),
+            location,
+            context: "experiment: ".into(),
+            message,
+        };
+        let raw: RawExperiment<'_> = ron_options().from_str(&src.text).map_err(|e| {
+            err_at(
+                src.absolute(Location {
+                    line: e.span.start.line,
+                    col: e.span.start.col,
+                }),
+                e.code.to_string(),
+            )
+        })?;
+        let mut conditions = Vec::new();
+        for (i, c) in raw.conditions.iter().enumerate() {
+            let section = format!("experiment.conditions[{i}]");
+            let rc: RawCondition<'_> = parse_part(file, &parent, c, &section)?;
+            conditions.push(Condition {
+                name: rc.name,
+                indicators: rc
+                    .indicators
+                    .map(|v| plugin_specs(file, &parent, &format!("{section}.indicators"), &v))
+                    .transpose()?,
+                reflexes: rc
+                    .reflexes
+                    .map(|v| plugin_specs(file, &parent, &format!("{section}.reflexes"), &v))
+                    .transpose()?,
+                forced_reflex: rc.forced_reflex,
+            });
+        }
+        if let Some(m) = raw.matrix {
+            let rm: RawMatrix<'_> = parse_part(file, &parent, m, "experiment.matrix")?;
+            let indicators = plugin_specs(
+                file,
+                &parent,
+                "experiment.matrix.indicators",
+                &rm.indicators,
+            )?;
+            for (j, rs) in rm.reflex_sets.iter().enumerate() {
+                let section = format!("experiment.matrix.reflex_sets[{j}]");
+                let set: RawReflexSet<'_> = parse_part(file, &parent, rs, &section)?;
+                let reflexes =
+                    plugin_specs(file, &parent, &format!("{section}.reflexes"), &set.reflexes)?;
+                for ind in &indicators {
+                    conditions.push(matrix_condition(
+                        file,
+                        ind,
+                        &set.name,
+                        &reflexes,
+                        set.forced_reflex.clone(),
+                    )?);
+                }
+            }
+        }
+        if conditions.is_empty() {
+            conditions.push(Condition {
+                name: "scenario".into(),
+                indicators: None,
+                reflexes: None,
+                forced_reflex: None,
+            });
+        }
+        let mut sweeps = Vec::new();
+        for (i, s) in raw.indicator_sweeps.iter().enumerate() {
+            let section = format!("experiment.indicator_sweeps[{i}]");
+            let rs: RawSweep<'_> = parse_part(file, &parent, s, &section)?;
+            sweeps.push(IndicatorSweep {
+                base: plugin_spec(file, &parent, format!("{section}.base"), rs.base)?,
+                vary: rs.vary,
+            });
+        }
+        let spec = Self {
+            kind: raw.kind,
+            conditions,
+            sweeps,
+            speeds: raw.speeds,
+            pushes: raw.pushes,
+            walls: raw.walls,
+            repetitions: raw.repetitions,
+            warmup: raw.warmup,
+            trial_duration: raw.trial_duration,
+            stable_end: raw.stable_end,
+            undisturbed: raw.undisturbed,
+            baseline: raw.baseline,
+            quick: raw.quick,
+            sweep_stride: 1,
+        };
+        spec.validate()
+            .map_err(|f| err_at(src.locate_field(&f.field), f.to_string()))?;
+        Ok(spec)
+    }
+
+    /// The spec with the `quick` overrides applied.
+    pub fn quick(&self) -> Self {
+        let mut s = self.clone();
+        let Some(q) = &self.quick else {
+            return s;
+        };
+        if let Some(v) = &q.speeds {
+            s.speeds = v.clone();
+        }
+        if let Some(p) = &mut s.pushes {
+            if let Some(v) = &q.points {
+                p.points = v.clone();
+            }
+            if let Some(v) = &q.impulses {
+                p.impulses = v.clone();
+            }
+            if let Some(v) = &q.phases {
+                p.phases = v.clone();
+            }
+        }
+        if let (Some(w), Some(a)) = (&mut s.walls, &q.angles_deg) {
+            w.angles_deg = a.clone();
+        }
+        if let Some(r) = q.repetitions {
+            s.repetitions = r;
+        }
+        if let Some(u) = q.undisturbed {
+            s.undisturbed = u;
+        }
+        if let Some(d) = q.trial_duration {
+            s.trial_duration = d;
+        }
+        if let Some(k) = q.sweep_stride {
+            s.sweep_stride = k.max(1);
+        }
+        s
+    }
+
+    /// Index of the baseline ("no reaction") condition.
+    pub fn baseline_index(&self) -> usize {
+        self.baseline
+            .as_ref()
+            .and_then(|b| self.conditions.iter().position(|c| &c.name == b))
+            .unwrap_or(0)
+    }
+}
+
+/// A matrix cell: indicator `ind` driving the reflexes of a set (each reflex's
+/// `indicator` field is pointed at it).
+fn matrix_condition(
+    file: &Path,
+    ind: &PluginSpec,
+    set_name: &str,
+    reflexes: &[PluginSpec],
+    forced_reflex: Option<ForcedReflex>,
+) -> Result<Condition, ScenarioError> {
+    let mut rs = Vec::new();
+    for r in reflexes {
+        let mut r = r.clone();
+        let text = upright_core::config_patch::set_field(
+            &r.config.text,
+            "indicator",
+            &format!("{:?}", ind.id),
+        )
+        .map_err(|m| ScenarioError {
+            file: file.to_path_buf(),
+            location: r.config.origin,
+            context: format!("{}: ", r.section),
+            message: m,
+        })?;
+        r.config.text = text;
+        rs.push(r);
+    }
+    Ok(Condition {
+        name: format!("{} + {set_name}", ind.id),
+        indicators: Some(vec![ind.clone()]),
+        reflexes: Some(rs),
+        forced_reflex,
+    })
+}
+
+impl Validate for ExperimentSpec {
+    fn validate(&self) -> Result<(), FieldError> {
+        if self.speeds.is_empty() {
+            return Err(FieldError::new(
+                "speeds",
+                "[]",
+                "give at least one gait speed",
+            ));
+        }
+        for (i, v) in self.speeds.iter().enumerate() {
+            if v.iter().any(|x| !x.is_finite() || x.abs() > 1.5) {
+                return Err(FieldError::new(
+                    format!("speeds[{i}]"),
+                    v,
+                    "each component must be finite and within [-1.5, 1.5] (1 = the robot's maximum)",
+                ));
+            }
+        }
+        if let Some(p) = &self.pushes {
+            if p.points.is_empty() || p.phases.is_empty() {
+                return Err(FieldError::new(
+                    "points",
+                    &p.points,
+                    "give at least one push point and one phase",
+                ));
+            }
+            let imp = p.impulses.values();
+            if imp.is_empty() {
+                return Err(FieldError::new("impulses", &p.impulses, "no impulse level"));
+            }
+            if let Impulses::Range { step, .. } = p.impulses {
+                check::positive("step", step)?;
+            }
+            for v in imp {
+                check::non_negative("impulses", v)?;
+            }
+            check::positive("duration", p.duration)?;
+        }
+        if let Some(w) = &self.walls {
+            for a in &w.angles_deg {
+                check::in_range("angles_deg", *a, -90.0, 90.0)?;
+            }
+            check::positive("distance", w.distance)?;
+        }
+        if self.repetitions == 0 {
+            return Err(FieldError::new("repetitions", 0, "must be at least 1"));
+        }
+        check::non_negative("warmup", self.warmup)?;
+        check::positive("trial_duration", self.trial_duration)?;
+        check::non_negative("undisturbed", self.undisturbed)?;
+        if let Some(s) = self.stable_end {
+            check::positive("stable_end", s)?;
+        }
+        if let Some(b) = &self.baseline {
+            if !self.conditions.iter().any(|c| &c.name == b) {
+                return Err(FieldError::new("baseline", b, "no condition has this name"));
+            }
+        }
+        for s in &self.sweeps {
+            for (field, values) in &s.vary {
+                if values.is_empty() {
+                    return Err(FieldError::new("vary", field, "give at least one value"));
+                }
+            }
+        }
+        let needs_push = matches!(self.kind, ExperimentKind::Falls | ExperimentKind::Forewarn);
+        if needs_push && self.pushes.is_none() {
+            return Err(FieldError::new(
+                "pushes",
+                "None",
+                "this experiment kind needs push factors",
+            ));
+        }
+        if self.kind == ExperimentKind::Wall && self.walls.is_none() {
+            return Err(FieldError::new(
+                "walls",
+                "None",
+                "the Wall experiment needs wall factors",
+            ));
+        }
+        Ok(())
+    }
+}

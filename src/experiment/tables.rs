@@ -1,0 +1,123 @@
+//! Tidy CSV tables of an experiment: `trials.csv` (one row per trial, every factor a
+//! column) and `detections.csv` (one row per trial and indicator).
+
+use std::path::Path;
+
+use super::trial::TrialResult;
+use crate::error::AppError;
+use crate::output_files::write_atomic;
+
+fn opt(v: Option<f64>) -> String {
+    v.map_or(String::new(), |x| format!("{x}"))
+}
+
+/// Column names of `trials.csv`.
+pub const TRIAL_COLUMNS: [&str; 23] = [
+    "trial",
+    "condition",
+    "speed_x",
+    "speed_y",
+    "speed_theta",
+    "disturbance",
+    "point",
+    "impulse_ns",
+    "support_phase",
+    "wall_angle_deg",
+    "repetition",
+    "seed",
+    "valid",
+    "invalid_reason",
+    "fell",
+    "fall_after_s",
+    "push_after_s",
+    "push_phase_rad",
+    "max_tilt_deg",
+    "rms_trunk_rate_deg_s",
+    "mean_speed_m_s",
+    "duration_s",
+    "end",
+];
+
+/// Writes `trials.csv`.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_trials_csv(path: &Path, results: &[TrialResult]) -> Result<(), AppError> {
+    write_atomic(path, |w| {
+        let mut c = csv::Writer::from_writer(w);
+        c.write_record(TRIAL_COLUMNS)?;
+        for r in results {
+            c.write_record([
+                r.trial.to_string(),
+                r.condition.clone(),
+                r.speed[0].to_string(),
+                r.speed[1].to_string(),
+                r.speed[2].to_string(),
+                r.disturbance.clone(),
+                r.point.clone(),
+                r.impulse_ns.to_string(),
+                r.support_phase.clone(),
+                r.wall_angle_deg.to_string(),
+                r.repetition.to_string(),
+                r.seed.to_string(),
+                r.valid.to_string(),
+                r.invalid_reason.clone().unwrap_or_default(),
+                r.fell.to_string(),
+                opt(r.fall_after_s),
+                opt(r.push_after_s),
+                opt(r.push_phase_rad),
+                r.max_tilt_deg.to_string(),
+                r.rms_trunk_rate_deg_s.to_string(),
+                r.mean_speed_m_s.to_string(),
+                r.duration_s.to_string(),
+                r.end.clone(),
+            ])?;
+        }
+        c.flush()
+    })
+}
+
+/// Writes `detections.csv`.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_detections_csv(path: &Path, results: &[TrialResult]) -> Result<(), AppError> {
+    write_atomic(path, |w| {
+        let mut c = csv::Writer::from_writer(w);
+        c.write_record([
+            "trial",
+            "condition",
+            "disturbance",
+            "point",
+            "impulse_ns",
+            "support_phase",
+            "indicator",
+            "delay_s",
+            "forewarn_s",
+            "undisturbed_ticks",
+            "false_alarm_ticks",
+            "max_tau",
+            "fell",
+        ])?;
+        for r in results {
+            for d in &r.detections {
+                c.write_record([
+                    r.trial.to_string(),
+                    r.condition.clone(),
+                    r.disturbance.clone(),
+                    r.point.clone(),
+                    r.impulse_ns.to_string(),
+                    r.support_phase.clone(),
+                    d.indicator.clone(),
+                    opt(d.delay_s),
+                    opt(d.forewarn_s),
+                    d.undisturbed_ticks.to_string(),
+                    d.false_alarm_ticks.to_string(),
+                    d.max_tau.to_string(),
+                    r.fell.to_string(),
+                ])?;
+            }
+        }
+        c.flush()
+    })
+}

@@ -28,7 +28,7 @@
 
 use serde::{Deserialize, Serialize};
 use upright_core::config::check;
-use upright_core::{AttitudeEstimate, FieldError, RawReadings, Validate};
+use upright_core::{AttitudeEstimate, FieldError, Observation, RawReadings, Validate};
 
 use crate::attitude_error::AttitudeError;
 use crate::attitude_model::{
@@ -304,12 +304,31 @@ impl AttitudeLearner {
     /// Feeds one control tick. `attitude` is the estimate of the fusion sensor for
     /// this tick. Returns what happened to a period that ended here.
     pub fn observe(&mut self, raw: &RawReadings, attitude: &AttitudeEstimate) -> PeriodOutcome {
+        self.observe_opt(raw, Some(attitude))
+    }
+
+    /// Feeds one control tick of a pipeline: its raw readings and the attitude the
+    /// fusion sensor wrote (`None` makes the current period unusable). For a
+    /// [`upright_core::Run`]: `learner.observe_observation(run.pipeline().observation())`
+    /// after each `run.step()`.
+    pub fn observe_observation(&mut self, obs: &Observation) -> PeriodOutcome {
+        self.observe_opt(&obs.raw, obs.attitude.as_ref())
+    }
+
+    /// Like [`AttitudeLearner::observe`], with the attitude optional.
+    pub fn observe_opt(
+        &mut self,
+        raw: &RawReadings,
+        attitude: Option<&AttitudeEstimate>,
+    ) -> PeriodOutcome {
         self.ticks += 1;
         if raw.t.is_finite() {
             self.first_t.get_or_insert(raw.t);
             self.last_t = raw.t;
         }
-        let ev = self.tracker.push(&raw.gait, Some(attitude.as_array()));
+        let ev = self
+            .tracker
+            .push(&raw.gait, attitude.map(AttitudeEstimate::as_array));
         match ev.finished {
             None => PeriodOutcome::InProgress,
             Some(Err(reason)) => {

@@ -35,3 +35,14 @@ pub mod slow_down_profile;
 pub mod standstill_indicator;
 pub mod stop_walk;
 pub mod stop_walk_profile;
+
+pub mod capture_point;
+pub mod capture_point_oracle;
+pub mod com_estimator;
+pub mod estimation_error;
+pub mod ground_frame;
+pub mod lipm_double;
+pub mod margin_sigmoid;
+pub mod support_estimate;
+pub mod support_polygon;
+pub mod zmp;

@@ -25,3 +25,7 @@ pub use leg_ik::{LegInterface, LegKinematics};
 pub mod jupp_plugin;
 pub mod test_sequence;
 pub mod walk_stats;
+
+pub mod csv_log;
+
+pub use csv_log::{CsvLog, CsvLogConfig, CsvLogRobot};

@@ -88,10 +88,11 @@ pub enum PendulumHeight {
 pub struct CapturePointConfig {
     /// Pendulum height of the LIPM (default `Estimated`).
     pub height: PendulumHeight,
-    /// Dynamic stability at which τ' = ½, m (default −0.01: the capture point 1 cm
-    /// outside the polygon).
+    /// Dynamic stability at which τ' = ½, m (default −0.02: the capture point 2 cm
+    /// outside the polygon; on Jupp walking at command 0.6 the capture point is
+    /// outside by up to 2 cm in 5 % of the ticks).
     pub threshold: f64,
-    /// Sigmoid slope, m (default 0.01).
+    /// Sigmoid slope, m (default 0.005).
     pub slope: f64,
     /// Rise gain ζ of eqn 13 per `reference_dt`, in (0, 1] (default 0.15).
     pub zeta: f64,
@@ -110,8 +111,8 @@ impl Default for CapturePointConfig {
     fn default() -> Self {
         Self {
             height: PendulumHeight::Estimated,
-            threshold: -0.01,
-            slope: 0.01,
+            threshold: -0.02,
+            slope: 0.005,
             zeta: FilterRates::PAPER.zeta,
             gamma: FilterRates::PAPER.gamma,
             reference_dt: FilterRates::PAPER.reference_dt,
@@ -294,7 +295,9 @@ impl InstabilityIndicator for CapturePointIndicator {
                 robot.name
             )));
         };
-        if self.cfg.height == PendulumHeight::Nominal && !(robot.com_height > 0.0) {
+        if self.cfg.height == PendulumHeight::Nominal
+            && robot.com_height.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+        {
             return Err(ctx.error(format!(
                 "height: Nominal needs RobotInfo::com_height > 0, robot `{}` has {}",
                 robot.name, robot.com_height

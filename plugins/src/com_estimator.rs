@@ -51,7 +51,7 @@ use crate::support_estimate::SupportEstimate;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ComEstimatorConfig {
-    /// Time constant T of the complementary blend, s (default 0.1): below it the
+    /// Time constant T of the complementary blend, s (default 0.05): below it the
     /// integrated IMU acceleration dominates, above it the kinematic velocity. 0 uses
     /// the kinematics alone.
     pub blend_time_constant: f64,
@@ -66,7 +66,7 @@ pub struct ComEstimatorConfig {
 impl Default for ComEstimatorConfig {
     fn default() -> Self {
         Self {
-            blend_time_constant: 0.1,
+            blend_time_constant: 0.05,
             velocity_time_constant: 0.0,
             use_imu: true,
             gravity: 9.81,

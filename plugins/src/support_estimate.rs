@@ -326,7 +326,9 @@ mod tests {
             contact_fraction: 0.7,
             ..SupportConfig::default()
         };
-        let e = c.validate_with_prefix("support.").unwrap_err();
+        let e = c
+            .validate_with_prefix("support.")
+            .expect_err("out of range");
         assert_eq!(e.field, "support.contact_fraction");
         assert_eq!(e.value, "0.7");
         let c = SupportConfig {
@@ -334,7 +336,7 @@ mod tests {
             ..SupportConfig::default()
         };
         assert_eq!(
-            c.validate_with_prefix("").unwrap_err().field,
+            c.validate_with_prefix("").expect_err("zero").field,
             "ground_tolerance"
         );
     }

@@ -366,7 +366,17 @@ mod tests {
         assert!((h.signed_distance([0.0, 0.045]) - 0.005).abs() < 1e-12);
         assert!((h.signed_distance([0.035, 0.0]) + 0.005).abs() < 1e-12);
         // A sole turned 30°: the hull is still its rectangle.
-        let h = hull_of_soles(&[sole_at(0.0, 0.0, 0.0, 0.0, 0.0, 0.5236)], 0.01);
+        let h = hull_of_soles(
+            &[sole_at(
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                0.0,
+                std::f64::consts::FRAC_PI_6,
+            )],
+            0.01,
+        );
         assert_eq!(h.len(), 4);
         assert!((h.area() - L * W).abs() < 1e-12);
         // Toes down by 0.3 rad about the sole centre: the toe corners sit 1.48 cm

@@ -35,13 +35,18 @@ use crate::margin_sigmoid::MarginSigmoid;
 use crate::support_estimate::{SupportConfig, SupportEstimate, estimate_support};
 
 /// Config of `zmp`. The sigmoid defaults are ours (the paper swept them and gives no
-/// values): τ' = ½ when the CoP is 5 mm from the border, 0.12 at 1 cm, 0.88 on it.
+/// values): τ' = ½ when the CoP is 1 mm inside the border, 0.56 on it, 0.10 at 1 cm.
+/// On Jupp the force-sensor CoP sits on the border of the (1-cm-clipped) polygon in
+/// about a third of the walking ticks, because the soles roll; these defaults gave
+/// 0.5 % false alarms (τ > ½ while walking undisturbed) and 420 ms forewarn before a
+/// 25° tilt after a felling push in `scenarios/zmp_capture_point.ron`, where
+/// threshold 5 mm gave 67 % and 0 mm (slope 1 mm) 0 % with 180 ms.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ZmpConfig {
-    /// Margin at which τ' = ½, m (default 0.005).
+    /// Margin at which τ' = ½, m (default 0.001).
     pub threshold: f64,
-    /// Sigmoid slope, m (default 0.0025).
+    /// Sigmoid slope, m (default 0.004).
     pub slope: f64,
     /// Rise gain ζ of eqn 13 per `reference_dt`, in (0, 1] (default 0.15, the paper's).
     pub zeta: f64,
@@ -51,10 +56,13 @@ pub struct ZmpConfig {
     /// Control period ζ and γ are given for, s (default 0.012, the paper's tick); they
     /// are converted to the actual control period keeping both time constants.
     pub reference_dt: f64,
-    /// τ' while no sole is loaded (the robot is lifted, jumping or lying on the
-    /// ground), in [0, 1] (default 1). Before the first loaded tick τ' is "no
-    /// evidence" instead, so a run does not start with an alarm.
+    /// τ' once no sole has been loaded for `unloaded_after` (the robot is lifted or
+    /// lying on the ground), in [0, 1] (default 1). Shorter unloaded spells (Jupp's
+    /// soles both lose contact for a tick or two at push-off) and the ticks before the
+    /// first loaded one count as "no evidence": τ decays by γ.
     pub unloaded_tau: f64,
+    /// How long no sole must be loaded before `unloaded_tau` applies, s (default 0.1).
+    pub unloaded_after: f64,
     /// The support polygon.
     pub support: SupportConfig,
 }
@@ -62,12 +70,13 @@ pub struct ZmpConfig {
 impl Default for ZmpConfig {
     fn default() -> Self {
         Self {
-            threshold: 0.005,
-            slope: 0.0025,
+            threshold: 0.001,
+            slope: 0.004,
             zeta: FilterRates::PAPER.zeta,
             gamma: FilterRates::PAPER.gamma,
             reference_dt: FilterRates::PAPER.reference_dt,
             unloaded_tau: 1.0,
+            unloaded_after: 0.1,
             support: SupportConfig::default(),
         }
     }
@@ -98,6 +107,7 @@ impl Validate for ZmpConfig {
         check::positive("slope", self.slope)?;
         check_filter(self.zeta, self.gamma, self.reference_dt)?;
         check::in_range("unloaded_tau", self.unloaded_tau, 0.0, 1.0)?;
+        check::in_range("unloaded_after", self.unloaded_after, 0.0, 60.0)?;
         self.support.validate_with_prefix("support.")
     }
 }
@@ -150,6 +160,8 @@ pub struct ZmpIndicator {
     kinematics: Option<Arc<dyn Kinematics>>,
     sole: SoleGeometry,
     loaded_once: bool,
+    unloaded_for: f64,
+    dt: f64,
     state: ZmpState,
 }
 
@@ -174,6 +186,8 @@ impl ZmpIndicator {
                 width: 0.0,
             },
             loaded_once: false,
+            unloaded_for: 0.0,
+            dt: FilterRates::PAPER.reference_dt,
             state: ZmpState::default(),
         }
     }
@@ -208,11 +222,19 @@ impl ZmpIndicator {
         match cop {
             Some(c) => {
                 self.loaded_once = true;
+                self.unloaded_for = 0.0;
                 let d = support.polygon.signed_distance(c);
                 self.state.distance = d;
                 self.sigmoid.eval(d)
             }
-            None if self.loaded_once => self.cfg.unloaded_tau,
+            None if self.loaded_once => {
+                self.unloaded_for += self.dt;
+                if self.unloaded_for >= self.cfg.unloaded_after - 1e-9 {
+                    self.cfg.unloaded_tau
+                } else {
+                    f64::NAN
+                }
+            }
             None => f64::NAN,
         }
     }
@@ -254,6 +276,8 @@ impl InstabilityIndicator for ZmpIndicator {
         };
         self.filter = RecursiveFilter::for_dt(rates, ctx.control_dt);
         self.loaded_once = false;
+        self.unloaded_for = 0.0;
+        self.dt = ctx.control_dt;
         Ok(())
     }
 

@@ -75,14 +75,14 @@ fn plan() -> ErrorPlan {
 fn the_plugins_refuse_robots_without_what_they_need() {
     let robot = SyntheticRobot::new(SyntheticConfig::default(), DT);
     let mut z = ZmpIndicator::new(ZmpConfig::default());
-    let e = init(&mut z, robot.info(), DT).unwrap_err();
+    let e = init(&mut z, robot.info(), DT).expect_err("refused");
     assert!(e.contains("foot force sensors"), "{e}");
     let mut info = LipmDouble::new(LipmParams::default()).info().clone();
     info.kinematics = None;
-    let e = init(&mut z, &info, DT).unwrap_err();
+    let e = init(&mut z, &info, DT).expect_err("refused");
     assert!(e.contains("forward kinematics"), "{e}");
     let mut c = CapturePointIndicator::new(CapturePointConfig::default());
-    let e = init(&mut c, robot.info(), DT).unwrap_err();
+    let e = init(&mut c, robot.info(), DT).expect_err("refused");
     assert!(e.contains("forward kinematics"), "{e}");
     // Foot sensors are optional for the capture point.
     let mut info = LipmDouble::new(LipmParams::default()).info().clone();
@@ -375,13 +375,12 @@ fn garbage_input_keeps_tau_in_the_unit_interval() {
         raw: good.clone(),
         ..Observation::default()
     };
-    let mut k = 0usize;
     for round in 0..400 {
         obs.raw.clone_from(&good);
         obs.attitude = None;
         let x = bad_values[round % bad_values.len()];
         match round % 8 {
-            0 => obs.raw.joint_positions[k % 15] = x,
+            0 => obs.raw.joint_positions[round % 15] = x,
             1 => obs.raw.imu.accel_x = x,
             2 => obs.raw.imu.accel_z = Some(x),
             3 => {
@@ -405,7 +404,6 @@ fn garbage_input_keeps_tau_in_the_unit_interval() {
             6 => obs.raw.feet = None,
             _ => {} // a good tick between bad ones
         }
-        k += 1;
         let tc = cp.update(&obs, &mut out_cp);
         let tz = zmp.update(&obs, &mut out_z);
         assert!(

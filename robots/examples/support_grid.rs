@@ -83,7 +83,7 @@ fn main() {
     });
     let mut falls = 0;
     println!(
-        "  v_x    v_y    v_th | fell_at |  fwd m/s  left m/s  turn rad/s | roll amp deg  pitch amp deg"
+        "  v_x    v_y    v_th | fell_at |  fwd m/s  left m/s  turn rad/s | roll amp deg  pitch amp deg | cycle spread roll pitch deg"
     );
     for (_, v, st) in &results {
         match st {
@@ -92,7 +92,7 @@ fn main() {
                     falls += 1;
                 }
                 println!(
-                    "{:+.2} {:+.2} {:+.2} | {:>7} | {:+.3}  {:+.3}  {:+.3} | {:.2}±{:.2}  {:.2}±{:.2}",
+                    "{:+.2} {:+.2} {:+.2} | {:>7} | {:+.3}  {:+.3}  {:+.3} | {:.2}±{:.2}  {:.2}±{:.2} | {:.2} {:.2}",
                     v[0],
                     v[1],
                     v[2],
@@ -104,6 +104,8 @@ fn main() {
                     st.roll_amplitude.1.to_degrees(),
                     st.pitch_amplitude.0.to_degrees(),
                     st.pitch_amplitude.1.to_degrees(),
+                    st.roll_spread.to_degrees(),
+                    st.pitch_spread.to_degrees(),
                 );
             }
             Err(e) => {

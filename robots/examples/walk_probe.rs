@@ -35,7 +35,13 @@ fn main() {
             println!("{e}");
             break;
         }
-        if k % 83 == 0 || k + 1 == ticks {
+        if k % std::env::var("EVERY")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(83usize)
+            == 0
+            || k + 1 == ticks
+        {
             let g = r.ground_truth();
             let p = r.trunk_pose();
             let (_, _, yaw) = p.rotation.euler_angles();

@@ -120,6 +120,10 @@ pub struct JuppDescription {
     /// Friction coefficient of the soles (and of every other body part), combined with
     /// the ground's by averaging.
     pub sole_friction: f64,
+    /// Passive viscous friction of every joint (gearbox), N·m·s/rad, on top of the
+    /// servo's damping (default 0; rapier's own default would be 0.1).
+    #[serde(default)]
+    pub joint_damping: f64,
     /// Servo of every leg joint and of the trunk joint.
     pub leg_servo: ServoSpec,
     /// Servo of every arm joint.
@@ -181,6 +185,9 @@ impl JuppDescription {
         pos("sole_size.1", self.sole_size.1)?;
         if !(self.sole_friction.is_finite() && self.sole_friction >= 0.0) {
             return Err(RobotsError::field(file, "sole_friction", "must be ≥ 0"));
+        }
+        if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
+            return Err(RobotsError::field(file, "joint_damping", "must be ≥ 0"));
         }
         self.leg_servo.check(file, "leg_servo")?;
         self.arm_servo.check(file, "arm_servo")?;

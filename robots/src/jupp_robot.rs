@@ -377,6 +377,12 @@ impl JuppRobot {
             mbody.apply_displacements(&disp);
             // No default damping: the root is free, the joints have the servo's.
             mbody.damping_mut().fill(0.0);
+            for &l in &joint_links {
+                if let Some(link) = mbody.link(l) {
+                    let k = link.assembly_id();
+                    mbody.damping_mut()[k] = desc.joint_damping as Real;
+                }
+            }
             for (i, &l) in joint_links.iter().enumerate() {
                 if let Some(link) = mbody.link_mut(l) {
                     let s = &specs[i];

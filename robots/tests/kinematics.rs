@@ -126,3 +126,10 @@ fn description_errors_name_file_and_field() {
         "{e}"
     );
 }
+
+#[test]
+fn embedded_gait_and_imu_are_the_documented_defaults() {
+    let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+    assert_eq!(desc.gait, upright_robots::GaitParams::default());
+    assert_eq!(desc.imu, upright_robots::imu_model::ImuParams::default());
+}

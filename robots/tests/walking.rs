@@ -1,0 +1,124 @@
+//! Walking: the support speeds, the gait test sequence, the speed mapping.
+//! The long tests are `#[ignore]`d; run them with
+//! `cargo test -p upright-robots --release --test walking -- --ignored --nocapture`.
+
+use upright_core::MotionCommand;
+use upright_core::scenario::target_at;
+use upright_robots::test_sequence::gait_test_sequence;
+use upright_robots::walk_stats::walk;
+use upright_robots::{JuppOptions, JuppRobot};
+
+fn robot(seed: u64) -> JuppRobot {
+    JuppRobot::default_robot(JuppOptions {
+        seed,
+        ..JuppOptions::default()
+    })
+    .expect("robot")
+}
+
+fn support_grid() -> Vec<[f64; 3]> {
+    let mut g = Vec::new();
+    for vx in [-0.3, 0.0, 0.25, 0.5] {
+        for vy in [-0.25, 0.0, 0.25] {
+            for vt in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                g.push([vx, vy, vt]);
+            }
+        }
+    }
+    g
+}
+
+#[test]
+fn a_few_support_speeds_walk_and_go_the_commanded_way() {
+    for (i, v) in [
+        [0.5, 0.0, 0.0],
+        [-0.3, 0.25, 0.0],
+        [0.0, -0.25, 1.0],
+        [0.25, 0.0, -0.5],
+    ]
+    .iter()
+    .enumerate()
+    {
+        let mut r = robot(i as u64);
+        let st = walk(&mut r, 12.0, 6.0, |_| MotionCommand::walk(*v)).expect("walk");
+        assert_eq!(st.fell_at, None, "{v:?} fell");
+        for axis in 0..3 {
+            if v[axis] != 0.0 {
+                assert!(
+                    st.speed[axis] * v[axis] > 0.0,
+                    "{v:?}: measured {:?}",
+                    st.speed
+                );
+            }
+        }
+        // The trunk sways periodically with the gait.
+        assert!(st.periods >= 8);
+        assert!(
+            st.roll_amplitude.0 > 0.005 && st.roll_amplitude.1 < 0.5 * st.roll_amplitude.0,
+            "{st:?}"
+        );
+    }
+}
+
+#[test]
+#[ignore = "60 × 30 s of simulation (about 4 min on 2 cores)"]
+fn every_support_speed_walks_30_s() {
+    let grid = support_grid();
+    let fails: Vec<_> = std::thread::scope(|s| {
+        let hs: Vec<_> = (0..2)
+            .map(|k| {
+                let grid = &grid;
+                s.spawn(move || {
+                    let mut f = Vec::new();
+                    for (i, v) in grid.iter().enumerate().skip(k).step_by(2) {
+                        let mut r = robot(i as u64);
+                        let st =
+                            walk(&mut r, 30.0, 10.0, |_| MotionCommand::walk(*v)).expect("walk");
+                        if let Some(t) = st.fell_at {
+                            f.push((*v, t));
+                        }
+                    }
+                    f
+                })
+            })
+            .collect();
+        hs.into_iter()
+            .flat_map(|h| h.join().expect("thread"))
+            .collect()
+    });
+    assert!(fails.is_empty(), "fell: {fails:?}");
+}
+
+#[test]
+#[ignore = "10 minutes of simulation (about 80 s)"]
+fn walks_through_the_ten_minute_gait_test_sequence() {
+    let keys = gait_test_sequence(600.0);
+    let mut r = robot(1);
+    let st = walk(&mut r, 600.0, 0.0, |t| {
+        MotionCommand::walk(target_at(&keys, t))
+    })
+    .expect("walk");
+    assert_eq!(st.fell_at, None);
+}
+
+#[test]
+#[ignore = "12 × 20 s of simulation"]
+fn commanded_speed_maps_monotonically_to_measured_speed() {
+    for axis in 0..3 {
+        let levels = [-1.0, -0.5, 0.5, 1.0];
+        let mut measured = Vec::new();
+        for (i, l) in levels.iter().enumerate() {
+            let mut v = [0.0; 3];
+            v[axis] = *l;
+            let mut r = robot(i as u64);
+            let st = walk(&mut r, 20.0, 8.0, |_| MotionCommand::walk(v)).expect("walk");
+            assert_eq!(st.fell_at, None, "{v:?}");
+            measured.push(st.speed[axis]);
+        }
+        println!("axis {axis}: commands {levels:?} → measured {measured:?}");
+        assert!(
+            measured.windows(2).all(|w| w[1] > w[0]),
+            "axis {axis}: {measured:?}"
+        );
+    }
+}

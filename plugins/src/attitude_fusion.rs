@@ -9,9 +9,14 @@
 //!    `θ_a = asin(−a_x / g)`, `φ_a = asin(a_y / (g cos θ_a))`. The tilt is not trusted
 //!    in a tick where the accelerometer is saturated or the measured magnitude is off
 //!    from g by more than `accel_gate · g` (impacts, free fall).
-//! 2. **Gyro rates** → tilt rates: with a yaw gyro and `euler_coupling`, the ZYX
-//!    kinematics `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`; without
-//!    one, `φ̇ = p`, `θ̇ = q` (small angles).
+//! 2. **Gyro rates** → tilt rates: with `euler_coupling`, the ZYX kinematics
+//!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`, the yaw rate `r`
+//!    from the yaw gyro or, without one (the paper's robot) and with
+//!    `yaw_rate_from_gait`, from the commanded turning speed
+//!    `gait.speed[2] · RobotInfo::max_speed[2]` while walking; otherwise `φ̇ = p`,
+//!    `θ̇ = q`. Without the coupling, a trunk leaning forward by θ while turning at
+//!    `r` reads a roll rate off by `r tan θ`, which the bias calibration then takes
+//!    for a bias that changes with the turning speed.
 //! 3. Per axis a [`crate::complementary_filter::AxisFilter`]: gyro bias calibrated over
 //!    `bias_window` (2.4 s) windows, complementary filter with crossover
 //!    `time_constant`.
@@ -90,8 +95,11 @@ pub struct AttitudeFusionConfig {
     pub gyro_limit: Option<f64>,
     /// Readings unchanged bit for bit for this long are flagged frozen, s (default 0.5).
     pub frozen_time: f64,
-    /// Use the yaw gyro, if present, for the Euler-rate kinematics (default true).
+    /// Use the yaw rate in the Euler-rate kinematics (default true).
     pub euler_coupling: bool,
+    /// Without a yaw gyro, take the yaw rate from the commanded turning speed
+    /// (default true).
+    pub yaw_rate_from_gait: bool,
 }
 
 impl Default for AttitudeFusionConfig {
@@ -108,6 +116,7 @@ impl Default for AttitudeFusionConfig {
             gyro_limit: Some(300f64.to_radians()),
             frozen_time: 0.5,
             euler_coupling: true,
+            yaw_rate_from_gait: true,
         }
     }
 }
@@ -241,6 +250,18 @@ impl AttitudeFusion {
     /// One tick with IMU reading `imu` over `dt` seconds (a non-positive or NaN `dt`
     /// falls back to the construction period).
     pub fn update(&mut self, imu: &ImuReading, dt: f64) -> (AttitudeEstimate, FusionStatus) {
+        self.update_with_yaw_hint(imu, dt, None)
+    }
+
+    /// Like [`AttitudeFusion::update`], with a yaw rate (rad/s, turning left
+    /// positive) to use in the Euler kinematics when the IMU has no yaw gyro, e.g.
+    /// the commanded turning speed.
+    pub fn update_with_yaw_hint(
+        &mut self,
+        imu: &ImuReading,
+        dt: f64,
+        yaw_hint: Option<f64>,
+    ) -> (AttitudeEstimate, FusionStatus) {
         let dt = if dt.is_finite() && dt > 0.0 {
             dt
         } else {
@@ -250,7 +271,7 @@ impl AttitudeFusion {
         let finite = |x: f64| x.is_finite();
         let accel_finite =
             finite(imu.accel_x) && finite(imu.accel_y) && imu.accel_z.is_none_or(finite);
-        let yaw = imu.gyro_yaw.filter(|r| r.is_finite());
+        let yaw_gyro = imu.gyro_yaw.filter(|r| r.is_finite());
         if !accel_finite
             || !finite(imu.gyro_roll)
             || !finite(imu.gyro_pitch)
@@ -290,7 +311,7 @@ impl AttitudeFusion {
         }
         let gyro_sat = at_limit(imu.gyro_roll, self.cfg.gyro_limit)
             || at_limit(imu.gyro_pitch, self.cfg.gyro_limit)
-            || yaw.is_some_and(|r| at_limit(r, self.cfg.gyro_limit));
+            || yaw_gyro.is_some_and(|r| at_limit(r, self.cfg.gyro_limit));
         if gyro_sat {
             fault |= FAULT_GYRO_SATURATED;
         }
@@ -316,6 +337,10 @@ impl AttitudeFusion {
 
         // Gyro → tilt rates.
         let (p, q) = (imu.gyro_roll, imu.gyro_pitch);
+        let yaw = match imu.gyro_yaw {
+            Some(_) => yaw_gyro,
+            None => yaw_hint.filter(|r| r.is_finite()),
+        };
         let (roll_rate, pitch_rate) = match yaw {
             Some(r) if self.cfg.euler_coupling && finite(p) && finite(q) => {
                 let (sf, cf) = self.estimate.roll.sin_cos();
@@ -367,6 +392,8 @@ impl AttitudeFusion {
 #[derive(Clone, Debug)]
 pub struct AttitudeFusionSensor {
     fusion: AttitudeFusion,
+    /// Yaw rate at normalised turning command 1, rad/s (from the robot at init).
+    max_turn_rate: f64,
 }
 
 impl AttitudeFusionSensor {
@@ -374,6 +401,7 @@ impl AttitudeFusionSensor {
     pub fn new(cfg: AttitudeFusionConfig, dt: f64) -> Self {
         Self {
             fusion: AttitudeFusion::new(cfg, dt),
+            max_turn_rate: 0.0,
         }
     }
 
@@ -393,11 +421,17 @@ impl Sensor for AttitudeFusionSensor {
             return Err(ctx.error(format!("control period {} s is not usable", ctx.control_dt)));
         }
         self.fusion = AttitudeFusion::new(self.fusion.cfg.clone(), ctx.control_dt);
+        let m = ctx.robot.max_speed[2];
+        self.max_turn_rate = if m.is_finite() { m } else { 0.0 };
         Ok(())
     }
 
     fn update(&mut self, obs: &mut Observation, out: &mut [f64]) {
-        let (est, status) = self.fusion.update(&obs.raw.imu, obs.dt);
+        let gait = &obs.raw.gait;
+        let hint = (self.fusion.cfg.yaw_rate_from_gait && gait.walking)
+            .then(|| gait.speed[2].clamp(-1.0, 1.0) * self.max_turn_rate)
+            .filter(|r| r.is_finite());
+        let (est, status) = self.fusion.update_with_yaw_hint(&obs.raw.imu, obs.dt, hint);
         obs.attitude = Some(est);
         let bias = self.fusion.bias();
         let accel = self.fusion.accel_tilt();
@@ -676,10 +710,15 @@ mod tests {
         let mut with = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
         let mut without = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
         let (mut a, mut b) = (AttitudeEstimate::default(), AttitudeEstimate::default());
+        let mut hinted = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
+        let mut h = AttitudeEstimate::default();
         for _ in 0..200 {
             a = with.update(&imu(Some(r)), dt).0;
             b = without.update(&imu(None), dt).0;
+            // No yaw gyro, but the commanded turning rate as a hint: same as the gyro.
+            h = hinted.update_with_yaw_hint(&imu(None), dt, Some(r)).0;
         }
+        assert_eq!(h, a);
         assert!(a.pitch.abs() < 1e-3 && a.pitch_rate.abs() < 1e-3, "{a:?}");
         assert!(
             b.pitch.abs() > 0.05 && (b.pitch_rate - q).abs() < 1e-2,

@@ -148,7 +148,7 @@ impl Default for GaitParams {
             accel_limit: [0.5, 0.5, 1.0],
             start_ramp_s: 3.0,
             resume_ramp_s: 1.5,
-            max_speed: [0.3, 0.15, 1.0],
+            max_speed: [0.26, 0.09, 0.69],
             stop: StopParams::default(),
         }
     }
@@ -344,6 +344,11 @@ impl GaitEngine {
             offsets: [LegInterface::default(); 2],
             in_swing: [false; 2],
         }
+    }
+
+    /// Replaces the parameters, keeping the state.
+    pub fn set_params(&mut self, p: GaitParams) {
+        self.p = p;
     }
 
     /// The parameters.

@@ -518,6 +518,14 @@ impl JuppRobot {
         self.info.gait_frequency = p.frequency_hz;
     }
 
+    /// Replaces the gait parameters keeping the gait's state (phase, speed, mode):
+    /// for experiments that vary e.g. the stop parameters from a snapshot.
+    pub fn set_gait_params_keep_state(&mut self, p: GaitParams) {
+        self.gait.set_params(p);
+        self.info.max_speed = p.max_speed;
+        self.info.gait_frequency = p.frequency_hz;
+    }
+
     /// Sets the model key reported in [`RobotInfo`].
     pub fn set_model_key(&mut self, key: String) {
         self.info.model_key = key;
@@ -777,15 +785,18 @@ impl JuppRobot {
         if !ok {
             return Err(RobotError::Build(format!("bad wall {w:?}")));
         }
+        // The face's normal (pointing at the robot) is (−cos a, +sin a): for a > 0 the
+        // face looks towards the robot's left. The face crosses the initial heading (the
+        // world x axis through the start) at `distance`; the 10 cm thick, 6 m wide box
+        // lies behind the face.
         let a = w.angle_deg.to_radians();
         let th = 0.05;
         let (c, s) = (a.cos(), a.sin());
-        // Face crosses the heading (x axis) at `distance`; box centre behind the face.
-        let centre = Vector3::new(w.distance + th * c, th * s, w.height / 2.0);
+        let centre = Vector3::new(w.distance + th * c, -th * s, w.height / 2.0);
         let col = ColliderBuilder::cuboid(th as Real, 3.0, (w.height / 2.0) as Real)
             .position(Pose::from_parts(
                 rv(&centre),
-                Rotation::from_rotation_z(a as Real),
+                Rotation::from_rotation_z(-a as Real),
             ))
             .friction(0.5);
         self.world.colliders.insert(col);

@@ -2,6 +2,41 @@
 //!
 //! Robots for upright: the simulated Jupp KidSize humanoid on rapier3d and a robot
 //! that replays a CSV log recorded on real hardware.
+//!
+//! ## Jupp (plugin `jupp`)
+//!
+//! - **Body** (`data/jupp.urdf`, primitive shapes, loaded with `rapier3d-urdf` as one
+//!   multibody): 2.30 kg, about 0.59 m tall standing, 19 revolute joints (per leg hip
+//!   yaw/roll/pitch, knee, ankle pitch/roll; per arm shoulder pitch/roll, elbow; a trunk
+//!   pitch joint between trunk and pelvis). Soles 10 cm × 6 cm, friction 0.9. The trunk
+//!   is the multibody root and carries the IMU. Self-contacts are off (legs may pass
+//!   through each other); every link collides with the ground and walls.
+//! - **Framework data** (`data/jupp.ron`): joint roles and order, servo gains and
+//!   limits, IMU mount, push points, gait and IMU parameters. Both files are embedded;
+//!   the plugin config may name other files relative to the scenario directory.
+//! - **Servos** ([`servo`]): rapier `MotorModel::ForceBased` PD, legs 60 N·m/rad,
+//!   0.6 N·m·s/rad, 4 N·m; arms 30, 0.3, 2 N·m; set points rate-limited to 7 rad/s;
+//!   encoders 4096 counts/turn; torque estimate from the PD law.
+//! - **Gait** ([`gait_engine`], [`leg_ik`]): Behnke's leg interface and motion
+//!   primitives, closed-form leg IK, 1.75 Hz (3.5 steps/s), acceleration limits, 3 s
+//!   start ramp, stop with a longer last step and crouch.
+//! - **Sensors** ([`imu_model`], [`foot_sensors`]): dual-axis accelerometer and
+//!   roll/pitch gyros with bandwidth, noise, bias, drift, range and quantisation; foot
+//!   force sensors from contact impulses.
+//! - **Physics**: dt 1 ms, 1 solver iteration, 8 internal PGS iterations, no default
+//!   damping on the free root or the joints.
+//!
+//! ## Measured (2-core VM, shared; commands in the examples' docs)
+//!
+//! - All 60 support speeds (method.md §3) walk 30 s from standstill, noise on
+//!   (`cargo run -p upright-robots --release --example support_grid`: 60 of 60), and
+//!   the 10-minute gait test sequence of [`test_sequence`] walks without a fall
+//!   (`cargo test -p upright-robots --release --test walking -- --ignored`).
+//! - Speed at full command, measured over 12 s of steady walking: 0.26 m/s forward,
+//!   0.09 m/s sideways, 0.69 rad/s turning ([`GaitParams::max_speed`]); backward at
+//!   command −0.3: −0.068 m/s. The map is monotonic on each axis
+//!   (`commanded_speed_maps_monotonically_to_measured_speed`). Full backward command
+//!   (−1) is outside the support grid and falls within 10 s.
 
 pub mod error;
 pub mod foot_sensors;

@@ -102,23 +102,35 @@ fn walks_through_the_ten_minute_gait_test_sequence() {
 }
 
 #[test]
-#[ignore = "12 × 20 s of simulation"]
+#[ignore = "18 × 20 s of simulation"]
 fn commanded_speed_maps_monotonically_to_measured_speed() {
+    // Backward only to the support grid's -0.3 (see the crate docs: full backward
+    // command is not required to walk).
+    let levels: [&[f64]; 3] = [
+        &[-0.3, -0.15, 0.25, 0.5, 0.75, 1.0],
+        &[-1.0, -0.5, -0.25, 0.25, 0.5, 1.0],
+        &[-1.0, -0.5, -0.25, 0.25, 0.5, 1.0],
+    ];
+    let mut problems = Vec::new();
     for axis in 0..3 {
-        let levels = [-1.0, -0.5, 0.5, 1.0];
         let mut measured = Vec::new();
-        for (i, l) in levels.iter().enumerate() {
+        for (i, l) in levels[axis].iter().enumerate() {
             let mut v = [0.0; 3];
             v[axis] = *l;
             let mut r = robot(i as u64);
             let st = walk(&mut r, 20.0, 8.0, |_| MotionCommand::walk(v)).expect("walk");
-            assert_eq!(st.fell_at, None, "{v:?}");
+            if let Some(t) = st.fell_at {
+                problems.push(format!("{v:?} fell at {t} s"));
+            }
             measured.push(st.speed[axis]);
         }
-        println!("axis {axis}: commands {levels:?} → measured {measured:?}");
-        assert!(
-            measured.windows(2).all(|w| w[1] > w[0]),
-            "axis {axis}: {measured:?}"
+        println!(
+            "axis {axis}: commands {:?} → measured {measured:.3?}",
+            levels[axis]
         );
+        if !measured.windows(2).all(|w| w[1] > w[0]) {
+            problems.push(format!("axis {axis} not monotonic: {measured:?}"));
+        }
     }
+    assert!(problems.is_empty(), "{problems:?}");
 }

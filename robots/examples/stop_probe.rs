@@ -1,0 +1,82 @@
+//! Does the gait's stop help after a push? Walking at v_x = 0.5 (command), 20 pushes
+//! spread over the gait phase; from the push on, the command is `stop` with crouch
+//! depth 1 (held to the end), for several last-step factors; falls within 5 s.
+//!
+//! `cargo run -p upright-robots --release --example stop_probe -- POINT IMPULSE [factors,...]`
+
+use std::f64::consts::{PI, TAU};
+
+use upright_core::{Disturbance, MotionCommand, Push, Robot};
+use upright_robots::{GaitParams, JuppOptions, JuppRobot};
+
+fn main() {
+    let a: Vec<String> = std::env::args().skip(1).collect();
+    let point = a.first().cloned().unwrap_or_else(|| "trunk_front".into());
+    let impulse: f64 = a.get(1).and_then(|s| s.parse().ok()).unwrap_or(0.5);
+    let factors: Vec<f64> = a.get(2).map_or(vec![1.0, 1.25, 1.5, 1.75, 2.0], |s| {
+        s.split(',').filter_map(|x| x.parse().ok()).collect()
+    });
+    let walk = MotionCommand::walk([0.5, 0.0, 0.0]);
+    let mut base = JuppRobot::default_robot(JuppOptions::default()).expect("robot");
+    for _ in 0..(10.0 / 0.012) as usize {
+        base.step(&walk).expect("warm-up");
+    }
+    let mut snaps = Vec::new();
+    for j in 0..20 {
+        let target = -PI + TAU * (j as f64 + 0.5) / 20.0;
+        let mut s = base.clone();
+        let mut prev = s.readings().gait.phase;
+        loop {
+            s.step(&walk).expect("to phase");
+            let ph = s.readings().gait.phase;
+            if (target - prev).rem_euclid(TAU) <= (ph - prev).rem_euclid(TAU) {
+                break;
+            }
+            prev = ph;
+        }
+        snaps.push(s);
+    }
+    let run = |snap: &JuppRobot, stop: Option<f64>| -> bool {
+        let mut r = snap.clone();
+        if let Some(f) = stop {
+            let p = GaitParams {
+                stop: upright_robots::StopParams {
+                    last_step_factor: f,
+                    ..Default::default()
+                },
+                ..*r.gait().params()
+            };
+            r.set_gait_params_keep_state(p);
+        }
+        r.apply(&Disturbance::Push(Push {
+            point: point.clone(),
+            impulse,
+            duration: 0.01,
+        }))
+        .expect("push");
+        let cmd = match stop {
+            Some(_) => MotionCommand {
+                stop: true,
+                crouch: 1.0,
+                ..walk
+            },
+            None => walk,
+        };
+        for _ in 0..(5.0 / 0.012) as usize {
+            if r.step(&cmd).is_err() {
+                return true;
+            }
+            let g = r.ground_truth();
+            if g.fallen || g.tilt > 45f64.to_radians() {
+                return true;
+            }
+        }
+        false
+    };
+    let none = snaps.iter().filter(|s| run(s, None)).count();
+    println!("{point} {impulse} N·s: no reflex {none}/20 falls");
+    for f in factors {
+        let n = snaps.iter().filter(|s| run(s, Some(f))).count();
+        println!("  stop at push onset, last-step factor {f}: {n}/20 falls");
+    }
+}

@@ -589,13 +589,8 @@ mod tests {
             );
             assert!(r.rms[0] < 0.5 && r.rms[1] < 0.5, "{:?}", r.rms);
             assert!(r.worst < 1.5, "{}", r.worst);
-            for k in 0..2 {
-                assert!(
-                    (r.bias[k] - bias[k]).abs() < 0.003,
-                    "axis {k}: {} vs {}",
-                    r.bias[k],
-                    bias[k]
-                );
+            for (k, (got, want)) in r.bias.iter().zip(bias).enumerate() {
+                assert!((got - want).abs() < 0.003, "axis {k}: {got} vs {want}");
             }
         }
     }

@@ -191,8 +191,10 @@ mod tests {
 
     #[test]
     fn invalid_grids_are_refused_naming_the_axis() {
-        let mut g = SpeedGrid::default();
-        g.v_y = vec![0.0, 0.0];
+        let mut g = SpeedGrid {
+            v_y: vec![0.0, 0.0],
+            ..SpeedGrid::default()
+        };
         let e = g.validate().expect_err("must fail").to_string();
         assert!(e.contains("v_y") && e.contains("increasing"), "{e}");
         g.v_y = vec![];

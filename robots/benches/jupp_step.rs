@@ -34,7 +34,25 @@ fn bench(c: &mut Criterion) {
             r.step(black_box(&cmd)).expect("step");
         })
     });
-    g.bench_function("rapier_pipeline_step_1ms", |b| {
+    // rapier's share of a walking control tick, timed inside the loop.
+    {
+        let mut r = base.clone();
+        let t0 = std::time::Instant::now();
+        let r0 = r.rapier_seconds();
+        for _ in 0..1000 {
+            r.step(&cmd).expect("step");
+        }
+        let wall = t0.elapsed().as_secs_f64();
+        let rapier = r.rapier_seconds() - r0;
+        println!(
+            "walking 12 s: {:.1} simulated s per wall s, {:.1} µs per 1 ms physics step, rapier PhysicsPipeline::step {:.1} µs ({:.0}%)",
+            12.0 / wall,
+            wall / 12.0 * 1e3,
+            rapier / 12.0 * 1e3,
+            100.0 * rapier / wall
+        );
+    }
+    g.bench_function("rapier_pipeline_step_1ms_frozen_motors", |b| {
         let mut r = base.clone();
         let mut k = 0;
         b.iter(|| {

@@ -3,7 +3,7 @@
 //! steady walking (or standing), a fall being tilt > 45° (or the robot's own
 //! `fallen`) within 5 s of the push. Pushes last 10 ms.
 //!
-//! `cargo run -p upright-robots --release --example push_curve -- [walk|stand] [STEP] [points,...]`
+//! `cargo run -p upright-robots --release --example push_curve -- [walk|stand] [STEP] [points,...] [START]`
 
 use std::f64::consts::{PI, TAU};
 
@@ -32,6 +32,7 @@ fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let walking = args.first().is_none_or(|a| a != "stand");
     let step: f64 = args.get(1).and_then(|s| s.parse().ok()).unwrap_or(0.1);
+    let start: f64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(step);
     let points: Vec<String> = args.get(2).map_or_else(
         || {
             [
@@ -103,9 +104,9 @@ fn main() {
                     for p in chunk {
                         let mut rows = Vec::new();
                         let mut full = 0;
-                        let mut k = 1;
-                        while full < 2 && (k as f64) * step <= 4.0 + 1e-9 {
-                            let impulse = k as f64 * step;
+                        let mut k = 0;
+                        while full < 2 && start + (k as f64) * step <= 4.0 + 1e-9 {
+                            let impulse = start + k as f64 * step;
                             let push = Push {
                                 point: p.clone(),
                                 impulse,

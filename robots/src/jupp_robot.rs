@@ -121,6 +121,8 @@ pub struct JuppRobot {
     ticks: u64,
     readings: RawReadings,
     feet: [ContactSum; 2],
+    /// Wall-clock time spent inside rapier's `PhysicsPipeline::step` (profiling).
+    rapier_time: std::time::Duration,
 }
 
 fn iso(p: &Pose) -> Isometry3<f64> {
@@ -486,6 +488,7 @@ impl JuppRobot {
                 ..RawReadings::default()
             },
             feet: [ContactSum::default(); 2],
+            rapier_time: std::time::Duration::ZERO,
         };
         r.imu_vel = r.imu_point_velocity();
         // Settle the sensor filters on the standing state.
@@ -586,6 +589,12 @@ impl JuppRobot {
         self.world.step();
     }
 
+    /// Wall-clock time spent so far inside rapier's `PhysicsPipeline::step`, s (for
+    /// profiling; not part of the simulated state).
+    pub fn rapier_seconds(&self) -> f64 {
+        self.rapier_time.as_secs_f64()
+    }
+
     /// Sum of the masses of the simulated links, kg.
     pub fn physics_mass(&self) -> f64 {
         self.sh
@@ -676,7 +685,9 @@ impl JuppRobot {
         if end_push {
             self.push = None;
         }
+        let t0 = std::time::Instant::now();
         self.world.step();
+        self.rapier_time += t0.elapsed();
         // IMU: acceleration of the sensor point by finite differences.
         let v = self.imu_point_velocity();
         let a = (v - self.imu_vel) / dt;

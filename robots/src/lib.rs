@@ -37,6 +37,22 @@
 //!   command −0.3: −0.068 m/s. The map is monotonic on each axis
 //!   (`commanded_speed_maps_monotonically_to_measured_speed`). Full backward command
 //!   (−1) is outside the support grid and falls within 10 s.
+//! - Without reflexes, walking at command v_x = 0.5, 10 ms pushes, 20 per level over
+//!   the gait phase, fall = tilt > 45° within 5 s
+//!   (`cargo run -p upright-robots --release --example push_curve -- walk 0.1`), falls
+//!   out of 20 at 0.1 … N·s:
+//!   trunk_front 0.3: 0, 0.4: 14, 0.5: 20; trunk_rear 0.3: 0, 0.4: 1, 0.5: 20;
+//!   trunk_left 0.2: 0, 0.3: 8, 0.4: 11, 0.5: 15, 0.6: 19, 0.7: 20; trunk_right 0.1: 0,
+//!   0.2: 1, 0.3: 8, 0.4: 11, 0.5: 14, 0.6: 19, 0.7: 20; arm_front 0.3: 0, 0.4: 2,
+//!   0.5: 19, 0.6: 20; arm_rear 0.4: 0, 0.5: 16, 0.6: 19, 0.7: 20.
+//!   Standing (gait stopped), the same pushes are deterministic (the standing robot
+//!   does not change between push times): no fall up to, and 20/20 from,
+//!   trunk_front 0.6, trunk_rear 0.5, trunk_left 0.7, trunk_right 0.7, arm_front 0.7,
+//!   arm_rear 0.5 N·s (`push_curve -- stand 0.1`).
+//! - Speed (`cargo bench -p upright-robots --bench jupp_step`): a 12 ms control tick
+//!   of walking takes 1.46 ms, 8.3 simulated seconds per wall second, 120 µs per 1 ms
+//!   physics step, of which rapier's `PhysicsPipeline::step` is 119.7 µs (≈100%).
+//!   Cloning a snapshot takes 11 µs.
 
 pub mod error;
 pub mod foot_sensors;

@@ -37,8 +37,12 @@ use crate::leg_ik::LegInterface;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StopParams {
-    /// Length of the last step relative to a normal step (default 1.5; design.md:
-    /// 1.0/1.25/1.5/1.75/2.0 gave 18/12/4/2/18 front falls out of 20).
+    /// Length of the last step relative to a normal step (default 1.75). Measured
+    /// with the `stop_probe` example (walking at command v_x = 0.5, stop with crouch 1
+    /// from the push on, falls out of 20): trunk_front 0.4 N·s: none 14, factor
+    /// 1.0/1.25/1.5/1.75/2.0 → 20/17/17/0/6; trunk_front 0.45: none 20, 1.5/1.75/2.0 →
+    /// 20/15/14; trunk_rear 0.45: none 7, → 11/4/3; trunk_left 0.4: none 11, no factor
+    /// below 11 (a sagittal stop cannot catch a sideways push).
     pub last_step_factor: f64,
     /// A swing further along than this fraction when the stop arrives finishes as a
     /// normal step and the *next* swing is the last step (default 0.5).
@@ -61,7 +65,7 @@ pub struct StopParams {
 impl Default for StopParams {
     fn default() -> Self {
         Self {
-            last_step_factor: 1.5,
+            last_step_factor: 1.75,
             late_swing_limit: 0.5,
             crouch_extension: 0.15,
             crouch_trunk_pitch: 0.3,

@@ -5,6 +5,7 @@
 
 pub mod error;
 pub mod experiment;
+pub mod learn;
 pub mod output_files;
 pub mod plot;
 pub mod single_run;

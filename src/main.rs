@@ -61,6 +61,24 @@ enum Command {
         #[arg(long, value_parser = parse_shard, default_value = "1/1")]
         shard: (usize, usize),
     },
+    /// Learn an attitude model: walk the gait test sequence and write the model file.
+    Learn {
+        /// Learning scenario (default: the built-in one for Jupp,
+        /// scenarios/learn_jupp.ron).
+        scenario: Option<PathBuf>,
+        /// Robot plugin to learn on (default: the scenario's, jupp).
+        #[arg(long)]
+        robot: Option<String>,
+        /// Output model file (default out/<scenario name>/attitude_model.ron).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Seed overriding the scenario's.
+        #[arg(long)]
+        seed: Option<u64>,
+        /// Length of the gait test sequence, s (default: the scenario's, 600).
+        #[arg(long)]
+        duration: Option<f64>,
+    },
     /// Join the shard directories of one experiment and write its outputs.
     Merge {
         /// The experiment's scenario file.
@@ -110,6 +128,13 @@ fn main() -> ExitCode {
             threads,
             shard,
         }) => cmd_run(scenario, out, seed, quick, threads, shard),
+        Some(Command::Learn {
+            scenario,
+            robot,
+            out,
+            seed,
+            duration,
+        }) => cmd_learn(scenario, robot, out, seed, duration),
         Some(Command::Merge {
             scenario,
             dirs,
@@ -218,6 +243,55 @@ fn cmd_run(
     let result = run_single(&s, &opts)?;
     print!("{}", format_summary(&result.summary));
     println!("  wrote {}", result.out_dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_learn(
+    scenario: Option<PathBuf>,
+    robot: Option<String>,
+    out: Option<PathBuf>,
+    seed: Option<u64>,
+    duration: Option<f64>,
+) -> Result<ExitCode, AppError> {
+    let s = upright::learn::load_learn_scenario(scenario.as_deref())?;
+    let opts = upright::learn::LearnOptions {
+        robot,
+        out,
+        seed,
+        sequence_s: duration,
+        progress: true,
+    };
+    let o = upright::learn::learn(&s, &opts)?;
+    let r = &o.report;
+    println!(
+        "learned {} support models from {} of {} gait periods ({} mirrored) in {:.1} s simulated, {:.1} s wall; learner state {} kB",
+        r.models.len(),
+        r.periods_used,
+        r.periods_seen,
+        r.mirrored_periods,
+        o.simulated_s,
+        o.wall_s,
+        o.learner_bytes / 1024
+    );
+    for (reason, n) in r.skipped.iter().filter(|(_, n)| *n > 0) {
+        println!("  skipped {n} period(s): {reason}");
+    }
+    let low: Vec<_> = r.insufficient().collect();
+    if !low.is_empty() {
+        println!(
+            "  {} support model(s) got less than {} periods' weight:",
+            low.len(),
+            r.min_weight
+        );
+        for m in low {
+            println!(
+                "    ({:+.2}, {:+.2}, {:+.2}): weight {:.1}, {} periods",
+                m.speed[0], m.speed[1], m.speed[2], m.weight, m.periods
+            );
+        }
+    }
+    let size = std::fs::metadata(&o.path).map(|m| m.len()).unwrap_or(0);
+    println!("wrote {} ({} kB)", o.path.display(), size / 1024);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -256,6 +256,8 @@ pub struct Scenario {
     /// The experiment section, as RON text, for the experiment runner (`None` for a
     /// single run).
     pub experiment: Option<ConfigSource>,
+    /// The learning section, as RON text, for `upright learn` (`None`: defaults).
+    pub learn: Option<ConfigSource>,
 }
 
 #[derive(Deserialize)]
@@ -289,6 +291,8 @@ struct RawScenario<'a> {
     outputs: Outputs,
     #[serde(default, borrow)]
     experiment: Option<&'a RawValue>,
+    #[serde(default, borrow)]
+    learn: Option<&'a RawValue>,
 }
 
 fn default_control_dt() -> f64 {
@@ -377,6 +381,7 @@ impl Scenario {
             judge: raw.judge,
             outputs: raw.outputs,
             experiment: raw.experiment.map(|r| source_of(Some(r))),
+            learn: raw.learn.map(|r| source_of(Some(r))),
         };
         scenario
             .validate()

@@ -131,7 +131,7 @@ fn main() {
             .collect::<Vec<_>>()
     });
     for (p, rows) in results {
-        let line: Vec<String> = rows.iter().map(|(i, f)| format!("{i:.2}:{f}")).collect();
+        let line: Vec<String> = rows.iter().map(|(i, f)| format!("{i:.3}:{f}")).collect();
         let first = rows.iter().find(|r| r.1 > 0).map_or(f64::NAN, |r| r.0);
         let all = rows
             .iter()

@@ -24,6 +24,17 @@ fn main() {
             std::process::exit(1);
         }
     };
+    let i = r.info();
+    println!(
+        "{} {}: max_speed {:?}, gait {} Hz, CoM height {:.3} m, {} joints, push points {:?}",
+        i.name,
+        i.model_key,
+        i.max_speed,
+        i.gait_frequency,
+        i.com_height,
+        i.joint_names.len(),
+        i.push_points
+    );
     let cmd = MotionCommand {
         stop,
         ..MotionCommand::walk(target)

@@ -37,14 +37,26 @@
 //!   command −0.3: −0.068 m/s. The map is monotonic on each axis
 //!   (`commanded_speed_maps_monotonically_to_measured_speed`). Full backward command
 //!   (−1) is outside the support grid and falls within 10 s.
+//! - Trunk sway is periodic with the gait (`support_grid -- 30 7,22,24,27,37,52`):
+//!   roll amplitude (half peak-to-peak per period, mean ± sd over periods) 2.95±0.05°
+//!   at v = (−0.3, 0, 0), 3.12±0.03° standing in place, 3.08±0.08° at (0.25, 0, 0),
+//!   2.96±0.07° at (0.5, 0, 0), 3.11±0.04° at (0, 0.25, 0), 2.98±0.11° at (0, 0, 1);
+//!   pitch 0.85, 0.53, 1.33, 1.88, 0.67, 2.97°; the rms over the phase of the
+//!   cycle-to-cycle standard deviation is 0.09–0.15° (roll) and 0.08–0.16° (pitch).
 //! - Without reflexes, walking at command v_x = 0.5, 10 ms pushes, 20 per level over
-//!   the gait phase, fall = tilt > 45° within 5 s
-//!   (`cargo run -p upright-robots --release --example push_curve -- walk 0.1`), falls
-//!   out of 20 at 0.1 … N·s:
-//!   trunk_front 0.3: 0, 0.4: 14, 0.5: 20; trunk_rear 0.3: 0, 0.4: 1, 0.5: 20;
-//!   trunk_left 0.2: 0, 0.3: 8, 0.4: 11, 0.5: 15, 0.6: 19, 0.7: 20; trunk_right 0.1: 0,
-//!   0.2: 1, 0.3: 8, 0.4: 11, 0.5: 14, 0.6: 19, 0.7: 20; arm_front 0.3: 0, 0.4: 2,
-//!   0.5: 19, 0.6: 20; arm_rear 0.4: 0, 0.5: 16, 0.6: 19, 0.7: 20.
+//!   the gait phase, fall = tilt > 45° (or `fallen`) within 5 s (`push_curve -- walk
+//!   0.1`, and `push_curve -- walk 0.025 trunk_front,trunk_rear,arm_front,arm_rear
+//!   0.3` for the finer levels), falls out of 20:
+//!
+//!   | N·s | 0.30 | 0.325 | 0.35 | 0.375 | 0.40 | 0.425 | 0.45 | 0.475 | 0.50 | 0.525 | 0.55 | 0.575 | 0.60 | 0.70 |
+//!   | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |
+//!   | trunk_front | 0 | 0 | 1 | 1 | 14 | 20 | 20 | | | | | | | |
+//!   | trunk_rear | 0 | 0 | 0 | 0 | 1 | 2 | 7 | 17 | 20 | 20 | | | | |
+//!   | arm_front | 0 | 0 | 1 | 1 | 2 | 11 | 17 | 19 | 19 | 20 | 20 | | | |
+//!   | arm_rear | 0 | 0 | 1 | 1 | 0 | 3 | 6 | 9 | 16 | 17 | 18 | 20 | 19 | |
+//!
+//!   Sideways, at 0.1 N·s steps: trunk_left 0.2: 0, 0.3: 8, 0.4: 11, 0.5: 15, 0.6: 19,
+//!   0.7: 20; trunk_right 0.1: 0, 0.2: 1, 0.3: 8, 0.4: 11, 0.5: 14, 0.6: 19, 0.7: 20.
 //!   Standing (gait stopped), the same pushes are deterministic (the standing robot
 //!   does not change between push times): no fall up to, and 20/20 from,
 //!   trunk_front 0.6, trunk_rear 0.5, trunk_left 0.7, trunk_right 0.7, arm_front 0.7,

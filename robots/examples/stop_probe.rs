@@ -36,7 +36,7 @@ fn main() {
         }
         snaps.push(s);
     }
-    let run = |snap: &JuppRobot, stop: Option<f64>| -> bool {
+    let run_t = |snap: &JuppRobot, stop: Option<f64>| -> Option<f64> {
         let mut r = snap.clone();
         if let Some(f) = stop {
             let p = GaitParams {
@@ -62,19 +62,32 @@ fn main() {
             },
             None => walk,
         };
+        let t0 = r.time();
         for _ in 0..(5.0 / 0.012) as usize {
             if r.step(&cmd).is_err() {
-                return true;
+                return Some(r.time() - t0);
             }
             let g = r.ground_truth();
             if g.fallen || g.tilt > 45f64.to_radians() {
-                return true;
+                return Some(r.time() - t0);
             }
         }
-        false
+        None
     };
-    let none = snaps.iter().filter(|s| run(s, None)).count();
-    println!("{point} {impulse} N·s: no reflex {none}/20 falls");
+    let run = |snap: &JuppRobot, stop: Option<f64>| run_t(snap, stop).is_some();
+    let mut delays: Vec<f64> = snaps.iter().filter_map(|s| run_t(s, None)).collect();
+    delays.sort_by(f64::total_cmp);
+    let none = delays.len();
+    let median = if delays.is_empty() {
+        f64::NAN
+    } else {
+        delays[delays.len() / 2]
+    };
+    println!(
+        "{point} {impulse} N·s: no reflex {none}/20 falls, median time from push to fall {median:.2} s (range {:.2}–{:.2} s)",
+        delays.first().copied().unwrap_or(f64::NAN),
+        delays.last().copied().unwrap_or(f64::NAN)
+    );
     for f in factors {
         let n = snaps.iter().filter(|s| run(s, Some(f))).count();
         println!("  stop at push onset, last-step factor {f}: {n}/20 falls");

@@ -57,6 +57,9 @@
 //!
 //!   Sideways, at 0.1 N·s steps: trunk_left 0.2: 0, 0.3: 8, 0.4: 11, 0.5: 15, 0.6: 19,
 //!   0.7: 20; trunk_right 0.1: 0, 0.2: 1, 0.3: 8, 0.4: 11, 0.5: 14, 0.6: 19, 0.7: 20.
+//!   Falls develop slowly in the sagittal plane and fast sideways (`stop_probe`):
+//!   trunk_front 0.4 N·s, median 2.56 s from push to fall (1.36–4.21 s); trunk_left
+//!   0.4 N·s, median 0.74 s (0.64–2.36 s).
 //!   Standing (gait stopped), the same pushes are deterministic (the standing robot
 //!   does not change between push times): no fall up to, and 20/20 from,
 //!   trunk_front 0.6, trunk_rear 0.5, trunk_left 0.7, trunk_right 0.7, arm_front 0.7,

@@ -370,7 +370,7 @@ impl JuppRobot {
                 .get_multibody_mut(mb)
                 .ok_or_else(|| urdf_err("multibody missing".into()))?;
             // Initial joint angles.
-            let mut disp = vec![0.0 as Real; mbody.ndofs()];
+            let mut disp: Vec<Real> = vec![0.0; mbody.ndofs()];
             for (i, &l) in joint_links.iter().enumerate() {
                 if let Some(link) = mbody.link(l) {
                     disp[link.assembly_id()] = goals[i] as Real;

@@ -165,7 +165,7 @@ fn unknown_push_point_is_an_error() {
             impulse: 1.0,
             duration: 0.01,
         }))
-        .unwrap_err();
+        .expect_err("must be an error");
     assert!(matches!(e, RobotError::UnknownPushPoint { .. }), "{e}");
 }
 

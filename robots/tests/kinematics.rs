@@ -107,20 +107,20 @@ fn knee_bends_forward_and_straight_leg_is_reachable() {
 #[test]
 fn description_errors_name_file_and_field() {
     let bad = JUPP_RON.replace("sole_size: (0.10, 0.06)", "sole_size: (-0.10, 0.06)");
-    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    let e = JuppDescription::parse(&bad, "my.ron").expect_err("must be an error");
     let msg = e.to_string();
     assert!(msg.contains("my.ron") && msg.contains("sole_size"), "{msg}");
     let bad = JUPP_RON.replace("trunk_link:", "trunk_lnk:");
-    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    let e = JuppDescription::parse(&bad, "my.ron").expect_err("must be an error");
     assert!(matches!(e, RobotsError::Parse { .. }), "{e}");
     assert!(e.to_string().contains("my.ron:"), "{e}");
     let bad = JUPP_RON.replace("stiffness: 60.0", "stiffness: 0.0");
-    let e = JuppDescription::parse(&bad, "my.ron").unwrap_err();
+    let e = JuppDescription::parse(&bad, "my.ron").expect_err("must be an error");
     assert!(e.to_string().contains("leg_servo.stiffness"), "{e}");
     let urdf = JUPP_URDF.replace("name=\"l_knee\"", "name=\"l_knee_x\"");
     let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
     let u = parse_urdf(&urdf, "x.urdf").expect("urdf parses");
-    let e = KinematicTree::new(&u, &desc, "x.urdf").unwrap_err();
+    let e = KinematicTree::new(&u, &desc, "x.urdf").expect_err("must be an error");
     assert!(
         e.to_string().contains("x.urdf") && e.to_string().contains("l_knee"),
         "{e}"

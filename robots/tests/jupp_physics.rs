@@ -262,3 +262,41 @@ fn stop_crouches_and_resumes() {
     assert!(!r.ground_truth().fallen);
     assert!(r.readings().gait.speed[0] > 0.3, "speed ramps back up");
 }
+
+#[test]
+fn imu_and_truth_signs_agree_after_a_side_push() {
+    // trunk_left pushes to the right (−y): the trunk leans right, roll > 0.
+    let mut r = robot(8);
+    run(&mut r, &stand(), 2.0);
+    let roll0 = r.ground_truth().roll;
+    r.apply(&Disturbance::Push(Push {
+        point: "trunk_left".into(),
+        impulse: 0.4,
+        duration: 0.01,
+    }))
+    .expect("push");
+    let (mut max_gyro, mut max_roll, mut gyro_int) = (0.0f64, 0.0f64, 0.0);
+    for _ in 0..12 {
+        r.step(&stand()).expect("step");
+        let g = r.ground_truth();
+        max_roll = max_roll.max(g.roll - roll0);
+        max_gyro = max_gyro.max(r.readings().imu.gyro_roll);
+        gyro_int += r.readings().imu.gyro_roll * 0.012;
+    }
+    assert!(max_roll > 0.02, "leans right: {max_roll}");
+    assert!(max_gyro > 0.3, "gyro sees the roll rate: {max_gyro}");
+    let g = r.ground_truth();
+    assert!(
+        (gyro_int - (g.roll - roll0)).abs() < 0.3 * max_roll,
+        "∫gyro {gyro_int} vs Δroll {}",
+        g.roll - roll0
+    );
+    // Leaning right, the accelerometer's y reads +g·sin(roll) (slowly moving trunk).
+    run(&mut r, &stand(), 0.0);
+    let imu = r.readings().imu;
+    assert!(
+        imu.accel_y * g.roll > 0.0 || g.roll.abs() < 0.01,
+        "{imu:?} roll {}",
+        g.roll
+    );
+}

@@ -68,6 +68,13 @@
 //!   of walking takes 1.46 ms, 8.3 simulated seconds per wall second, 120 µs per 1 ms
 //!   physics step, of which rapier's `PhysicsPipeline::step` is 119.7 µs (≈100%).
 //!   Cloning a snapshot takes 11 µs.
+//! - rapier facts re-checked on this model: with `MotorModel::AccelerationBased` and
+//!   the same gains the standing robot collapses within 2 s; leaving rapier's default
+//!   0.1 damping on the free root's angular DOFs makes the walking robot survive the
+//!   0.4 N·s front push 20/20 times instead of falling 14/20 (it is zeroed here); a
+//!   force held for n physics steps with `add_force` delivers n·F·dt exactly
+//!   (`push_delivers_exact_impulse`, within 0.3%); a clone with a fresh
+//!   `PhysicsPipeline` continues bit-identically (`tests/snapshot.rs`).
 
 pub mod error;
 pub mod foot_sensors;

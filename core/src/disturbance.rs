@@ -29,15 +29,22 @@ impl Push {
     }
 }
 
-/// A fixed wall the robot may walk into: a box standing on the ground.
+/// A fixed wall the robot may walk into: a box standing on the ground, placed
+/// relative to the robot's trunk position and heading at the moment it is applied
+/// (at the start of a run: the start position and initial heading).
+///
+/// The wall face crosses the heading line `distance` ahead of the trunk. Its normal,
+/// pointing back at the robot, is `(−cos a, +sin a)` in the heading frame (x ahead,
+/// y left) with `a = angle_deg`: for `a > 0` the face looks towards the robot's left,
+/// and the wall is nearer on the robot's right.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Wall {
-    /// Distance along the robot's initial heading from the robot's start position to
-    /// the point where the wall face crosses that heading, m.
+    /// Distance along the robot's heading from the trunk to the point where the wall
+    /// face crosses the heading line, m.
     pub distance: f64,
-    /// Angle between the wall face's normal and the robot's initial heading, degrees;
-    /// 0 walks head-on into the wall, positive turns the wall face towards the left.
+    /// Angle between the wall face's normal and the robot's heading, degrees; 0 walks
+    /// head-on into the wall, positive turns the wall face towards the left.
     pub angle_deg: f64,
     /// Wall height, m.
     #[serde(default = "Wall::default_height")]

@@ -29,6 +29,11 @@ pub struct GroundTruth {
     pub cop: Option<[f64; 2]>,
     /// Height of the trunk origin above the ground, m.
     pub trunk_height: f64,
+    /// Trunk origin position, world frame, m (NaN if unknown).
+    pub trunk_position: [f64; 3],
+    /// Trunk heading: angle of the trunk's x axis projected on the ground, about the
+    /// world z axis, rad (positive: turned left; NaN if unknown).
+    pub trunk_yaw: f64,
     /// The robot's own judgement of a fall (see the robot's documentation); the run's
     /// judge also applies the scenario's tilt limit.
     pub fallen: bool,

@@ -5,7 +5,7 @@ use std::io::Write;
 use crate::ground_truth::GroundTruth;
 
 /// Ground-truth columns appended after the pipeline's signals (prefix `truth.`).
-pub const TRUTH_COLUMNS: [&str; 14] = [
+pub const TRUTH_COLUMNS: [&str; 17] = [
     "truth.roll",
     "truth.pitch",
     "truth.tilt",
@@ -20,6 +20,9 @@ pub const TRUTH_COLUMNS: [&str; 14] = [
     "truth.cop_x",
     "truth.cop_y",
     "truth.fallen",
+    "truth.trunk_x",
+    "truth.trunk_y",
+    "truth.trunk_yaw",
 ];
 
 /// A recorded time series: column names and one row per control tick.
@@ -74,6 +77,9 @@ impl TimeSeries {
             cop[0],
             cop[1],
             f64::from(u8::from(truth.fallen)),
+            truth.trunk_position[0],
+            truth.trunk_position[1],
+            truth.trunk_yaw,
         ]);
     }
 

@@ -23,6 +23,24 @@ pub trait Kinematics: Send + Sync + Debug {
     /// its origin at the centre of the sole's bottom face, x forward, z out of the
     /// foot (up when the foot is flat).
     fn soles_in_trunk(&self, q: &[f64]) -> [Isometry3<f64>; 2];
+    /// Both at once, from one forward-kinematics pass: the centre of mass and the
+    /// left and right sole poses, trunk frame. The default calls the two methods;
+    /// robots should override it to share the pass (it runs every control tick).
+    fn body_in_trunk(&self, q: &[f64]) -> BodyKinematics {
+        BodyKinematics {
+            com: self.com_in_trunk(q),
+            soles: self.soles_in_trunk(q),
+        }
+    }
+}
+
+/// The result of [`Kinematics::body_in_trunk`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BodyKinematics {
+    /// Whole-body centre of mass in the trunk frame, m.
+    pub com: [f64; 3],
+    /// Left and right sole frames in the trunk frame.
+    pub soles: [Isometry3<f64>; 2],
 }
 
 /// Size of a rectangular sole, centred on its sole frame.

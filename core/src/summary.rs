@@ -320,7 +320,9 @@ impl RunJudge {
             tilt_limit_time_s: self.tilt_limit_time,
             max_tilt_deg: self.max_tilt,
             rms_trunk_rate_deg_s: if self.rate_ticks > 0 {
-                (self.rate_sq_sum / self.rate_ticks as f64).sqrt().to_degrees()
+                (self.rate_sq_sum / self.rate_ticks as f64)
+                    .sqrt()
+                    .to_degrees()
             } else {
                 0.0
             },

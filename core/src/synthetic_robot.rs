@@ -186,6 +186,8 @@ impl Robot for SyntheticRobot {
             com_velocity: [0.0; 3],
             cop: Some([0.0, 0.0]),
             trunk_height: self.cfg.length * tilt.cos(),
+            trunk_position: [0.0, 0.0, self.cfg.length * tilt.cos()],
+            trunk_yaw: 0.0,
             fallen: tilt > 1.2,
             body_contact: tilt > 1.2,
         }

@@ -219,7 +219,8 @@ impl CapturePointIndicator {
         }
         let frame = GroundFrame::from_observation(obs);
         self.state.attitude_source = Some(frame.source);
-        let soles = kin.soles_in_trunk(q).map(|s| frame.pose(&s));
+        let body = kin.body_in_trunk(q);
+        let soles = body.soles.map(|s| frame.pose(&s));
         let feet = if self.has_feet {
             obs.raw.feet.as_ref()
         } else {
@@ -233,7 +234,7 @@ impl CapturePointIndicator {
         } else {
             None
         };
-        let com_trunk = kin.com_in_trunk(q);
+        let com_trunk = body.com;
         let Some(com) = self
             .estimator
             .update(&frame, com_trunk, &soles, &support, accel)

@@ -434,6 +434,15 @@ impl Robot for LipmDouble {
             com_velocity: [self.v.x, self.v.y, 0.0],
             cop: Some([stance.x, stance.y]),
             trunk_height: trunk.translation.vector.z,
+            trunk_position: [
+                trunk.translation.x,
+                trunk.translation.y,
+                trunk.translation.z,
+            ],
+            trunk_yaw: {
+                let x = trunk.rotation * Vector3::x();
+                x.y.atan2(x.x)
+            },
             fallen: self.fallen,
             body_contact: self.fallen,
         }

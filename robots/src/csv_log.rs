@@ -482,6 +482,8 @@ impl Robot for CsvLogRobot {
             com_velocity: [f64::NAN; 3],
             cop: None,
             trunk_height: f64::NAN,
+            trunk_position: [f64::NAN; 3],
+            trunk_yaw: f64::NAN,
             fallen: false,
             body_contact: false,
         }

@@ -796,18 +796,28 @@ impl JuppRobot {
         if !ok {
             return Err(RobotError::Build(format!("bad wall {w:?}")));
         }
-        // The face's normal (pointing at the robot) is (−cos a, +sin a): for a > 0 the
-        // face looks towards the robot's left. The face crosses the initial heading (the
-        // world x axis through the start) at `distance`; the 10 cm thick, 6 m wide box
-        // lies behind the face.
+        // In the robot's heading frame at the time the wall is placed (trunk position,
+        // trunk yaw): the face's normal (pointing at the robot) is (−cos a, +sin a), so
+        // for a > 0 the face looks towards the robot's left. The face crosses the
+        // heading line at `distance` ahead of the trunk; the 10 cm thick, 6 m wide box
+        // lies behind the face. At t = 0 this is the world x axis through the start.
+        let truth = self.ground_truth();
+        let yaw = if truth.trunk_yaw.is_finite() {
+            truth.trunk_yaw
+        } else {
+            0.0
+        };
+        let [px, py, _] = truth.trunk_position;
         let a = w.angle_deg.to_radians();
         let th = 0.05;
         let (c, s) = (a.cos(), a.sin());
-        let centre = Vector3::new(w.distance + th * c, -th * s, w.height / 2.0);
+        let local = Vector3::new(w.distance + th * c, -th * s, 0.0);
+        let heading = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), yaw);
+        let centre = Vector3::new(px, py, w.height / 2.0) + heading * local;
         let col = ColliderBuilder::cuboid(th as Real, 3.0, (w.height / 2.0) as Real)
             .position(Pose::from_parts(
                 rv(&centre),
-                Rotation::from_rotation_z(-a as Real),
+                Rotation::from_rotation_z((yaw - a) as Real),
             ))
             .friction(0.5);
         self.world.colliders.insert(col);
@@ -849,6 +859,11 @@ impl Robot for JuppRobot {
             com_velocity: [comv.x, comv.y, comv.z],
             cop: contacts.cop().map(|c| [c[0], c[1]]),
             trunk_height: h,
+            trunk_position: [trunk.translation.x, trunk.translation.y, h],
+            trunk_yaw: {
+                let x = trunk.rotation * Vector3::x();
+                x.y.atan2(x.x)
+            },
             fallen,
             body_contact,
         }

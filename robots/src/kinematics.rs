@@ -173,17 +173,45 @@ impl JuppKinematics {
     }
 }
 
+thread_local! {
+    /// Per-thread scratch for the link poses, so forward kinematics allocates only on
+    /// a thread's first call (the kinematics is shared between threads by `Arc`).
+    static POSES: std::cell::RefCell<Vec<Isometry3<f64>>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
+impl JuppKinematics {
+    fn with_poses<R>(&self, q: &[f64], f: impl FnOnce(&[Isometry3<f64>]) -> R) -> R {
+        POSES.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut poses) => {
+                self.tree.link_poses(q, &mut poses);
+                f(&poses)
+            }
+            // Re-entrant call (cannot happen today): fall back to a fresh buffer.
+            Err(_) => {
+                let mut poses = Vec::with_capacity(self.tree.links.len());
+                self.tree.link_poses(q, &mut poses);
+                f(&poses)
+            }
+        })
+    }
+}
+
 impl Kinematics for JuppKinematics {
     fn com_in_trunk(&self, q: &[f64]) -> [f64; 3] {
-        let mut poses = Vec::with_capacity(self.tree.links.len());
-        self.tree.link_poses(q, &mut poses);
-        let c = self.tree.com_from_poses(&poses);
-        [c.x, c.y, c.z]
+        self.body_in_trunk(q).com
     }
 
     fn soles_in_trunk(&self, q: &[f64]) -> [Isometry3<f64>; 2] {
-        let mut poses = Vec::with_capacity(self.tree.links.len());
-        self.tree.link_poses(q, &mut poses);
-        self.tree.feet.map(|f| poses[f] * self.tree.sole_offset)
+        self.body_in_trunk(q).soles
+    }
+
+    fn body_in_trunk(&self, q: &[f64]) -> upright_core::BodyKinematics {
+        self.with_poses(q, |poses| {
+            let c = self.tree.com_from_poses(poses);
+            upright_core::BodyKinematics {
+                com: [c.x, c.y, c.z],
+                soles: self.tree.feet.map(|f| poses[f] * self.tree.sole_offset),
+            }
+        })
     }
 }

@@ -16,11 +16,16 @@
 //!    default, or the larger absolute value ([`PlaneNorm`]); `τ'_p = sig(δ_p)` (11b);
 //!    `τ' = max(τ'_l, τ'_s)` (12); `τ = max(ζ τ' + (1 − ζ) τ_{t−1}, γ τ_{t−1})` (13).
 //!
-//! While the gait is not stepping (standing, stopped by a reflex) the phase does not
-//! advance and the periodic model does not apply: *(reading, not in the paper)* each
-//! sensor is compared with its phase average instead, `μ̄ = a_0` and
+//! While the gait is not stepping (standing, stopped and crouched by a reflex) the
+//! phase does not advance and the periodic model does not apply; nor does it during
+//! the first `resume_periods` gait periods after stepping (re)starts, while the gait
+//! ramps its amplitude in (the paper blocks the stop reflex then "to allow for
+//! reinitialization of stability detection"). *(Reading, not in the paper:)* in these
+//! ticks only the rates are compared, each with its phase average, `μ̄ = a_0` and
 //! `σ̄ = sqrt(mean_Θ σ² + mean_Θ (μ − μ̄)²)` ([`SpeedModel::phase_average`]), the
-//! spread of the walking data around its mean.
+//! spread of the walking data around its mean; the tilts are not compared (their
+//! deviation measures the posture — a crouch leans the trunk forward — not motion),
+//! so a robot standing still reads stable and a robot shaken while standing does not.
 //!
 //! A tick without a usable attitude (no estimate, NaN/∞, NaN phase) gives no evidence:
 //! τ decays with γ and `input_fault` is set.
@@ -78,6 +83,8 @@ pub struct DetectorParams {
     pub bins: usize,
     /// What counts as a clean period.
     pub period: PeriodLimits,
+    /// Gait periods after stepping (re)starts in which only the rates are compared.
+    pub resume_periods: u32,
 }
 
 /// One tick's result.
@@ -101,6 +108,9 @@ pub struct DetectorOutput {
     pub input_fault: bool,
     /// Whether the gait was stepping (periodic model) or not (phase average).
     pub walking: bool,
+    /// Whether the periodic model was applied (stepping, and the re-initialisation
+    /// periods after a start are over).
+    pub periodic: bool,
 }
 
 /// The detector state. `Clone` copies everything (the model is shared).
@@ -115,6 +125,8 @@ pub struct AttitudeDetector {
     filter: RecursiveFilter,
     mean_bins: [Vec<f64>; SENSOR_COUNT],
     was_walking: Option<bool>,
+    /// Periods still to go before the periodic model applies again.
+    resume_left: u32,
 }
 
 impl AttitudeDetector {
@@ -132,6 +144,7 @@ impl AttitudeDetector {
             model,
             speed_model,
             standing,
+            resume_left: params.resume_periods,
             p: params,
             was_walking: None,
         }
@@ -192,20 +205,27 @@ impl AttitudeDetector {
         if ev.new_period || started {
             self.select_model(gait.speed);
         }
+        if !walking {
+            self.resume_left = self.p.resume_periods;
+        } else if ev.new_period && !started {
+            self.resume_left = self.resume_left.saturating_sub(1);
+        }
         self.was_walking = Some(walking);
+        let periodic = walking && self.resume_left == 0;
 
         let mirrored = self.p.symmetry_elimination && self.symmetry.mirrored();
         let mut out = DetectorOutput {
             mirrored,
             p_s2: self.symmetry.p_bar(),
             walking,
+            periodic,
             tau_inst: f64::NAN,
             ..DetectorOutput::default()
         };
         let phase_ok = gait.phase.is_finite();
         match values {
             Some(x) if phase_ok || !walking => {
-                let ms = if walking {
+                let ms = if periodic {
                     self.speed_model.eval_case(gait.phase, mirrored)
                 } else {
                     self.standing
@@ -216,7 +236,12 @@ impl AttitudeDetector {
                     } else {
                         self.p.sigma_min[i]
                     };
-                    out.delta[i] = (x[i] - ms[i].mean) / sigma;
+                    // Outside the periodic model only the rates (odd indices) count.
+                    out.delta[i] = if periodic || i % 2 == 1 {
+                        (x[i] - ms[i].mean) / sigma
+                    } else {
+                        0.0
+                    };
                 }
                 let norm = self.p.plane_norm;
                 out.delta_plane = [
@@ -307,6 +332,7 @@ mod tests {
             symmetry_gamma: 0.25,
             bins: 64,
             period: PeriodLimits::default(),
+            resume_periods: 0,
         }
     }
 
@@ -432,6 +458,40 @@ mod tests {
     }
 
     #[test]
+    fn the_periodic_model_applies_again_after_the_resume_periods() {
+        let m = model();
+        let p = DetectorParams {
+            resume_periods: 1,
+            ..params()
+        };
+        let mut d = AttitudeDetector::new(m.clone(), p, 0.012);
+        let w = TAU * 1.75;
+        let mut periodic_from = None;
+        let mut phase = -PI + 0.01;
+        let mut period = 0;
+        for k in 0..400 {
+            let g = GaitReading {
+                phase,
+                speed: [0.0; 3],
+                walking: true,
+                period,
+            };
+            let o = d.step(&g, Some(&truth(&m, phase, false)));
+            if o.periodic && periodic_from.is_none() {
+                periodic_from = Some(k);
+            }
+            let next = phase + w * 0.012;
+            if next >= PI {
+                period += 1;
+            }
+            phase = (next + PI).rem_euclid(TAU) - PI;
+        }
+        // One whole period (1/1.75 s = 48 ticks) of rates only, then the model.
+        let k = periodic_from.expect("periodic model applied");
+        assert!((40..=100).contains(&k), "{k}");
+    }
+
+    #[test]
     fn standing_uses_the_phase_average_and_missing_input_decays() {
         let m = model();
         let mut d = AttitudeDetector::new(m.clone(), params(), 0.012);
@@ -446,11 +506,20 @@ mod tests {
         assert!(!o.walking);
         // Standing upright lies well inside the walking spread.
         assert!(o.delta_plane[0] < 1.0 && o.delta_plane[1] < 1.0, "{o:?}");
-        // Leaning 0.3 rad while standing is far outside it.
+        // A posture (a crouch leaning 0.3 rad) is not motion: still stable.
         let lean = AttitudeEstimate { roll: 0.3, ..still };
+        for _ in 0..20 {
+            let o = d.step(&g, Some(&lean));
+            assert!(o.tau < 0.5 && !o.periodic, "{o:?}");
+        }
+        // Being shaken while standing is far outside the walking spread.
+        let shaken = AttitudeEstimate {
+            roll_rate: 3.0,
+            ..lean
+        };
         let mut tau = 0.0;
         for _ in 0..20 {
-            tau = d.step(&g, Some(&lean)).tau;
+            tau = d.step(&g, Some(&shaken)).tau;
         }
         assert!(tau > 0.9, "{tau}");
         let o = d.step(&g, None);

@@ -81,6 +81,10 @@ pub struct AttitudeIndicatorConfig {
     pub bins: usize,
     /// What counts as a clean gait period for the case decision.
     pub period: PeriodLimits,
+    /// Gait periods after stepping (re)starts during which only the tilt rates are
+    /// compared (with the model's phase average), while the gait ramps in and the
+    /// detection re-initialises (default 1; see `attitude_detector`).
+    pub resume_periods: u32,
 }
 
 impl Default for AttitudeIndicatorConfig {
@@ -99,6 +103,7 @@ impl Default for AttitudeIndicatorConfig {
             symmetry_gamma: 0.25,
             bins: 64,
             period: PeriodLimits::default(),
+            resume_periods: 1,
         }
     }
 }
@@ -163,6 +168,7 @@ impl AttitudeIndicatorConfig {
             symmetry_gamma: self.symmetry_gamma,
             bins: self.bins,
             period: self.period.clone(),
+            resume_periods: self.resume_periods,
         }
     }
 }

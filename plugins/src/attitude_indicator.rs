@@ -83,7 +83,8 @@ pub struct AttitudeIndicatorConfig {
     pub period: PeriodLimits,
     /// Gait periods after stepping (re)starts during which only the tilt rates are
     /// compared (with the model's phase average), while the gait ramps in and the
-    /// detection re-initialises (default 1; see `attitude_detector`).
+    /// detection re-initialises (default 3: the gait ramps in over 1.5 s = 2.6 periods
+    /// after a stop; see `attitude_detector`).
     pub resume_periods: u32,
 }
 
@@ -103,7 +104,7 @@ impl Default for AttitudeIndicatorConfig {
             symmetry_gamma: 0.25,
             bins: 64,
             period: PeriodLimits::default(),
-            resume_periods: 1,
+            resume_periods: 3,
         }
     }
 }

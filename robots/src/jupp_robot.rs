@@ -305,6 +305,14 @@ impl JuppRobot {
             .iter()
             .map(|l| body_of(&l.name))
             .collect::<Result<Vec<_>, _>>()?;
+        // A robot never sleeps: rapier would put a still (standing, crouched) robot's
+        // bodies to sleep, and changed motor targets do not wake them, so the robot
+        // would freeze in place when the gait resumes.
+        for &h in &link_bodies {
+            if let Some(b) = world.bodies.get_mut(h) {
+                *b.activation_mut() = RigidBodyActivation::cannot_sleep();
+            }
+        }
         let trunk_body = link_bodies[0];
         let foot_bodies = [link_bodies[tree.feet[0]], link_bodies[tree.feet[1]]];
         let first_collider = |b: RigidBodyHandle, what: &str| {

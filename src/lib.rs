@@ -3,6 +3,7 @@
 //! The command-line program and experiment runner of upright. The binary `upright`
 //! is a thin layer over this library, so integration tests can call the same code.
 
+pub mod attitude_quality;
 pub mod error;
 pub mod experiment;
 pub mod learn;

@@ -236,6 +236,16 @@ pub fn run_experiment(
     let ran_now = pending.len();
     let results: Vec<TrialResult> = mine.iter().filter_map(|t| done.remove(&t.index)).collect();
     let summary = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
+    if spec.example && opts.shard == (1, 1) {
+        record_example(
+            &scenario,
+            &spec,
+            &all,
+            &results,
+            &warm_or_build(&scenario, &spec, warm_runs)?,
+            &out_dir,
+        )?;
+    }
     Ok(ExperimentOutput {
         results,
         summary,
@@ -342,4 +352,103 @@ pub fn merge(
     }
     let results: Vec<TrialResult> = merged.into_values().collect();
     write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))
+}
+
+/// The warm states of every group (reusing the ones already built).
+fn warm_or_build(
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    mut built: BTreeMap<usize, Mutex<Run>>,
+) -> Result<BTreeMap<usize, Run>, AppError> {
+    let mut out = BTreeMap::new();
+    for (g, group) in groups(spec).into_iter().enumerate() {
+        let run = match built.remove(&g) {
+            Some(m) => m
+                .into_inner()
+                .unwrap_or_else(std::sync::PoisonError::into_inner),
+            None => warm_up(scenario, spec, group)?,
+        };
+        out.insert(g, run);
+    }
+    Ok(out)
+}
+
+/// Records one push in every condition, the same factors in each: the first push
+/// that fells the robot in the baseline condition but not in the headline condition
+/// (else the first push that fells the baseline, else the first push), and plots
+/// them side by side as `example.png`.
+fn record_example(
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    all: &[TrialSpec],
+    results: &[TrialResult],
+    warm: &BTreeMap<usize, Run>,
+    out_dir: &Path,
+) -> Result<(), AppError> {
+    let base = spec.baseline_index();
+    let headline = if spec.conditions.len() > 1 {
+        usize::from(base == 0)
+    } else {
+        base
+    };
+    let by_index: BTreeMap<usize, &TrialResult> = results.iter().map(|r| (r.trial, r)).collect();
+    let same_factors = |a: &TrialSpec, b: &TrialSpec| {
+        a.speed == b.speed && a.disturbance == b.disturbance && a.repetition == b.repetition
+    };
+    let twin =
+        |t: &TrialSpec, c: usize| all.iter().find(|u| u.condition == c && same_factors(u, t));
+    let fell = |t: Option<&TrialSpec>| {
+        t.and_then(|t| by_index.get(&t.index))
+            .is_some_and(|r| r.fell)
+    };
+    let pushes: Vec<&TrialSpec> = all
+        .iter()
+        .filter(|t| {
+            t.condition == base && matches!(t.disturbance, trial::TrialDisturbance::Push { .. })
+        })
+        .collect();
+    let chosen = pushes
+        .iter()
+        .find(|t| fell(Some(t)) && !fell(twin(t, headline)))
+        .or_else(|| pushes.iter().find(|t| fell(Some(t))))
+        .or_else(|| pushes.first());
+    let Some(chosen) = chosen else {
+        return Ok(());
+    };
+    let mut loaded = Vec::new();
+    for (c, cond) in spec.conditions.iter().enumerate() {
+        let Some(t) = twin(chosen, c) else { continue };
+        let Some(w) = warm.get(&t.group) else {
+            continue;
+        };
+        let (r, series) = trial::run_trial_recorded(w, scenario, spec, t, true);
+        let Some(series) = series else { continue };
+        let dir = out_dir.join("example").join(format!("{c}"));
+        let mut single = scenario.clone();
+        single.name = cond.name.clone();
+        single.outputs.plot = false;
+        single.outputs.summary = false;
+        crate::single_run::write_outputs(
+            &single,
+            &upright_core::RunSummary::default(),
+            &series,
+            &dir,
+        )?;
+        crate::output_files::write_json(&dir.join("trial.json"), &r)?;
+        let pushes = r
+            .push_after_s
+            .map(|p| vec![series.values.first().copied().unwrap_or(0.0) + p])
+            .unwrap_or_default();
+        loaded.push(crate::plot::run_plot::LoadedRun {
+            title: format!(
+                "{}: {}",
+                cond.name,
+                if r.fell { "fell" } else { "stayed up" }
+            ),
+            series,
+            pushes,
+        });
+    }
+    let runs: Vec<_> = loaded.iter().map(|l| l.as_plot()).collect();
+    crate::plot::run_plot::plot_runs(&runs, &out_dir.join("example.png"))
 }

@@ -217,6 +217,9 @@ pub struct ExperimentSpec {
     pub quick: Option<Quick>,
     /// Stride applied to sweep values (from quick).
     pub sweep_stride: usize,
+    /// Record one example push in every condition and plot them side by side
+    /// (`example.png`, `example/<k>/signals.csv`).
+    pub example: bool,
 }
 
 #[derive(Deserialize)]
@@ -248,6 +251,8 @@ struct RawExperiment<'a> {
     baseline: Option<String>,
     #[serde(default)]
     quick: Option<Quick>,
+    #[serde(default)]
+    example: bool,
 }
 
 fn one() -> u32 {
@@ -417,6 +422,7 @@ impl ExperimentSpec {
             baseline: raw.baseline,
             quick: raw.quick,
             sweep_stride: 1,
+            example: raw.example,
         };
         spec.validate()
             .map_err(|f| err_at(src.locate_field(&f.field), f.to_string()))?;

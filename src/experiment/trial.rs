@@ -91,7 +91,7 @@ pub fn enumerate(spec: &ExperimentSpec, seed: u64) -> Vec<TrialSpec> {
                 speed: g.speed,
                 disturbance,
                 repetition,
-                seed: mix_seed(seed, index as u64),
+                seed: 0,
                 duration,
             });
         };
@@ -148,6 +148,18 @@ pub fn enumerate(spec: &ExperimentSpec, seed: u64) -> Vec<TrialSpec> {
                 }
             }
         }
+    }
+    // The seed depends on the factors, not on the condition, so every condition meets
+    // the same pushes at the same times with the same sensor noise.
+    let mut ordinal = 0u64;
+    let mut last_group = usize::MAX;
+    for t in &mut out {
+        if t.group != last_group {
+            ordinal = 0;
+            last_group = t.group;
+        }
+        t.seed = mix_seed(seed, ((t.speed as u64) << 32) | ordinal);
+        ordinal += 1;
     }
     out
 }
@@ -318,7 +330,21 @@ pub fn run_trial(
     spec: &ExperimentSpec,
     t: &TrialSpec,
 ) -> TrialResult {
+    run_trial_recorded(warm, scenario, spec, t, false).0
+}
+
+/// [`run_trial`], optionally recording every signal of the trial.
+pub fn run_trial_recorded(
+    warm: &Run,
+    scenario: &Scenario,
+    spec: &ExperimentSpec,
+    t: &TrialSpec,
+    record: bool,
+) -> (TrialResult, Option<upright_core::TimeSeries>) {
     let mut run = warm.clone();
+    if record {
+        run.record((t.duration / run.control_dt()) as usize + 2);
+    }
     run.robot_mut().reseed(t.seed);
     let mut judge = scenario.judge.clone();
     judge.settle_time = 0.0;
@@ -391,7 +417,8 @@ pub fn run_trial(
         })
         .collect();
     let invalid_reason = setup_error.or(s.invalid_reason.clone());
-    TrialResult {
+    let series = run.take_series();
+    let result = TrialResult {
         trial: t.index,
         condition: spec.conditions[t.condition].name.clone(),
         speed: spec.speeds[t.speed],
@@ -419,7 +446,8 @@ pub fn run_trial(
             .iter()
             .map(|(id, r)| (id.clone(), r.activations, r.max_activation))
             .collect(),
-    }
+    };
+    (result, series)
 }
 
 #[cfg(test)]

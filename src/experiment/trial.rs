@@ -348,6 +348,10 @@ pub fn run_trial_recorded(
     run.robot_mut().reseed(t.seed);
     let mut judge = scenario.judge.clone();
     judge.settle_time = 0.0;
+    // A trial's only undisturbed ticks are those before its push: everything after
+    // it is the push's aftermath. False alarms of undisturbed walking come from the
+    // experiment's `undisturbed` trials.
+    judge.disturbed_window = judge.disturbed_window.max(t.duration);
     run.reset_judge(judge);
     let t0 = run.time();
     run.set_duration(t0 + t.duration);

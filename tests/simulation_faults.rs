@@ -1,0 +1,167 @@
+//! A diverging simulation ends its trial as invalid with the reason; invalid trials
+//! are counted and reported, never counted as falls or non-falls.
+
+use std::path::Path;
+
+use serde::{Deserialize, Serialize};
+use upright::experiment::{ExperimentOptions, run_experiment};
+use upright_core::config::{ConfigError, Validate};
+use upright_core::synthetic_robot::{SyntheticConfig, SyntheticRobot};
+use upright_core::{
+    BuildContext, Disturbance, GroundTruth, MotionCommand, PluginFactory, PluginRegistration,
+    RawReadings, Robot, RobotError, RobotInfo, Run, RunEnd, Scenario,
+};
+
+/// The synthetic double, except that a push of more than 2 N·s makes it diverge.
+#[derive(Clone)]
+struct Fragile {
+    inner: SyntheticRobot,
+    doomed: bool,
+}
+
+impl Robot for Fragile {
+    fn info(&self) -> &RobotInfo {
+        self.inner.info()
+    }
+    fn readings(&self) -> &RawReadings {
+        self.inner.readings()
+    }
+    fn ground_truth(&self) -> GroundTruth {
+        self.inner.ground_truth()
+    }
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        if self.doomed {
+            return Err(RobotError::Diverged {
+                t: self.inner.readings().t,
+                reason: "trunk velocity 1e9 m/s".into(),
+            });
+        }
+        self.inner.step(cmd)
+    }
+    fn apply(&mut self, d: &Disturbance) -> Result<(), RobotError> {
+        if let Disturbance::Push(p) = d {
+            self.doomed |= p.impulse > 2.0;
+        }
+        self.inner.apply(d)
+    }
+}
+
+#[derive(Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct NoConfig {}
+impl Validate for NoConfig {}
+
+struct FragileFactory;
+impl PluginFactory for FragileFactory {
+    const NAME: &'static str = "fragile_test_robot";
+    const DESCRIPTION: &'static str = "test: diverges after a push above 2 N·s";
+    type Config = NoConfig;
+    type Output = Box<dyn Robot>;
+    fn build(_: NoConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(Fragile {
+            inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
+            doomed: false,
+        }))
+    }
+}
+inventory::submit!(PluginRegistration::of::<FragileFactory>());
+
+#[test]
+fn diverged_trials_are_invalid_and_not_counted() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let path = dir.path().join("fragile.ron");
+    std::fs::write(
+        &path,
+        r#"Scenario(
+    name: "fragile",
+    robot: (type: "fragile_test_robot"),
+    indicators: [(id: "tilt", type: "tilt_threshold")],
+    duration: 10.0,
+    experiment: (
+        kind: Falls,
+        speeds: [(0.5, 0.0, 0.0)],
+        pushes: (points: ["trunk_front"], impulses: List([0.5, 1.0, 3.0, 4.0]), phases: [Double, SingleLeft]),
+        repetitions: 2,
+        warmup: 2.0,
+        trial_duration: 3.0,
+    ),
+)"#,
+    )
+    .expect("write");
+    let s = Scenario::from_file(&path).expect("scenario");
+    let o = run_experiment(
+        &s,
+        &ExperimentOptions {
+            out_dir: Some(dir.path().join("out")),
+            threads: Some(1),
+            ..ExperimentOptions::default()
+        },
+    )
+    .expect("experiment");
+    assert_eq!(o.summary["trials"], 16);
+    assert_eq!(o.summary["invalid_trials"], 8);
+    assert_eq!(o.summary["valid_trials"], 8);
+    let reasons = o.summary["invalid_reasons"].as_object().expect("reasons");
+    assert!(
+        reasons
+            .keys()
+            .any(|r| r.contains("diverged") && r.contains("1e9")),
+        "{reasons:?}"
+    );
+    for r in &o.results {
+        if r.impulse_ns > 2.0 {
+            assert!(
+                !r.valid && !r.fell,
+                "an invalid trial is neither a fall nor a non-fall"
+            );
+        }
+    }
+    let levels = o.summary["per_condition"]["scenario"]["levels"]
+        .as_array()
+        .expect("levels");
+    for l in levels {
+        let impulse = l["impulse_ns"].as_f64().expect("impulse");
+        if impulse > 2.0 {
+            assert_eq!(
+                l["trials"], 0,
+                "invalid trials are not counted at {impulse} N·s"
+            );
+            assert!(l["fall_probability"].is_null());
+        } else {
+            assert_eq!(l["trials"], 4);
+        }
+    }
+    let csv = std::fs::read_to_string(dir.path().join("out/trials.csv")).expect("csv");
+    assert_eq!(
+        csv.lines()
+            .filter(|l| l.contains(",false,simulation diverged"))
+            .count(),
+        8
+    );
+}
+
+#[test]
+fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
+    let s = Scenario::from_str_at(
+        r#"Scenario(
+    name: "huge",
+    robot: (type: "jupp"),
+    command: [(t: 0.0, target: (0.0, 0.0, 0.0)), (t: 1.0, target: (0.5, 0.0, 0.0))],
+    disturbances: [Push(at: 1.5, point: "trunk_front", impulse: 1e7, duration: 0.001)],
+    duration: 3.0,
+)"#,
+        Path::new("huge.ron"),
+    )
+    .expect("scenario");
+    let mut run = Run::from_scenario(&s, upright::registry().expect("registry")).expect("run");
+    let summary = run.run_to_end();
+    match run.end() {
+        RunEnd::Invalid => {
+            let reason = summary.invalid_reason.expect("reason");
+            assert!(reason.contains("diverged"), "{reason}");
+            assert!(!summary.valid);
+        }
+        RunEnd::Fell => assert!(summary.valid, "a fall is a valid outcome"),
+        other => panic!("a 10 MN·s push neither diverged nor felled the robot: {other:?}"),
+    }
+}

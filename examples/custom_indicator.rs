@@ -109,6 +109,12 @@ const SCENARIO: &str = r#"Scenario(
 )"#;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
+    // With a scenario file as argument, run that instead, with this plugin
+    // registered: e.g. the comparative matrix with the custom plugin added by name,
+    // `cargo run --release --example custom_indicator -- examples/matrix_custom.ron --quick`.
+    if upright::run_scenario_from_args()? {
+        return Ok(());
+    }
     let scenario = Scenario::from_str_at(
         SCENARIO,
         std::path::Path::new("examples/custom_indicator.ron"),

@@ -47,3 +47,33 @@ pub fn load_scenario(path: Option<&std::path::Path>) -> Result<Scenario, Scenari
         ),
     }
 }
+
+/// For programs that register their own plugins (see `examples/`): if the command
+/// line names a scenario file, runs it — a single run or an experiment (`--quick`
+/// honoured) — prints its summary and returns true; otherwise returns false.
+///
+/// # Errors
+/// As `upright run`.
+pub fn run_scenario_from_args() -> Result<bool, AppError> {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let Some(path) = args.iter().find(|a| !a.starts_with("--")) else {
+        return Ok(false);
+    };
+    let s = Scenario::from_file(std::path::Path::new(path))?;
+    if s.experiment.is_some() {
+        let o = experiment::run_experiment(
+            &s,
+            &experiment::ExperimentOptions {
+                quick: args.iter().any(|a| a == "--quick"),
+                progress: true,
+                ..Default::default()
+            },
+        )?;
+        println!("{}", experiment::report::format_experiment(&o));
+    } else {
+        let o = single_run::run_single(&s, &single_run::RunOptions::default())?;
+        print!("{}", single_run::format_summary(&o.summary));
+        println!("  wrote {}", o.out_dir.display());
+    }
+    Ok(true)
+}

@@ -118,6 +118,9 @@ pub struct SpeedQuality {
     pub mean_accel_error: [f64; 2],
     /// Mean gyro-bias estimate of the fusion, roll and pitch, rad/s.
     pub mean_bias: [f64; 2],
+    /// Share of measured ticks in which the indicator applied the model mirrored
+    /// (symmetric case s2), NaN without an indicator.
+    pub mirrored_share: f64,
 }
 
 impl SpeedQuality {
@@ -226,7 +229,10 @@ pub fn measure_speed(
         mean_truth: [0.0; 2],
         mean_accel_error: [0.0; 2],
         mean_bias: [0.0; 2],
+        mirrored_share: f64::NAN,
     };
+    let case_id = find("attitude.case");
+    let mut mirrored_ticks = 0u64;
     let fusion_ids = [
         find("fusion.accel_roll"),
         find("fusion.accel_pitch"),
@@ -294,6 +300,9 @@ pub fn measure_speed(
             if tau > opts.threshold {
                 q.alarm_ticks += 1;
             }
+            if case_id.is_some_and(|i| run.pipeline().signals()[i] > 0.5) {
+                mirrored_ticks += 1;
+            }
             if let Some(ids) = delta_ids {
                 let s = run.pipeline().signals();
                 for (k, &i) in ids.iter().enumerate() {
@@ -327,6 +336,7 @@ pub fn measure_speed(
     };
     if has_indicator {
         q.mean_tau = sum_tau / n;
+        q.mirrored_share = mirrored_ticks as f64 / n;
         q.max_tau = max_tau;
         if delta_ids.is_some() {
             q.mean_delta = sd.map(|s| s / n);

@@ -80,22 +80,7 @@ impl Journal {
             let (h, results, len) = read_journal(&path)?;
             if let Some(h) = h {
                 if &h != header {
-                    return Err(AppError::Message(format!(
-                        "{}: this journal belongs to another experiment (scenario {:?}, quick {}, shard {}/{}, \
-                         hash {}); this run is scenario {:?}, quick {}, shard {}/{}, hash {}. Use another --out \
-                         directory or delete the journal",
-                        path.display(),
-                        h.scenario,
-                        h.quick,
-                        h.shard[0],
-                        h.shard[1],
-                        h.experiment,
-                        header.scenario,
-                        header.quick,
-                        header.shard[0],
-                        header.shard[1],
-                        header.experiment
-                    )));
+                    return Err(mismatch(&path, &h, header));
                 }
                 done = results;
                 valid_len = len;
@@ -139,6 +124,46 @@ impl Journal {
         self.file.write_all(b"\n").map_err(io)?;
         self.file.flush().map_err(io)
     }
+}
+
+/// The trials already finished in `dir`'s journal, without creating or changing
+/// anything; empty if there is no journal.
+///
+/// # Errors
+/// A journal of another experiment, or a malformed one.
+pub fn finished_trials(
+    dir: &Path,
+    header: &JournalHeader,
+) -> Result<BTreeMap<usize, TrialResult>, AppError> {
+    let path = dir.join(JOURNAL);
+    if !path.exists() {
+        return Ok(BTreeMap::new());
+    }
+    let (h, results, _) = read_journal(&path)?;
+    match h {
+        Some(h) if &h != header => Err(mismatch(&path, &h, header)),
+        Some(_) => Ok(results),
+        None => Ok(BTreeMap::new()),
+    }
+}
+
+fn mismatch(path: &Path, h: &JournalHeader, header: &JournalHeader) -> AppError {
+    AppError::Message(format!(
+        "{}: this journal belongs to another experiment (scenario {:?}, quick {}, shard {}/{}, \
+         hash {}); this run is scenario {:?}, quick {}, shard {}/{}, hash {}. Use another --out \
+         directory or delete the journal",
+        path.display(),
+        h.scenario,
+        h.quick,
+        h.shard[0],
+        h.shard[1],
+        h.experiment,
+        header.scenario,
+        header.quick,
+        header.shard[0],
+        header.shard[1],
+        header.experiment
+    ))
 }
 
 /// Reads a journal: its header, its complete trial lines, and the byte length of

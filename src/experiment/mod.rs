@@ -147,8 +147,10 @@ pub fn run_experiment(
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(&scenario, opts.quick));
-    let (mut journal, mut done) =
-        Journal::open(&out_dir, &header(&scenario, &spec, opts, all.len()))?;
+    let journal_header = header(&scenario, &spec, opts, all.len());
+    // Read what is done without touching the directory: nothing is written until the
+    // plugins have been built and warmed up.
+    let done = journal::finished_trials(&out_dir, &journal_header)?;
     let pending: Vec<&TrialSpec> = mine
         .iter()
         .filter(|t| !done.contains_key(&t.index))
@@ -193,6 +195,11 @@ pub fn run_experiment(
     for (g, r) in warm {
         warm_runs.insert(g, Mutex::new(r?));
     }
+    let (mut journal, mut done) = Journal::open(&out_dir, &journal_header)?;
+    let pending: Vec<&TrialSpec> = pending
+        .into_iter()
+        .filter(|t| !done.contains_key(&t.index))
+        .collect();
 
     // Trials, in parallel; the journal is written here as results arrive.
     let tbar = bar(pending.len(), "trials");

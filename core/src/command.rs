@@ -11,6 +11,31 @@ use serde::{Deserialize, Serialize};
 /// `(0, 0.5, 0)` is our `[0.5, 0, 0]`.
 pub type GaitTarget = [f64; 3];
 
+/// Where a stop's step should land, as asked by a reflex (e.g. from the capture point).
+///
+/// A *shift* of the landing point of the stepping foot's sole centre from the place
+/// the gait would choose by itself for that step (on Jupp: the normal step made
+/// `StopParams::last_step_factor` longer), `[x, y]` in the ground frame H of the
+/// estimators (z up along gravity, x the trunk's heading projected on the ground,
+/// y to its left), m. A shift relative to the gait's own step keeps what the gait
+/// knows about a good stop stance (on Jupp the crouched stand needs the feet about
+/// 6 cm apart sagittally) and lets the reflex say only how the disturbance moved
+/// the capture point; it is also insensitive to the trunk's tilt to first order
+/// (both legs tilt with the trunk), which a trunk-relative point is not.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StepTarget {
+    /// Shift of the stepping foot's landing point, `[x, y]` in H, m (x forward,
+    /// y left).
+    pub shift: [f64; 2],
+}
+
+impl StepTarget {
+    /// Whether every component is finite.
+    pub fn is_finite(&self) -> bool {
+        self.shift.iter().all(|v| v.is_finite())
+    }
+}
+
 /// What the gait should do during the next control tick.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MotionCommand {
@@ -25,6 +50,13 @@ pub struct MotionCommand {
     /// Crouch depth while stopped, in [0, 1]: 0 upright stand, 1 the robot's deepest
     /// crouch (legs shortened, trunk bent forward). Ignored while walking.
     pub crouch: f64,
+    /// How to shift the steps of a stop from the gait's own placement (see
+    /// [`StepTarget`]); `None` (default) lets the gait place them by itself, as
+    /// before this field existed. Read only while `stop` is true and the gait is
+    /// still stepping; on Jupp each step latches the value it finds when its swing
+    /// begins (see `StopParams`). Non-finite targets count as `None`.
+    #[serde(default)]
+    pub step_target: Option<StepTarget>,
 }
 
 impl Default for MotionCommand {
@@ -34,6 +66,7 @@ impl Default for MotionCommand {
             speed_scale: 1.0,
             stop: false,
             crouch: 0.0,
+            step_target: None,
         }
     }
 }
@@ -55,13 +88,15 @@ impl MotionCommand {
     }
 
     /// The same command with every field forced into its documented range; NaN in
-    /// any field falls back to the safe value (zero speed, scale 1, no crouch).
+    /// any field falls back to the safe value (zero speed, scale 1, no crouch, no
+    /// step target).
     pub fn sanitized(&self) -> Self {
         Self {
             target: self.target.map(sanitize_signed),
             speed_scale: sanitize_unit(self.speed_scale, 1.0),
             stop: self.stop,
             crouch: sanitize_unit(self.crouch, 0.0),
+            step_target: self.step_target.filter(StepTarget::is_finite),
         }
     }
 }
@@ -103,10 +138,30 @@ mod tests {
             speed_scale: f64::NAN,
             stop: true,
             crouch: 7.0,
+            step_target: Some(StepTarget {
+                shift: [0.1, f64::NAN],
+            }),
         }
         .sanitized();
         assert_eq!(c.speed_scale, 1.0);
         assert_eq!(c.crouch, 1.0);
         assert!(c.stop);
+        assert_eq!(c.step_target, None);
+        let t = Some(StepTarget {
+            shift: [0.03, -0.02],
+        });
+        let c = MotionCommand {
+            step_target: t,
+            ..MotionCommand::default()
+        };
+        assert_eq!(c.sanitized().step_target, t);
+    }
+
+    #[test]
+    fn old_command_files_without_a_step_target_still_parse() {
+        let c: MotionCommand =
+            ron::from_str("(target: (0.5, 0.0, 0.0), speed_scale: 1.0, stop: false, crouch: 0.0)")
+                .expect("parses");
+        assert_eq!(c, MotionCommand::walk([0.5, 0.0, 0.0]));
     }
 }

@@ -30,7 +30,7 @@ pub mod signals;
 pub mod summary;
 pub mod synthetic_robot;
 
-pub use command::{GaitTarget, MotionCommand};
+pub use command::{GaitTarget, MotionCommand, StepTarget};
 pub use config::{ConfigError, ConfigSource, Validate};
 pub use disturbance::{Disturbance, Push, Wall};
 pub use error::{

@@ -1,6 +1,6 @@
 //! What one reflex asks of the gait in one tick, and the rule that combines several.
 
-use crate::command::MotionCommand;
+use crate::command::{MotionCommand, StepTarget};
 
 /// One reflex's request for one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -16,6 +16,9 @@ pub struct ReflexOutput {
     pub stop: bool,
     /// Crouch depth in [0, 1] requested while stopped.
     pub crouch: f64,
+    /// Where the steps of the stop should land (see [`StepTarget`]); only read with
+    /// `stop`. `None`: the gait places them by itself.
+    pub step_target: Option<StepTarget>,
 }
 
 impl ReflexOutput {
@@ -26,6 +29,7 @@ impl ReflexOutput {
         speed_scale: 1.0,
         stop: false,
         crouch: 0.0,
+        step_target: None,
     };
 
     /// Combines the requests of several reflexes into `cmd`, whose `target` is the
@@ -37,6 +41,10 @@ impl ReflexOutput {
     /// - the robot stops if any reflex asks it to stop; a stop overrides every speed
     ///   scale, since a stopped gait has no speed;
     /// - the crouch depth is the deepest asked for by a reflex that asks to stop;
+    /// - the step target is that of the most activated reflex that asks to stop and
+    ///   gives a finite target (on equal activation, the one asking for the larger
+    ///   shift, then the one further forward, then further left, so the order of
+    ///   the list does not matter); a reflex that does not stop cannot place a step;
     /// - when every stop request has been released the gait walks again at
     ///   `target × speed_scale`, so a stop reflex that ramps its own scale back up
     ///   (stop-walk phase 5) and a slow-down still active both hold the speed down,
@@ -47,6 +55,7 @@ impl ReflexOutput {
         let mut scale: f64 = 1.0;
         let mut stop = false;
         let mut crouch: f64 = 0.0;
+        let mut target: Option<(f64, StepTarget)> = None;
         for o in outputs {
             if o.speed_scale.is_finite() {
                 scale = scale.min(o.speed_scale.clamp(0.0, 1.0));
@@ -56,12 +65,32 @@ impl ReflexOutput {
                 if o.crouch.is_finite() {
                     crouch = crouch.max(o.crouch.clamp(0.0, 1.0));
                 }
+                if let Some(t) = o.step_target.filter(StepTarget::is_finite) {
+                    let a = if o.activation.is_finite() {
+                        o.activation
+                    } else {
+                        0.0
+                    };
+                    let better = match &target {
+                        None => true,
+                        Some((b, u)) => (a, step_key(&t)) > (*b, step_key(u)),
+                    };
+                    if better {
+                        target = Some((a, t));
+                    }
+                }
             }
         }
         cmd.speed_scale = scale;
         cmd.stop = stop;
         cmd.crouch = crouch;
+        cmd.step_target = target.map(|(_, t)| t);
     }
+}
+
+/// Tie-break key of a step target: size of the shift, then x, then y.
+fn step_key(t: &StepTarget) -> (f64, f64, f64) {
+    (t.shift[0].hypot(t.shift[1]), t.shift[0], t.shift[1])
 }
 
 impl Default for ReflexOutput {
@@ -121,6 +150,69 @@ mod tests {
         ReflexOutput::combine(&[resuming_stop, slow], &mut c);
         assert!(!c.stop);
         assert_eq!(c.speed_scale, 0.3);
+    }
+
+    fn target(x: f64) -> Option<StepTarget> {
+        Some(StepTarget { shift: [x, -0.01] })
+    }
+
+    #[test]
+    fn step_target_comes_from_the_most_activated_stopper_in_any_order() {
+        let a = ReflexOutput {
+            activation: 0.9,
+            step_target: target(0.05),
+            ..out(1.0, true, 0.5)
+        };
+        let b = ReflexOutput {
+            activation: 0.4,
+            step_target: target(0.12),
+            ..out(1.0, true, 0.5)
+        };
+        // Equal activation: the larger shift wins.
+        let c = ReflexOutput {
+            activation: 0.9,
+            step_target: target(0.08),
+            ..out(1.0, true, 0.5)
+        };
+        for list in [[a, b, c], [c, b, a], [b, c, a]] {
+            let mut cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+            ReflexOutput::combine(&list, &mut cmd);
+            assert_eq!(cmd.step_target, target(0.08));
+        }
+        let mut cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+        ReflexOutput::combine(&[a, b], &mut cmd);
+        assert_eq!(cmd.step_target, target(0.05));
+    }
+
+    #[test]
+    fn a_reflex_that_does_not_stop_cannot_place_steps() {
+        let slow = ReflexOutput {
+            activation: 1.0,
+            step_target: target(0.1),
+            ..out(0.5, false, 0.0)
+        };
+        let mut cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+        ReflexOutput::combine(&[slow], &mut cmd);
+        assert_eq!(cmd.step_target, None);
+        // A stopper without a target leaves the placement to the gait, and a
+        // non-finite target is ignored.
+        let stop = out(1.0, true, 0.5);
+        let bad = ReflexOutput {
+            step_target: Some(StepTarget {
+                shift: [f64::NAN, 0.0],
+            }),
+            ..out(1.0, true, 0.5)
+        };
+        ReflexOutput::combine(&[slow, stop, bad], &mut cmd);
+        assert!(cmd.stop);
+        assert_eq!(cmd.step_target, None);
+        // Released: the target goes with the stop.
+        let mut cmd = MotionCommand {
+            step_target: target(0.1),
+            ..MotionCommand::walk([0.5, 0.0, 0.0])
+        };
+        ReflexOutput::combine(&[out(1.0, false, 0.0)], &mut cmd);
+        assert_eq!(cmd.step_target, None);
     }
 
     #[test]

@@ -19,7 +19,9 @@
 //! heading): `dynamic_stability` (m), `cp_x`, `cp_y` (m), `com_x`, `com_y` (m),
 //! `com_height` (m above the ground plane), `com_vx`, `com_vy`, `com_vz` (m/s),
 //! `tau_prime`, `contact` (bit 0 left, bit 1 right, +4 geometric), `attitude_source`
-//! (0 fusion, 1 accelerometer, 2 assumed upright).
+//! (0 fusion, 1 accelerometer, 2 assumed upright), `sole_l_x`, `sole_l_y`,
+//! `sole_r_x`, `sole_r_y` (the sole centres, m, from the measured joint angles; the
+//! stop-walk reflex places its steps from the capture point relative to them).
 
 use std::sync::Arc;
 
@@ -160,6 +162,8 @@ pub struct CapturePointEstimate {
     pub valid: bool,
     /// Where the attitude came from.
     pub attitude_source: Option<AttitudeSource>,
+    /// Sole centres `[left, right]` in H, m (x, y), from the measured joint angles.
+    pub soles: [[f64; 2]; 2],
 }
 
 /// The indicator.
@@ -221,6 +225,7 @@ impl CapturePointIndicator {
         self.state.attitude_source = Some(frame.source);
         let body = kin.body_in_trunk(q);
         let soles = body.soles.map(|s| frame.pose(&s));
+        self.state.soles = soles.map(|s| [s.translation.x, s.translation.y]);
         let feet = if self.has_feet {
             obs.raw.feet.as_ref()
         } else {
@@ -277,6 +282,10 @@ impl InstabilityIndicator for CapturePointIndicator {
             "tau_prime",
             "contact",
             "attitude_source",
+            "sole_l_x",
+            "sole_l_y",
+            "sole_r_x",
+            "sole_r_y",
         ]
         .map(String::from)
         .to_vec()
@@ -341,6 +350,10 @@ impl InstabilityIndicator for CapturePointIndicator {
             tp,
             s.support.contact_code(),
             s.attitude_source.map_or(f64::NAN, AttitudeSource::code),
+            s.soles[0][0],
+            s.soles[0][1],
+            s.soles[1][0],
+            s.soles[1][1],
         ];
         for (o, v) in out.iter_mut().zip(vals) {
             *o = v;

@@ -14,10 +14,11 @@ use serde::{Deserialize, Serialize};
 use upright_core::config::{ConfigError, Validate, check};
 use upright_core::{
     BuildContext, FieldError, InitContext, Observation, PluginError, PluginFactory,
-    PluginRegistration, Reflex, ReflexOutput, SignalId,
+    PluginRegistration, Reflex, ReflexOutput, SignalId, StepTarget,
 };
 
 use crate::standstill_indicator::{StandstillIndicator, StandstillParams};
+use crate::step_placement::{CaptureDeviation, StepPlacementConfig, step_shift};
 use crate::stop_walk_profile::{StopWalkParams, StopWalkPhase, StopWalkProfile};
 
 /// How deep to crouch while stopped.
@@ -61,6 +62,9 @@ pub struct StopWalkConfig {
     /// Crouch depth: `Fixed(depth: 1.0)` (default) or
     /// `Dynamic(signal: "cp.dynamic_stability", reference_distance: 0.03, min_depth: 0.2, max_depth: 1.0)`.
     pub crouch: CrouchMode,
+    /// Placement of the stop's steps from the capture point
+    /// ([`crate::step_placement`]); `None` leaves it to the gait.
+    pub placement: Option<StepPlacementConfig>,
 }
 
 impl Default for StopWalkConfig {
@@ -70,6 +74,7 @@ impl Default for StopWalkConfig {
             profile: StopWalkParams::default(),
             standstill: StandstillParams::default(),
             crouch: CrouchMode::default(),
+            placement: Some(StepPlacementConfig::default()),
         }
     }
 }
@@ -78,6 +83,9 @@ impl Validate for StopWalkConfig {
     fn validate(&self) -> Result<(), FieldError> {
         self.profile.validate()?;
         self.standstill.validate()?;
+        if let Some(p) = &self.placement {
+            p.validate()?;
+        }
         match &self.crouch {
             CrouchMode::Fixed { depth } => check::in_range("depth", *depth, 0.0, 1.0),
             CrouchMode::Dynamic {
@@ -103,6 +111,9 @@ pub struct StopWalk {
     profile: StopWalkProfile,
     standstill: StandstillIndicator,
     depth: f64,
+    /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y` of the placement.
+    cp: Option<[SignalId; 6]>,
+    deviation: Option<CaptureDeviation>,
 }
 
 impl StopWalk {
@@ -115,10 +126,23 @@ impl StopWalk {
                 CrouchMode::Fixed { depth } => depth,
                 CrouchMode::Dynamic { min_depth, .. } => min_depth,
             },
+            deviation: cfg
+                .placement
+                .as_ref()
+                .map(|p| CaptureDeviation::new(p.bins, p.learn_rate, p.min_samples)),
             cfg,
             indicator: 0,
             margin: None,
+            cp: None,
         }
+    }
+
+    /// Capture point minus the sole midpoint (H, m), from the placement signals.
+    fn capture_rel(&self, obs: &Observation) -> Option<[f64; 2]> {
+        let ids = self.cp?;
+        let v = ids.map(|id| obs.signal(id));
+        let rel = [v[0] - 0.5 * (v[2] + v[4]), v[1] - 0.5 * (v[3] + v[5])];
+        rel.iter().all(|x| x.is_finite()).then_some(rel)
     }
 
     fn dynamic_depth(&self, obs: &Observation) -> f64 {
@@ -152,6 +176,11 @@ impl Reflex for StopWalk {
             "crouch_depth".into(),
             "blocked".into(),
             "speed_scale".into(),
+            "placement".into(),
+            "cp_dev_x".into(),
+            "cp_dev_y".into(),
+            "shift_x".into(),
+            "shift_y".into(),
         ]
     }
 
@@ -159,6 +188,19 @@ impl Reflex for StopWalk {
         self.indicator = ctx.indicator(&self.cfg.indicator)?;
         if let CrouchMode::Dynamic { signal, .. } = &self.cfg.crouch {
             self.margin = Some(ctx.signal(signal)?);
+        }
+        self.cp = None;
+        if let Some(p) = &self.cfg.placement {
+            if ctx.indicator_ids.iter().any(|i| *i == p.indicator) {
+                let names = [
+                    "cp_x", "cp_y", "sole_l_x", "sole_l_y", "sole_r_x", "sole_r_y",
+                ];
+                let mut ids = [SignalId(0); 6];
+                for (id, n) in ids.iter_mut().zip(names) {
+                    *id = ctx.signal(&format!("{}.{n}", p.indicator))?;
+                }
+                self.cp = Some(ids);
+            }
         }
         Ok(())
     }
@@ -177,16 +219,41 @@ impl Reflex for StopWalk {
             _ => {}
         }
         let alpha = self.profile.alpha();
+        let phase = obs.raw.gait.phase;
+        let rel = self.capture_rel(obs);
+        let mut dev = [f64::NAN; 2];
+        let mut step_target = None;
+        if let (Some(p), Some(model), Some(rel)) = (&self.cfg.placement, &mut self.deviation, rel) {
+            let undisturbed = self.profile.phase() == StopWalkPhase::Idle
+                && obs.raw.gait.walking
+                && tau < p.learn_below;
+            dev = model.deviation(phase, rel);
+            if undisturbed {
+                model.learn(phase, rel);
+            }
+            if self.profile.stop() {
+                step_target = Some(StepTarget {
+                    shift: step_shift(dev, p.gain, p.max_shift),
+                });
+            }
+        }
+        let shift = step_target.map_or([f64::NAN; 2], |t| t.shift);
         out[0] = standstill;
         out[1] = self.depth;
         out[2] = f64::from(u8::from(self.profile.blocked()));
         out[3] = self.profile.speed_scale();
+        out[4] = f64::from(u8::from(step_target.is_some()));
+        out[5] = dev[0];
+        out[6] = dev[1];
+        out[7] = shift[0];
+        out[8] = shift[1];
         ReflexOutput {
             activation: alpha,
             phase: self.profile.phase() as u8,
             speed_scale: self.profile.speed_scale(),
             stop: self.profile.stop(),
             crouch: alpha * self.depth,
+            step_target,
         }
     }
 

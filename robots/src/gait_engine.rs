@@ -29,7 +29,7 @@
 use std::f64::consts::{PI, TAU};
 
 use serde::{Deserialize, Serialize};
-use upright_core::{GaitReading, MotionCommand};
+use upright_core::{GaitReading, MotionCommand, StepTarget};
 
 use crate::leg_ik::LegInterface;
 
@@ -60,6 +60,31 @@ pub struct StopParams {
     /// Time to blend the lateral weight shift out after the stop's touchdown, s
     /// (default 0.25).
     pub shift_blend_s: f64,
+    /// With a step target in the command (`MotionCommand::step_target`, a shift of
+    /// the step from the capture point's deviation): the smallest lateral distance between the sole centres the
+    /// step may make, so the legs never cross, m (default 0.07; the soles are 6 cm
+    /// wide, the hips 7.4 cm apart).
+    pub min_foot_gap: f64,
+    /// With a step target: the largest distance the stepping sole may land ahead of
+    /// or behind the standing one, m (default 0.12; a normal step at command 0.5 is
+    /// 4.5 cm).
+    pub max_step_x: f64,
+    /// With a step target: the largest lateral distance between the sole centres, m
+    /// (default 0.16).
+    pub max_step_y: f64,
+    /// With a step target: how many steps a stop may take (default 2). After each
+    /// touchdown the stop continues with the other leg while the target could not be
+    /// reached by more than `step_tolerance` (the legs would have crossed, or the
+    /// step was longer than allowed), up to this many steps; then the gait stops.
+    pub max_steps: u32,
+    /// Shortfall of a step towards its target, `[sagittal, lateral]`, beyond which a
+    /// further step follows, m (default `[0.03, 0.03]`).
+    pub step_tolerance: [f64; 2],
+    /// With a step target: each step follows the target only until its swing
+    /// begins, then keeps it (default true). While the swing leg moves, the
+    /// whole-body capture point moves with it (the legs are a third of Jupp's
+    /// mass), so following it during the swing feeds the step back on itself.
+    pub latch_target: bool,
 }
 
 impl Default for StopParams {
@@ -72,6 +97,12 @@ impl Default for StopParams {
             crouch_waist_share: 0.5,
             crouch_blend_s: 0.4,
             shift_blend_s: 0.25,
+            min_foot_gap: 0.07,
+            max_step_x: 0.12,
+            max_step_y: 0.16,
+            max_steps: 2,
+            step_tolerance: [0.03, 0.03],
+            latch_target: true,
         }
     }
 }
@@ -219,6 +250,31 @@ impl GaitParams {
                 return bad(n, v);
             }
         }
+        for (n, v, lo, hi) in [
+            ("stop.min_foot_gap", self.stop.min_foot_gap, 0.0, 0.5),
+            ("stop.max_step_x", self.stop.max_step_x, 0.0, 0.5),
+            ("stop.max_step_y", self.stop.max_step_y, 0.0, 0.5),
+            (
+                "stop.step_tolerance[0]",
+                self.stop.step_tolerance[0],
+                0.0,
+                1.0,
+            ),
+            (
+                "stop.step_tolerance[1]",
+                self.stop.step_tolerance[1],
+                0.0,
+                1.0,
+            ),
+            ("stop.max_steps", f64::from(self.stop.max_steps), 1.0, 10.0),
+        ] {
+            if !(fin(v) && v >= lo && v <= hi) {
+                return bad(n, v);
+            }
+        }
+        if self.stop.max_step_y < self.stop.min_foot_gap {
+            return bad("stop.max_step_y", self.stop.max_step_y);
+        }
         for (n, v) in [
             ("stop.crouch_blend_s", self.stop.crouch_blend_s),
             ("stop.shift_blend_s", self.stop.shift_blend_s),
@@ -270,12 +326,50 @@ pub struct GaitOutput {
     pub arms: [[f64; 3]; 2],
 }
 
+/// The leg geometry the gait needs to turn a step target (m, in the level frame) into
+/// leg angles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepGeometry {
+    /// Hip–ankle length of the straight leg, m.
+    pub leg_length: f64,
+    /// Lateral position of the left `[0]` and right `[1]` hip point relative to the
+    /// pelvis, m (y left).
+    pub hip_y: [f64; 2],
+}
+
+impl Default for StepGeometry {
+    /// Jupp's (`data/jupp.urdf`).
+    fn default() -> Self {
+        Self {
+            leg_length: 0.26,
+            hip_y: [0.037, -0.037],
+        }
+    }
+}
+
+/// A leg's placement correction for a targeted stop step, rad added to the pattern's
+/// leg pitch and roll.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+struct Placement {
+    /// Correction when this step began (the previous step's, if any).
+    from: [f64; 2],
+    /// Correction at touchdown (updated from the target each tick of the swing).
+    goal: [f64; 2],
+    /// Swing coordinate at which the blend from `from` to `goal` began.
+    s0: f64,
+    /// The foot has landed: the correction is `goal`.
+    landed: bool,
+    /// The target is no longer followed.
+    latched: bool,
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mode {
-    /// Stepping. `stop_leg`: the leg making the last step of a requested stop.
+    /// Stepping.
     Walking,
-    /// A stop was requested; the last step is being made by `leg`.
-    Stopping { leg: usize, armed: bool },
+    /// A stop was requested; its step is being made by `leg` (`armed` once that
+    /// leg's swing has begun). `steps`: stop steps completed before this one.
+    Stopping { leg: usize, armed: bool, steps: u32 },
     /// Phase frozen in double support.
     Stopped,
     /// Standing up before resuming.
@@ -304,6 +398,11 @@ pub struct GaitEngine {
     /// Per-leg offsets blended out during each leg's next swing.
     offsets: [LegInterface; 2],
     in_swing: [bool; 2],
+    geom: StepGeometry,
+    /// Placement corrections of a targeted stop, per leg.
+    place: [Option<Placement>; 2],
+    /// Shortfall of the last targeted stop step towards its target, m (x, y).
+    shortfall: [f64; 2],
 }
 
 fn wrap(a: f64) -> f64 {
@@ -347,7 +446,41 @@ impl GaitEngine {
             held_speed: [0.0; 3],
             offsets: [LegInterface::default(); 2],
             in_swing: [false; 2],
+            geom: StepGeometry::default(),
+            place: [None; 2],
+            shortfall: [0.0; 2],
         }
+    }
+
+    /// Sets the leg geometry used to place targeted stop steps (default: Jupp's).
+    pub fn set_geometry(&mut self, g: StepGeometry) {
+        self.geom = g;
+    }
+
+    /// The leg geometry used to place targeted stop steps.
+    pub fn geometry(&self) -> StepGeometry {
+        self.geom
+    }
+
+    /// The leg making the step of a stop in progress (0 left, 1 right), if any.
+    pub fn stop_leg(&self) -> Option<usize> {
+        match self.mode {
+            Mode::Stopping { leg, .. } => Some(leg),
+            _ => None,
+        }
+    }
+
+    /// Number of steps of the current (or last) stop made towards a step target.
+    pub fn stop_steps(&self) -> u32 {
+        match self.mode {
+            Mode::Stopping { steps, .. } => steps,
+            _ => self.place.iter().flatten().filter(|p| p.landed).count() as u32,
+        }
+    }
+
+    /// How far the last targeted stop step fell short of its target, m (x, y).
+    pub fn step_shortfall(&self) -> [f64; 2] {
+        self.shortfall
     }
 
     /// Replaces the parameters, keeping the state.
@@ -430,25 +563,51 @@ impl GaitEngine {
                 };
                 self.advance_phase(dt);
                 if cmd.stop {
-                    self.begin_stop();
+                    self.begin_stop(cmd.step_target.as_ref());
                 }
             }
-            Mode::Stopping { leg, armed } => {
+            Mode::Stopping { leg, armed, steps } => {
                 let was = self.leg_phase(leg);
                 self.advance_phase(dt);
                 let now = self.leg_phase(leg);
                 let swing_now = now.abs() < sigma;
-                let mut armed = armed || swing_now;
-                if armed && !swing_now && was < sigma && now >= sigma {
-                    // Touchdown of the last step: freeze the phase there.
-                    self.theta = if leg == 0 { sigma } else { wrap(sigma + PI) };
-                    self.mode = Mode::Stopped;
-                    self.in_swing = [false; 2];
-                    armed = false;
-                } else {
-                    self.mode = Mode::Stopping { leg, armed };
+                let armed = armed || swing_now;
+                if let Some(t) = cmd.step_target {
+                    self.track_target(leg, &t);
                 }
-                let _ = armed;
+                self.latch_if_swinging(leg);
+                if armed && !swing_now && was < sigma && now >= sigma {
+                    // Touchdown of the stop's step.
+                    let steps = steps + 1;
+                    let placed = match &mut self.place[leg] {
+                        Some(pl) => {
+                            pl.landed = true;
+                            true
+                        }
+                        None => false,
+                    };
+                    if placed
+                        && (self.shortfall[0] > self.p.stop.step_tolerance[0]
+                            || self.shortfall[1] > self.p.stop.step_tolerance[1])
+                        && steps < self.p.stop.max_steps
+                    {
+                        // The target was out of this leg's reach: the other leg
+                        // steps too.
+                        self.start_placement(1 - leg, -1.0);
+                        self.mode = Mode::Stopping {
+                            leg: 1 - leg,
+                            armed: false,
+                            steps,
+                        };
+                    } else {
+                        // Freeze the phase there.
+                        self.theta = if leg == 0 { sigma } else { wrap(sigma + PI) };
+                        self.mode = Mode::Stopped;
+                        self.in_swing = [false; 2];
+                    }
+                } else {
+                    self.mode = Mode::Stopping { leg, armed, steps };
+                }
             }
             Mode::Stopped => {
                 self.dynamic = (self.dynamic - dt / self.p.stop.shift_blend_s).max(0.0);
@@ -489,13 +648,18 @@ impl GaitEngine {
                         self.extra = None;
                     }
                 }
+                if !matches!(self.mode, Mode::Stopping { .. }) {
+                    self.place[side] = None;
+                }
             }
             self.in_swing[side] = sw;
         }
     }
 
-    fn begin_stop(&mut self) {
+    fn begin_stop(&mut self, target: Option<&StepTarget>) {
         let sigma = self.p.sigma();
+        self.place = [None; 2];
+        self.shortfall = [0.0; 2];
         self.held_speed = self.effective_speed();
         let mut chosen = None;
         for side in 0..2 {
@@ -515,8 +679,108 @@ impl GaitEngine {
             let leg = if to_start(0) < to_start(1) { 0 } else { 1 };
             (leg, -1.0, false)
         });
-        self.extra = Some((leg, s0));
-        self.mode = Mode::Stopping { leg, armed };
+        self.mode = Mode::Stopping {
+            leg,
+            armed,
+            steps: 0,
+        };
+        match target {
+            Some(t) => {
+                self.extra = None;
+                self.start_placement(leg, s0);
+                self.track_target(leg, t);
+                self.latch_if_swinging(leg);
+            }
+            None => self.extra = Some((leg, s0)),
+        }
+    }
+
+    /// Starts a targeted step of leg `side` whose blend begins at swing coordinate
+    /// `s0`, from the correction the leg has now.
+    fn start_placement(&mut self, side: usize, s0: f64) {
+        let from = self.place[side].map_or([0.0; 2], |p| p.goal);
+        self.place[side] = Some(Placement {
+            from,
+            goal: from,
+            s0,
+            landed: false,
+            latched: false,
+        });
+    }
+
+    /// The pattern's posture of leg `side` at gait phase `theta` with the current
+    /// speed, amplitude and dynamic scale, without stop corrections or offsets.
+    fn pattern_at(&self, theta: f64, side: usize) -> LegInterface {
+        let mut g = self.clone();
+        g.theta = theta;
+        g.extra = None;
+        g.place = [None; 2];
+        g.offsets = [LegInterface::default(); 2];
+        g.legs_now()[side]
+    }
+
+    /// Sole centre of a leg posture relative to the pelvis, level frame, m (x, y).
+    fn sole_xy(&self, side: usize, li: &LegInterface) -> [f64; 2] {
+        let l = self.geom.leg_length * (1.0 - li.extension);
+        [
+            -l * li.leg_pitch.sin() * li.leg_roll.cos(),
+            self.geom.hip_y[side] + l * li.leg_roll.sin(),
+        ]
+    }
+
+    /// Updates the touchdown correction of stepping leg `leg` so that its sole lands
+    /// shifted by the target from where the gait would put it (the normal step made
+    /// `last_step_factor` longer), clamped to the allowed step relative to the
+    /// standing foot, and records the shortfall. Does nothing once the step's target
+    /// is latched.
+    fn track_target(&mut self, leg: usize, t: &StepTarget) {
+        if !t.is_finite() || self.place[leg].is_none_or(|p| p.landed || p.latched) {
+            return;
+        }
+        let st = 1 - leg;
+        let sigma = self.p.sigma();
+        let theta_td = if leg == 0 { sigma } else { wrap(sigma + PI) };
+        let mut stance = self.pattern_at(theta_td, st);
+        if let Some(p) = self.place[st] {
+            stance.leg_pitch += p.goal[0];
+            stance.leg_roll += p.goal[1];
+        }
+        let swing = self.pattern_at(theta_td, leg);
+        let nominal = LegInterface {
+            leg_pitch: swing.leg_pitch * self.p.stop.last_step_factor,
+            ..swing
+        };
+        let stance_xy = self.sole_xy(st, &stance);
+        let nominal_xy = self.sole_xy(leg, &nominal);
+        let want = [
+            nominal_xy[0] + t.shift[0] - stance_xy[0],
+            nominal_xy[1] + t.shift[1] - stance_xy[1],
+        ];
+        let stop = &self.p.stop;
+        let dx = want[0].clamp(-stop.max_step_x, stop.max_step_x);
+        // Left of the standing foot for the left leg, right of it for the right one.
+        let sgn = if leg == 0 { 1.0 } else { -1.0 };
+        let dy = sgn * (sgn * want[1]).clamp(stop.min_foot_gap, stop.max_step_y);
+        self.shortfall = [(want[0] - dx).abs(), (want[1] - dy).abs()];
+        let l = self.geom.leg_length * (1.0 - swing.extension);
+        let x = stance_xy[0] + dx;
+        let y = stance_xy[1] + dy - self.geom.hip_y[leg];
+        let roll = (y / l).clamp(-0.95, 0.95).asin();
+        let pitch = (-x / (l * roll.cos())).clamp(-0.95, 0.95).asin();
+        if let Some(p) = &mut self.place[leg] {
+            p.goal = [pitch - swing.leg_pitch, roll - swing.leg_roll];
+        }
+    }
+
+    /// Latches the target of stepping leg `leg` once its swing has begun (with
+    /// `StopParams::latch_target`).
+    fn latch_if_swinging(&mut self, leg: usize) {
+        let swinging = self.leg_phase(leg).abs() < self.p.sigma();
+        if let Some(p) = &mut self.place[leg] {
+            if self.p.stop.latch_target && swinging && !p.landed {
+                p.latched = true;
+            }
+        }
     }
 
     fn resume(&mut self) {
@@ -527,6 +791,7 @@ impl GaitEngine {
         self.ramp_s = self.p.resume_ramp_s;
         self.dynamic = 1.0;
         self.extra = None;
+        self.place = [None; 2];
         self.held_speed = [0.0; 3];
         let plain = self.legs_now();
         self.offsets = [sub(&frozen[0], &plain[0]), sub(&frozen[1], &plain[1])];
@@ -562,6 +827,21 @@ impl GaitEngine {
         [0, 1].map(|side| {
             let sgn = if side == 0 { 1.0 } else { -1.0 };
             let (mut s, lift, load, progress) = self.leg_pattern(side);
+            let mut corr = [0.0; 2];
+            if let Some(p) = &self.place[side] {
+                let w = if p.landed || !stepping {
+                    1.0
+                } else if progress >= 0.0 && p.s0 < 1.0 {
+                    ((s - p.s0) / (1.0 - p.s0)).clamp(0.0, 1.0)
+                } else if progress >= 0.0 {
+                    1.0
+                } else {
+                    0.0
+                };
+                for k in 0..2 {
+                    corr[k] = p.from[k] + w * (p.goal[k] - p.from[k]);
+                }
+            }
             if let Some((leg, s0)) = self.extra {
                 if leg == side && (progress >= 0.0 || !stepping) {
                     let f = stop.last_step_factor;
@@ -580,8 +860,8 @@ impl GaitEngine {
                 extension: self.p.stand_extension
                     + self.crouch * stop.crouch_extension
                     + dynamic * (self.p.shortening * lift + self.p.loading * load),
-                leg_roll: shift + s * ay + sgn * self.p.lateral_spread * ay.abs(),
-                leg_pitch: -s * self.p.step_x * v[0],
+                leg_roll: shift + s * ay + sgn * self.p.lateral_spread * ay.abs() + corr[1],
+                leg_pitch: -s * self.p.step_x * v[0] + corr[0],
                 leg_yaw: s * ayaw + sgn * self.p.turn_spread * ayaw.abs(),
                 foot_roll: 0.0,
                 foot_pitch: 0.0,
@@ -695,5 +975,84 @@ mod tests {
         }
         assert!(g.reading().walking);
         assert_eq!(g.crouch(), 0.0);
+    }
+
+    /// Sole centre of a leg in the level frame from its leg interface, by the full
+    /// rotation chain of the leg IK (independent of the engine's own placement math).
+    fn sole_of(g: &GaitEngine, side: usize, li: &LegInterface) -> [f64; 2] {
+        use crate::leg_ik::{rot_x, rot_y, rot_z};
+        let geo = g.geometry();
+        let l = geo.leg_length * (1.0 - li.extension);
+        let a = rot_z(li.leg_yaw)
+            * rot_y(li.leg_pitch)
+            * rot_x(li.leg_roll)
+            * nalgebra::Vector3::new(0.0, 0.0, -l);
+        [a.x, a.y + geo.hip_y[side]]
+    }
+
+    /// Walks 5 s at v_x = 0.5, then stops with `shift` (None: the gait's own
+    /// placement); returns (left − right sole offset when stopped, stop steps).
+    fn stop_with(shift: Option<[f64; 2]>, start: usize) -> ([f64; 2], u32) {
+        let mut g = GaitEngine::new(GaitParams::default());
+        let walk = MotionCommand::walk([0.5, 0.0, 0.0]);
+        for _ in 0..(400 + start) {
+            g.step(&walk, 0.012);
+        }
+        let stop = MotionCommand {
+            stop: true,
+            step_target: shift.map(|shift| StepTarget { shift }),
+            ..walk
+        };
+        for _ in 0..100 {
+            g.step(&stop, 0.012);
+        }
+        assert!(g.stopped());
+        let out = g.posture();
+        let l = sole_of(&g, 0, &out.legs[0]);
+        let r = sole_of(&g, 1, &out.legs[1]);
+        ([l[0] - r[0], l[1] - r[1]], g.stop_steps())
+    }
+
+    #[test]
+    fn targeted_stop_step_lands_where_asked() {
+        // Stops requested at several gait phases (both legs making the step).
+        for start in [0, 7, 15, 30] {
+            let (own, _) = stop_with(None, start);
+            let (zero, steps) = stop_with(Some([0.0, 0.0]), start);
+            // A zero shift is the gait's own stop step, which is longer than a normal
+            // step: at v_x = 0.5 the feet end about 6 cm apart.
+            assert!((own[0] - zero[0]).abs() < 1e-3 && (own[1] - zero[1]).abs() < 1e-3);
+            assert!((0.05..0.08).contains(&own[0].abs()), "{own:?}");
+            assert_eq!(steps, 1);
+            // The stepping foot is the front one; shift it 2 cm further forward and
+            // 3 cm outward (away from the standing foot).
+            let front_is_left = own[0] > 0.0;
+            let out = if front_is_left { 0.03 } else { -0.03 };
+            let (moved, steps) = stop_with(Some([0.02, out]), start);
+            let sgn = if front_is_left { 1.0 } else { -1.0 };
+            let dx = sgn * (moved[0] - own[0]);
+            let dy = moved[1] - own[1];
+            assert!((dx - 0.02).abs() < 2e-3, "start {start}: dx {dx}");
+            assert!((dy - 0.03).abs() < 2e-3, "start {start}: dy {dy}");
+            assert_eq!(steps, 1, "reachable: one step");
+        }
+    }
+
+    #[test]
+    fn unreachable_lateral_target_keeps_the_legs_apart_and_takes_a_second_step() {
+        for start in [0, 15] {
+            let (own, _) = stop_with(None, start);
+            let front_is_left = own[0] > 0.0;
+            // Asked to land 10 cm inward, i.e. across the standing foot.
+            let inward = if front_is_left { -0.1 } else { 0.1 };
+            let (p, steps) = stop_with(Some([0.0, inward]), start);
+            let gap = p[1];
+            let min = StopParams::default().min_foot_gap;
+            assert!(gap >= min - 2e-3, "legs crossed: gap {gap}");
+            assert_eq!(steps, 2, "the other leg stepped out too");
+            // The shift is a direction in the ground frame: the second foot steps
+            // out that way (away from the first), wide.
+            assert!(gap > 0.12, "gap {gap}");
+        }
     }
 }

@@ -21,7 +21,7 @@ use upright_core::{
 
 use crate::error::RobotsError;
 use crate::foot_sensors::{ContactSum, contact_sum, foot_reading};
-use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams};
+use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams, StepGeometry};
 use crate::ground_truth::{attitude, convex_hull, sole_support_part};
 use crate::imu_model::ImuModel;
 use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
@@ -149,6 +149,15 @@ fn rv(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x as Real, v.y as Real, v.z as Real)
 }
 
+/// The leg geometry the gait places targeted steps with: hip–ankle length and the hip
+/// points' lateral positions in the pelvis frame.
+fn step_geometry(legs: &LegKinematics) -> StepGeometry {
+    StepGeometry {
+        leg_length: 0.5 * (legs.legs[0].length() + legs.legs[1].length()),
+        hip_y: [legs.legs[0].hip.y, legs.legs[1].hip.y],
+    }
+}
+
 /// Gait posture → joint goals (readings order).
 fn posture_goals(sh: &Shared, out: &GaitOutput, goals: &mut [f64]) {
     for side in 0..2 {
@@ -223,7 +232,8 @@ impl JuppRobot {
         let n = desc.joints.len();
 
         // Initial posture and the height that puts the soles on the ground.
-        let gait = GaitEngine::new(desc.gait);
+        let mut gait = GaitEngine::new(desc.gait);
+        gait.set_geometry(step_geometry(&legs));
         let out = gait.posture();
         let mut goals = vec![0.0; n];
         {
@@ -524,7 +534,9 @@ impl JuppRobot {
 
     /// Replaces the gait parameters (before the first step).
     pub fn set_gait_params(&mut self, p: GaitParams) {
+        let g = self.gait.geometry();
         self.gait = GaitEngine::new(p);
+        self.gait.set_geometry(g);
         self.info.max_speed = p.max_speed;
         self.info.gait_frequency = p.frequency_hz;
     }
@@ -647,7 +659,10 @@ impl JuppRobot {
         [w.x, w.y, w.z]
     }
 
-    fn sole_pose(&self, side: usize) -> Isometry3<f64> {
+    /// Ground truth: the pose of the sole frame of foot `side` (0 left, 1 right) in
+    /// the world (centre of the sole's bottom face). For tests and probes only: a
+    /// controller cannot see it.
+    pub fn sole_pose(&self, side: usize) -> Isometry3<f64> {
         self.world
             .bodies
             .get(self.sh.foot_bodies[side])

@@ -90,7 +90,7 @@ pub mod push;
 pub mod servo;
 
 pub use error::RobotsError;
-pub use gait_engine::{GaitEngine, GaitOutput, GaitParams, StopParams};
+pub use gait_engine::{GaitEngine, GaitOutput, GaitParams, StepGeometry, StopParams};
 pub use jupp_description::JuppDescription;
 pub use jupp_robot::{JuppOptions, JuppRobot};
 pub use kinematics::{JuppKinematics, KinematicTree};

@@ -102,6 +102,27 @@ enum Command {
 
 #[derive(Subcommand)]
 enum PlotCommand {
+    /// The attitude model (the paper's Fig. 3: data of several gait cycles and the
+    /// model mean ± std per sensor) and the lateral tilt without and with symmetry
+    /// elimination (Fig. 4), from walking the robot at a speed.
+    Model {
+        /// Gait speed `vx,vy,vθ`, normalised (default 0.5,0,0).
+        #[arg(long, value_parser = parse_speed, default_value = "0.5,0,0", allow_hyphen_values = true)]
+        speed: [f64; 3],
+        /// Model file (default: the robot's shipped model).
+        #[arg(long)]
+        model: Option<PathBuf>,
+        /// Robot plugin (default jupp).
+        #[arg(long, default_value = "jupp")]
+        robot: String,
+        /// Output PNG (default out/model.png; the symmetry view goes to
+        /// <stem>_symmetry.png).
+        #[arg(long, default_value = "out/model.png")]
+        out: PathBuf,
+        /// Gait cycles of data drawn (default 6).
+        #[arg(long, default_value_t = 6)]
+        cycles: usize,
+    },
     /// Time series of recorded runs (tilt, τ per indicator, reflex activations),
     /// side by side.
     Run {
@@ -143,6 +164,26 @@ fn main() -> ExitCode {
         }) => cmd_merge(&scenario, &dirs, &out, quick),
         Some(Command::Plot { what }) => match what {
             PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
+            PlotCommand::Model {
+                speed,
+                model,
+                robot,
+                out,
+                cycles,
+            } => {
+                let opts = upright::plot::model_plot::ModelPlotOptions {
+                    speed,
+                    model,
+                    robot,
+                    out,
+                    cycles,
+                    seed: 1,
+                };
+                upright::plot::model_plot::plot_model(&opts).map(|(a, b)| {
+                    println!("wrote {} and {}", a.display(), b.display());
+                    ExitCode::SUCCESS
+                })
+            }
         },
     };
     match result {
@@ -194,6 +235,22 @@ fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
         Ok(ExitCode::from(1))
     } else {
         Ok(ExitCode::SUCCESS)
+    }
+}
+
+fn parse_speed(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("{x:?} is not a number"))
+        })
+        .collect::<Result<_, _>>()?;
+    match v.as_slice() {
+        [a, b, c] if v.iter().all(|x| x.is_finite() && x.abs() <= 1.0) => Ok([*a, *b, *c]),
+        [_, _, _] => Err("each component must lie in [-1, 1]".into()),
+        _ => Err(format!("expected three numbers vx,vy,vθ, got {}", v.len())),
     }
 }
 

@@ -1,6 +1,7 @@
 //! PNG plots (plotters, bitmap backend, with a bundled DejaVu Sans font so no system
 //! font library is needed).
 
+pub mod model_plot;
 pub mod run_plot;
 
 use std::sync::OnceLock;

@@ -200,7 +200,12 @@ fn cmd_list(configs: bool) -> Result<ExitCode, AppError> {
     for kind in PluginKind::ALL {
         println!("{kind} plugins:");
         for e in reg.entries().iter().filter(|e| e.kind == kind) {
-            println!("  {:<18} {}", e.name, e.description);
+            let oracle = if e.oracle {
+                " [oracle: reads ground truth]"
+            } else {
+                ""
+            };
+            println!("  {:<22} {}{oracle}", e.name, e.description);
             if configs {
                 for line in (e.default_config)().lines() {
                     println!("      {line}");

@@ -5,6 +5,7 @@ use std::path::Path;
 
 use crate::command::{GaitTarget, MotionCommand};
 use crate::error::PluginError;
+use crate::ground_truth::GroundTruth;
 use crate::observation::Observation;
 use crate::plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
 use crate::readings::RawReadings;
@@ -201,9 +202,27 @@ impl Pipeline {
         }
     }
 
+    /// Whether any indicator is an oracle (reads ground truth).
+    pub fn has_oracles(&self) -> bool {
+        self.indicators.iter().any(|s| s.plugin.is_oracle())
+    }
+
     /// Runs one control tick on `raw` with the scenario's gait `target` and returns
-    /// the command for the robot.
+    /// the command for the robot. Oracle indicators get no ground truth this way
+    /// (see [`Pipeline::tick_with_truth`]).
     pub fn tick(&mut self, tick: u64, raw: &RawReadings, target: GaitTarget) -> MotionCommand {
+        self.tick_with_truth(tick, raw, target, None)
+    }
+
+    /// [`Pipeline::tick`], giving oracle indicators the ground truth and the true
+    /// support polygon of this tick. Other plugins never see it.
+    pub fn tick_with_truth(
+        &mut self,
+        tick: u64,
+        raw: &RawReadings,
+        target: GaitTarget,
+        truth: Option<(&GroundTruth, &[[f64; 2]])>,
+    ) -> MotionCommand {
         let obs = &mut self.obs;
         obs.tick = tick;
         obs.t = raw.t;
@@ -221,6 +240,11 @@ impl Pipeline {
         for (i, s) in self.indicators.iter_mut().enumerate() {
             self.scratch.clear();
             self.scratch.resize(s.range.len() - 2, 0.0);
+            if let Some((t, poly)) = truth {
+                if s.plugin.is_oracle() {
+                    s.plugin.observe_truth(t, poly);
+                }
+            }
             let tau = s.plugin.update(obs, &mut self.scratch);
             let fault = !tau.is_finite();
             let tau = if fault {

@@ -6,6 +6,7 @@ use std::path::Path;
 use dyn_clone::DynClone;
 
 use crate::error::PluginError;
+use crate::ground_truth::GroundTruth;
 use crate::observation::Observation;
 use crate::reflex_output::ReflexOutput;
 use crate::robot::RobotInfo;
@@ -106,6 +107,18 @@ pub trait InstabilityIndicator: DynClone + Send {
     /// outside [0, 1] is clamped by the control loop; a NaN is replaced by the last
     /// valid value and flagged in `"<id>.fault"`.
     fn update(&mut self, obs: &Observation, out: &mut [f64]) -> f64;
+
+    /// True for an *oracle*: a comparison indicator that reads the simulator's ground
+    /// truth through [`InstabilityIndicator::observe_truth`], which no real robot
+    /// could. Oracles are marked as such in `upright list`; use them only to compare.
+    fn is_oracle(&self) -> bool {
+        false
+    }
+
+    /// Oracles only: the ground truth and the true support polygon (world frame,
+    /// ground plane) of this tick, given just before [`InstabilityIndicator::update`]
+    /// when the robot can tell (a simulator). Never called for other indicators.
+    fn observe_truth(&mut self, _truth: &GroundTruth, _support_polygon: &[[f64; 2]]) {}
 }
 
 /// Reacts to instability by adjusting the motion command.

@@ -132,6 +132,8 @@ pub trait PluginFactory: 'static {
     const NAME: &'static str;
     /// One line for `upright list`.
     const DESCRIPTION: &'static str;
+    /// True for an oracle: an indicator that reads ground truth (default false).
+    const ORACLE: bool = false;
     /// The typed config (`#[serde(deny_unknown_fields, default)]`; its `Default` is
     /// the documented default).
     type Config: DeserializeOwned + Serialize + Default + Validate;
@@ -154,6 +156,8 @@ pub struct PluginRegistration {
     pub kind: PluginKind,
     /// One-line description.
     pub description: &'static str,
+    /// Reads ground truth: for comparison only.
+    pub oracle: bool,
     /// Rust type of the factory (for duplicate reports).
     pub origin: fn() -> &'static str,
     /// Parses the config and builds an instance.
@@ -169,6 +173,7 @@ impl PluginRegistration {
             name: F::NAME,
             kind: <F::Output as PluginOutput>::KIND,
             description: F::DESCRIPTION,
+            oracle: F::ORACLE,
             origin: std::any::type_name::<F>,
             build: build_erased::<F>,
             default_config: default_config_of::<F>,

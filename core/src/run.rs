@@ -322,9 +322,15 @@ impl Run {
         let t = raw.t;
         let phase = raw.gait.phase;
         let target = target_at(&self.command, t);
-        let cmd = self.pipeline.tick(self.tick, raw, target);
-        self.last_cmd = cmd;
         let truth = self.robot.ground_truth();
+        let cmd = if self.pipeline.has_oracles() {
+            let polygon = self.robot.support_polygon();
+            self.pipeline
+                .tick_with_truth(self.tick, raw, target, Some((&truth, &polygon)))
+        } else {
+            self.pipeline.tick(self.tick, raw, target)
+        };
+        self.last_cmd = cmd;
         if let Some(rec) = &mut self.recorder {
             rec.push(t, self.pipeline.signals(), &truth);
         }

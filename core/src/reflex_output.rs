@@ -12,6 +12,11 @@ pub struct ReflexOutput {
     pub phase: u8,
     /// Factor for the gait target speed, in [0, 1]; 1 means no change.
     pub speed_scale: f64,
+    /// Lowest speed factor this reflex allows the others to ask for, in [0, 1]; 0
+    /// (default) allows any. A reflex that needs the gait's speed (the stop-walk
+    /// reflex while it defers a stop for a robot pushed forward, which recovers by
+    /// stepping on) raises it.
+    pub speed_floor: f64,
     /// Request to stop walking and stand.
     pub stop: bool,
     /// Crouch depth in [0, 1] requested while stopped.
@@ -27,6 +32,7 @@ impl ReflexOutput {
         activation: 0.0,
         phase: 0,
         speed_scale: 1.0,
+        speed_floor: 0.0,
         stop: false,
         crouch: 0.0,
         step_target: None,
@@ -37,7 +43,8 @@ impl ReflexOutput {
     ///
     /// The rule, independent of the order the reflexes are listed in:
     /// - `speed_scale` is the smallest scale any reflex asks for (the most cautious
-    ///   wins);
+    ///   wins), but not below the highest `speed_floor` any reflex sets (a reflex
+    ///   that needs the speed to recover wins over one that slows down);
     /// - the robot stops if any reflex asks it to stop; a stop overrides every speed
     ///   scale, since a stopped gait has no speed;
     /// - the crouch depth is the deepest asked for by a reflex that asks to stop;
@@ -53,12 +60,16 @@ impl ReflexOutput {
     /// Non-finite requests are ignored (treated as idle).
     pub fn combine(outputs: &[ReflexOutput], cmd: &mut MotionCommand) {
         let mut scale: f64 = 1.0;
+        let mut floor: f64 = 0.0;
         let mut stop = false;
         let mut crouch: f64 = 0.0;
         let mut target: Option<(f64, StepTarget)> = None;
         for o in outputs {
             if o.speed_scale.is_finite() {
                 scale = scale.min(o.speed_scale.clamp(0.0, 1.0));
+            }
+            if o.speed_floor.is_finite() {
+                floor = floor.max(o.speed_floor.clamp(0.0, 1.0));
             }
             if o.stop {
                 stop = true;
@@ -81,7 +92,7 @@ impl ReflexOutput {
                 }
             }
         }
-        cmd.speed_scale = scale;
+        cmd.speed_scale = scale.max(floor);
         cmd.stop = stop;
         cmd.crouch = crouch;
         cmd.step_target = target.map(|(_, t)| t);
@@ -213,6 +224,38 @@ mod tests {
         };
         ReflexOutput::combine(&[out(1.0, false, 0.0)], &mut cmd);
         assert_eq!(cmd.step_target, None);
+    }
+
+    #[test]
+    fn a_speed_floor_overrides_slowing_down_but_not_a_stop() {
+        let slow = out(0.5, false, 0.0);
+        let needs_speed = ReflexOutput {
+            speed_floor: 0.8,
+            ..ReflexOutput::IDLE
+        };
+        for list in [[slow, needs_speed], [needs_speed, slow]] {
+            let mut c = MotionCommand::walk([1.0, 0.0, 0.0]);
+            ReflexOutput::combine(&list, &mut c);
+            assert_eq!(c.speed_scale, 0.8);
+            assert!(!c.stop);
+        }
+        // A floor above no slow-down changes nothing; a floor never speeds up.
+        let mut c = MotionCommand::walk([1.0, 0.0, 0.0]);
+        ReflexOutput::combine(&[needs_speed], &mut c);
+        assert_eq!(c.speed_scale, 1.0);
+        // A stop still stops.
+        let stop = out(1.0, true, 0.3);
+        let mut c = MotionCommand::walk([1.0, 0.0, 0.0]);
+        ReflexOutput::combine(&[slow, needs_speed, stop], &mut c);
+        assert!(c.stop);
+        // NaN floors are ignored.
+        let bad = ReflexOutput {
+            speed_floor: f64::NAN,
+            ..ReflexOutput::IDLE
+        };
+        let mut c = MotionCommand::walk([1.0, 0.0, 0.0]);
+        ReflexOutput::combine(&[slow, bad], &mut c);
+        assert_eq!(c.speed_scale, 0.5);
     }
 
     #[test]

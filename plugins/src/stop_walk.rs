@@ -65,6 +65,19 @@ pub struct StopWalkConfig {
     /// Placement of the stop's steps from the capture point
     /// ([`crate::step_placement`]); `None` leaves it to the gait.
     pub placement: Option<StepPlacementConfig>,
+    /// Do not trigger (keep walking) while the capture point is this far or more
+    /// *ahead* of its undisturbed value, m (needs `placement` and its indicator;
+    /// default `Some(0.03)`; `None`: never defer). A robot pushed forward
+    /// recovers better by walking on than by stopping (measured on Jupp, see the
+    /// crate docs); the trigger comes as soon as the deviation has dropped while τ is
+    /// still above ε2. A forced stop is never deferred.
+    pub defer_forward: Option<f64>,
+    /// While the stop is deferred because the capture point is ahead, and for this
+    /// long after, s, the reflex sets a speed floor of 1 so that a slow-down reflex
+    /// cannot take the speed the robot needs to step out of the push (default 1.0;
+    /// measured on Jupp: slowing down after a push from behind turned 6/16 falls
+    /// into 16/16). Negative: no floor.
+    pub forward_hold_s: f64,
 }
 
 impl Default for StopWalkConfig {
@@ -75,6 +88,8 @@ impl Default for StopWalkConfig {
             standstill: StandstillParams::default(),
             crouch: CrouchMode::default(),
             placement: Some(StepPlacementConfig::default()),
+            defer_forward: Some(0.03),
+            forward_hold_s: 1.0,
         }
     }
 }
@@ -86,6 +101,10 @@ impl Validate for StopWalkConfig {
         if let Some(p) = &self.placement {
             p.validate()?;
         }
+        if let Some(d) = self.defer_forward {
+            check::in_range("defer_forward", d, 0.0, 1.0)?;
+        }
+        check::in_range("forward_hold_s", self.forward_hold_s, -1.0, 60.0)?;
         match &self.crouch {
             CrouchMode::Fixed { depth } => check::in_range("depth", *depth, 0.0, 1.0),
             CrouchMode::Dynamic {
@@ -114,6 +133,8 @@ pub struct StopWalk {
     /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y` of the placement.
     cp: Option<[SignalId; 6]>,
     deviation: Option<CaptureDeviation>,
+    /// Time since the capture point was last ahead by `defer_forward`, s.
+    since_ahead: f64,
 }
 
 impl StopWalk {
@@ -134,6 +155,7 @@ impl StopWalk {
             indicator: 0,
             margin: None,
             cp: None,
+            since_ahead: f64::INFINITY,
         }
     }
 
@@ -181,6 +203,7 @@ impl Reflex for StopWalk {
             "cp_dev_y".into(),
             "shift_x".into(),
             "shift_y".into(),
+            "deferred".into(),
         ]
     }
 
@@ -212,22 +235,30 @@ impl Reflex for StopWalk {
             None => (obs.raw.imu.gyro_roll, obs.raw.imu.gyro_pitch),
         };
         let standstill = self.standstill.update(roll_rate, pitch_rate, obs.dt);
-        self.profile.update(tau, standstill, obs.dt);
+        let phase = obs.raw.gait.phase;
+        let rel = self.capture_rel(obs);
+        let dev = match (&self.deviation, rel) {
+            (Some(model), Some(rel)) if self.cfg.placement.is_some() => {
+                model.deviation(phase, rel)
+            }
+            _ => [f64::NAN; 2],
+        };
+        let ahead = self.cfg.defer_forward.is_some_and(|d| dev[0] >= d);
+        let deferred = self.profile.phase() == StopWalkPhase::Idle && ahead;
+        self.since_ahead = if ahead { 0.0 } else { self.since_ahead + obs.dt };
+        self.profile
+            .update(if deferred { 0.0 } else { tau }, standstill, obs.dt);
         match self.profile.phase() {
             StopWalkPhase::Activate => self.depth = self.dynamic_depth(obs),
             StopWalkPhase::Idle => self.depth = self.dynamic_depth(obs),
             _ => {}
         }
         let alpha = self.profile.alpha();
-        let phase = obs.raw.gait.phase;
-        let rel = self.capture_rel(obs);
-        let mut dev = [f64::NAN; 2];
         let mut step_target = None;
         if let (Some(p), Some(model), Some(rel)) = (&self.cfg.placement, &mut self.deviation, rel) {
             let undisturbed = self.profile.phase() == StopWalkPhase::Idle
                 && obs.raw.gait.walking
                 && tau < p.learn_below;
-            dev = model.deviation(phase, rel);
             if undisturbed {
                 model.learn(phase, rel);
             }
@@ -247,6 +278,7 @@ impl Reflex for StopWalk {
         out[6] = dev[1];
         out[7] = shift[0];
         out[8] = shift[1];
+        out[9] = f64::from(u8::from(deferred && tau > self.cfg.profile.epsilon2));
         ReflexOutput {
             activation: alpha,
             phase: self.profile.phase() as u8,
@@ -254,6 +286,13 @@ impl Reflex for StopWalk {
             stop: self.profile.stop(),
             crouch: alpha * self.depth,
             step_target,
+            speed_floor: if self.profile.phase() == StopWalkPhase::Idle
+                && self.since_ahead <= self.cfg.forward_hold_s
+            {
+                1.0
+            } else {
+                0.0
+            },
         }
     }
 

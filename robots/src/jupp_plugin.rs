@@ -32,7 +32,8 @@ pub struct JuppConfig {
     pub urdf: Option<String>,
     /// Gait parameters replacing the description's (default `None`). Fields left out
     /// take the values of `GaitParams::default()`, which are those of the embedded
-    /// description. A gait differing from the description's changes `model_key`.
+    /// description. A gait whose walking differs from the description's changes
+    /// `model_key` (the `stop` parameters do not: they do not change the walking).
     pub gait: Option<GaitParams>,
     /// rapier solver iterations per physics step (default 1; each costs about one
     /// step's time more).
@@ -113,7 +114,13 @@ impl JuppConfig {
             .map_err(|e| ConfigError::Other(e.to_string()))?;
         let mut key = desc.model_key.clone();
         if let Some(g) = self.gait {
-            if g != desc.gait {
+            // The stop does not change the walking the attitude model was learned
+            // on: only the walking parameters make a new model key.
+            let walking = GaitParams {
+                stop: desc.gait.stop,
+                ..g
+            };
+            if walking != desc.gait {
                 key = format!(
                     "{key}-gait{:016x}",
                     fnv(&ron::to_string(&g).unwrap_or_default())

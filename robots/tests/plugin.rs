@@ -101,3 +101,21 @@ fn files_load_relative_to_the_base_dir_and_gait_override_changes_the_key() {
     assert_eq!(r.info().gait_frequency, 1.8);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn stop_parameters_keep_the_model_key_walking_parameters_change_it() {
+    let dir = std::env::temp_dir().join(format!("upright_jupp_key_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let reg = Registry::global().expect("registry");
+    let e = reg.find(PluginKind::Robot, "jupp").expect("jupp");
+    let key = |text: &str| {
+        let Built::Robot(r) = (e.build)(&ConfigSource::inline(text), &ctx(&dir)).expect("build")
+        else {
+            panic!("not a robot");
+        };
+        r.info().model_key.clone()
+    };
+    assert_eq!(key("(gait: (stop: (crouch_trunk_pitch: 0.0, max_steps: 1)))"), "jupp-v1");
+    assert_ne!(key("(gait: (step_x: 0.2))"), "jupp-v1");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -54,9 +54,11 @@ pub struct QualityOptions {
     pub indicator_fields: String,
     /// Scenario seed: the robot's IMU biases (default 1).
     pub hardware_seed: u64,
-    /// Standing (command 0) before the ramp, s (default 2).
+    /// Standing (command 0) before the ramp, s (default 6: the gyro-bias
+    /// calibration of `attitude_fusion` needs two 2.4 s windows, as on a robot that
+    /// boots standing).
     pub start_s: f64,
-    /// End of the linear command ramp, s (default 5).
+    /// End of the linear command ramp, s (default 9).
     pub ramp_end_s: f64,
     /// Time discarded from the start, s (default 20).
     pub settle_s: f64,
@@ -74,8 +76,8 @@ impl Default for QualityOptions {
             fusion_config: String::new(),
             indicator_fields: String::new(),
             hardware_seed: 1,
-            start_s: 2.0,
-            ramp_end_s: 5.0,
+            start_s: 6.0,
+            ramp_end_s: 9.0,
             settle_s: 20.0,
             measure_s: 60.0,
             threshold: 0.5,

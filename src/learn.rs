@@ -6,7 +6,7 @@
 //!
 //! ```ron
 //! learn: (
-//!     sequence_s: 600.0,      // length of the gait test sequence, s
+//!     sequence_s: 1200.0,     // length of the gait test sequence, s
 //!     learner: (bins: 64),    // upright_plugins::LearnerConfig: grid, orders, ...
 //! )
 //! ```
@@ -29,7 +29,7 @@ use crate::error::AppError;
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnSpec {
-    /// Length of the gait test sequence, s (default 600: the 10-minute sequence).
+    /// Length of the gait test sequence, s (default 1200: the 20-minute sequence).
     pub sequence_s: f64,
     /// Learner settings (support grid, Fourier orders, bins, symmetry elimination).
     pub learner: LearnerConfig,
@@ -38,7 +38,7 @@ pub struct LearnSpec {
 impl Default for LearnSpec {
     fn default() -> Self {
         Self {
-            sequence_s: 600.0,
+            sequence_s: 1200.0,
             learner: LearnerConfig::default(),
         }
     }
@@ -122,7 +122,11 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
         spec.sequence_s = d;
     }
     if s.command.is_empty() {
-        s.command = upright_robots::test_sequence::gait_test_sequence(spec.sequence_s);
+        let g = &spec.learner.grid;
+        s.command = upright_robots::test_sequence::gait_test_sequence_over(
+            spec.sequence_s,
+            [&g.v_x, &g.v_y, &g.v_theta],
+        );
         s.duration = spec.sequence_s;
     }
     s.disturbances.clear();

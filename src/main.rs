@@ -75,7 +75,7 @@ enum Command {
         /// Seed overriding the scenario's.
         #[arg(long)]
         seed: Option<u64>,
-        /// Length of the gait test sequence, s (default: the scenario's, 600).
+        /// Length of the gait test sequence, s (default: the scenario's, 1200).
         #[arg(long)]
         duration: Option<f64>,
     },

@@ -74,8 +74,13 @@ pub struct AttitudeFusionConfig {
     pub time_constant: f64,
     /// Gyro bias calibration window, s (default 2.4, the paper's).
     pub bias_window: f64,
-    /// Smallest gain of the bias update per window, (0, 1] (default 0.2: after the
-    /// first 5 windows, an exponential average over about 5 windows).
+    /// Smallest gain of the bias update per window, (0, 1] (default 0.5: after the
+    /// first 2 windows, an exponential average over about 2 windows, 5 s). The
+    /// effective bias during walking depends on the gait speed (coning of the
+    /// periodic roll, pitch and yaw), so it must settle within a few seconds after a
+    /// speed change; with 0.2 the fused roll error of Jupp turning in place kept
+    /// growing from 0.6° after 6 s to 2.2° after 48 s, so the model learned during
+    /// the gait test sequence's holds did not match steady walking.
     pub bias_gain: f64,
     /// Largest plausible gyro bias, rad/s (default 0.35 ≈ 20 °/s); window estimates
     /// beyond it are discarded.
@@ -100,6 +105,16 @@ pub struct AttitudeFusionConfig {
     /// Without a yaw gyro, take the yaw rate from the commanded turning speed
     /// (default true).
     pub yaw_rate_from_gait: bool,
+    /// Pause the gyro-bias calibration while the yaw rate (yaw gyro, or the hint
+    /// from the gait) exceeds this, rad/s (default `None`: never pause). While
+    /// turning, the accelerometer tilt carries a steady error and the Euler coupling
+    /// mixes it between roll and pitch, and the calibration absorbs part of it into
+    /// the bias estimate. Pausing keeps the straight-walking estimate instead; on
+    /// Jupp this made the turning false alarms worse (39 instead of 27 of the 60
+    /// support speeds above 0.5%, `examples/attitude_quality.rs`), because the
+    /// effective bias during steady walking depends on the speed (coning of the
+    /// gait's periodic roll, pitch and yaw), so it stays off by default.
+    pub bias_pause_yaw_rate: Option<f64>,
 }
 
 impl Default for AttitudeFusionConfig {
@@ -107,7 +122,7 @@ impl Default for AttitudeFusionConfig {
         Self {
             time_constant: 2.0,
             bias_window: 2.4,
-            bias_gain: 0.2,
+            bias_gain: 0.5,
             max_bias: 0.35,
             initial_bias: [0.0, 0.0],
             gravity: 9.81,
@@ -117,6 +132,7 @@ impl Default for AttitudeFusionConfig {
             frozen_time: 0.5,
             euler_coupling: true,
             yaw_rate_from_gait: true,
+            bias_pause_yaw_rate: None,
         }
     }
 }
@@ -149,6 +165,9 @@ impl Validate for AttitudeFusionConfig {
         }
         if let Some(l) = self.gyro_limit {
             check::positive("gyro_limit", l)?;
+        }
+        if let Some(r) = self.bias_pause_yaw_rate {
+            check::non_negative("bias_pause_yaw_rate", r)?;
         }
         check::positive("frozen_time", self.frozen_time)
     }
@@ -356,11 +375,16 @@ impl AttitudeFusion {
             ),
         };
 
+        let turning = match (self.cfg.bias_pause_yaw_rate, yaw) {
+            (Some(limit), Some(r)) => r.abs() > limit,
+            _ => false,
+        };
+        let calibrate = !gyro_sat && !turning;
         let (roll, roll_rate) = self.axes[0].step(
             AxisInput {
                 rate: roll_rate,
                 accel_tilt: tilt.map(|t| t.0),
-                gyro_trusted: !gyro_sat,
+                gyro_trusted: calibrate,
             },
             dt,
         );
@@ -368,7 +392,7 @@ impl AttitudeFusion {
             AxisInput {
                 rate: pitch_rate,
                 accel_tilt: tilt.map(|t| t.1),
-                gyro_trusted: !gyro_sat,
+                gyro_trusted: calibrate,
             },
             dt,
         );

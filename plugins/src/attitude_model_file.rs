@@ -52,14 +52,16 @@ pub const FORMAT_VERSION: u32 = 1;
 
 /// The attitude model shipped with the project for a robot, as RON text, if any.
 ///
-/// To ship a model, add a line for its `model_key`, e.g.
-/// `"jupp-v1" => Some(include_str!("../../robots/data/jupp_attitude_model.ron")),`.
+/// Jupp's (`"jupp-v1"`) is `robots/data/jupp_attitude_model.ron`, exactly what
+/// `upright learn` writes with the built-in learning scenario
+/// (`scenarios/learn_jupp.ron`, seed 1); `tests/shipped_model.rs` checks that. To
+/// ship a model for another robot, add a line for its `model_key`.
 /// The `attitude` indicator uses it when its config names no model file.
 pub fn default_model_text(model_key: &str) -> Option<&'static str> {
-    // No default model has been learned yet; see the doc comment for the one line
-    // to add once robots/data/jupp_attitude_model.ron exists.
-    let _ = model_key;
-    None
+    match model_key {
+        "jupp-v1" => Some(include_str!("../../robots/data/jupp_attitude_model.ron")),
+        _ => None,
+    }
 }
 
 /// The shipped default model for `model_key`, parsed and checked.
@@ -371,9 +373,11 @@ mod tests {
     }
 
     #[test]
-    fn no_default_model_ships_yet() {
+    fn the_jupp_model_ships_and_other_robots_have_none() {
+        let m = default_model("jupp-v1").expect("the shipped Jupp model loads");
+        assert_eq!(m.grid.len(), 60);
         assert!(default_model_text("synthetic-v1").is_none());
-        let e = default_model("jupp-v1").expect_err("must fail").to_string();
-        assert!(e.contains("jupp-v1") && e.contains("upright learn"), "{e}");
+        let e = default_model("synthetic-v1").expect_err("must fail").to_string();
+        assert!(e.contains("synthetic-v1") && e.contains("upright learn"), "{e}");
     }
 }

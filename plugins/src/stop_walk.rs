@@ -67,10 +67,13 @@ pub struct StopWalkConfig {
     pub placement: Option<StepPlacementConfig>,
     /// Do not trigger (keep walking) while the capture point is this far or more
     /// *ahead* of its undisturbed value, m (needs `placement` and its indicator;
-    /// default `Some(0.03)`; `None`: never defer). A robot pushed forward
-    /// recovers better by walking on than by stopping (measured on Jupp, see the
-    /// crate docs); the trigger comes as soon as the deviation has dropped while τ is
-    /// still above ε2. A forced stop is never deferred.
+    /// default `Some(0.02)`; `None`: never defer). A robot pushed forward
+    /// recovers better by walking on than by stopping; the trigger comes as soon as
+    /// the deviation has dropped while τ is still above ε2. A forced stop is never
+    /// deferred. Measured on Jupp with `scenarios/demo.ron`'s 36 pushes (front and
+    /// rear, 0.4 and 0.45 N·s, three support phases, 3 repetitions) with slow-down
+    /// and stop-walk: falls 16/36 with `None` and with `Some(0.0)`, 16/36 with
+    /// `Some(0.03)`, 13/36 with `Some(0.02)` and `Some(0.01)`; no reaction: 21/36.
     pub defer_forward: Option<f64>,
     /// While the stop is deferred because the capture point is ahead, and for this
     /// long after, s, the reflex sets a speed floor of 1 so that a slow-down reflex
@@ -88,7 +91,7 @@ impl Default for StopWalkConfig {
             standstill: StandstillParams::default(),
             crouch: CrouchMode::default(),
             placement: Some(StepPlacementConfig::default()),
-            defer_forward: Some(0.03),
+            defer_forward: Some(0.02),
             forward_hold_s: 1.0,
         }
     }

@@ -2,6 +2,12 @@
 //! component at a time up to its limits, then two at a time, then all three, with
 //! the speed changing continuously (linear ramps between waypoints; the control
 //! loop's `target_at` interpolates linearly between keys).
+//!
+//! The third part visits every support speed of the learner's grid along a
+//! serpentine path (neighbouring waypoints differ by one grid step in one
+//! component), so that every support model gets data of its own speed, not only of
+//! the ramps between the box corners (the corners alone left 8 of the 60 Jupp models
+//! without a single period).
 
 use upright_core::scenario::CommandKey;
 
@@ -9,9 +15,35 @@ use upright_core::scenario::CommandKey;
 /// θ turning left).
 pub const GRID_LIMITS: [[f64; 2]; 3] = [[-0.3, 0.5], [-0.25, 0.25], [-1.0, 1.0]];
 
-/// The waypoints of the sequence, in order (each visited, then held).
+/// Share of each waypoint's time spent ramping from the previous one; the rest is
+/// held, so that the attitude estimate settles at every speed.
+pub const RAMP_SHARE: f64 = 0.3;
+
+/// The default support grid of the learner (method.md §3: 4 × 3 × 5 = 60 speeds).
+pub const GRID_POINTS: [&[f64]; 3] = [
+    &[-0.3, 0.0, 0.25, 0.5],
+    &[-0.25, 0.0, 0.25],
+    &[-1.0, -0.5, 0.0, 0.5, 1.0],
+];
+
+/// The waypoints of the sequence over the default grid, in order (each visited, then
+/// held).
 pub fn waypoints() -> Vec<[f64; 3]> {
-    let [x, y, t] = GRID_LIMITS;
+    waypoints_over(GRID_POINTS)
+}
+
+/// The waypoints over a grid given by its sorted points per axis `[v_x, v_y, v_θ]`
+/// (normalised speeds): single components to the grid's limits, pairs to the
+/// corners of each plane, then every grid speed along a serpentine.
+pub fn waypoints_over(axes: [&[f64]; 3]) -> Vec<[f64; 3]> {
+    let lim = |a: &[f64]| {
+        [
+            a.iter().copied().fold(f64::INFINITY, f64::min).min(0.0),
+            a.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(0.0),
+        ]
+    };
+    let limits = [lim(axes[0]), lim(axes[1]), lim(axes[2])];
+    let [x, y, t] = limits;
     let mut w: Vec<[f64; 3]> = Vec::new();
     // (1) one component at a time.
     for (axis, lim) in [(0, x), (1, y), (2, t)] {
@@ -23,7 +55,7 @@ pub fn waypoints() -> Vec<[f64; 3]> {
     }
     // (2) two components at a time: the corners of each plane.
     for (a, b) in [(0, 1), (0, 2), (1, 2)] {
-        let (la, lb) = (GRID_LIMITS[a], GRID_LIMITS[b]);
+        let (la, lb) = (limits[a], limits[b]);
         for (va, vb) in [
             (la[1], lb[1]),
             (la[1], lb[0]),
@@ -37,23 +69,45 @@ pub fn waypoints() -> Vec<[f64; 3]> {
         }
         w.push([0.0; 3]);
     }
-    // (3) all three: the corners of the box.
-    for vx in [x[1], x[0]] {
-        for vy in [y[1], y[0]] {
-            for vt in [t[1], t[0]] {
+    // (3) all three: every grid speed, serpentine (v_θ fastest, then v_y, then v_x,
+    // each inner axis reversing direction so that consecutive points are neighbours).
+    let mut forward_y = true;
+    let mut forward_t = true;
+    for &vx in axes[0] {
+        let ys: Vec<f64> = if forward_y {
+            axes[1].to_vec()
+        } else {
+            axes[1].iter().rev().copied().collect()
+        };
+        for vy in ys {
+            let ts: Vec<f64> = if forward_t {
+                axes[2].to_vec()
+            } else {
+                axes[2].iter().rev().copied().collect()
+            };
+            for vt in ts {
                 w.push([vx, vy, vt]);
             }
+            forward_t = !forward_t;
         }
+        forward_y = !forward_y;
     }
     w.push([0.0; 3]);
     w
 }
 
-/// The sequence as command keys lasting `total_s` seconds (600 s for the standard
-/// 10-minute sequence): 5 s standing-start at zero speed, then for each waypoint a
-/// ramp of 40% and a hold of 60% of an equal share of the remaining time.
+/// The sequence over the default grid as command keys lasting `total_s` seconds (1200 s
+/// for the standard 20-minute sequence); see [`gait_test_sequence_over`].
 pub fn gait_test_sequence(total_s: f64) -> Vec<CommandKey> {
-    let w = waypoints();
+    gait_test_sequence_over(total_s, GRID_POINTS)
+}
+
+/// The sequence over a grid as command keys lasting `total_s` seconds: 5 s
+/// standing-start at zero speed (the gyro-bias calibration needs it), then for each
+/// waypoint of [`waypoints_over`] a ramp of 30% ([`RAMP_SHARE`]) and a hold of 70% of an equal share
+/// of the remaining time.
+pub fn gait_test_sequence_over(total_s: f64, axes: [&[f64]; 3]) -> Vec<CommandKey> {
+    let w = waypoints_over(axes);
     let start = 5.0_f64.min(total_s / 10.0);
     let share = (total_s - start) / w.len() as f64;
     let mut keys = vec![
@@ -69,7 +123,7 @@ pub fn gait_test_sequence(total_s: f64) -> Vec<CommandKey> {
     let mut t = start;
     for p in w {
         keys.push(CommandKey {
-            t: t + 0.4 * share,
+            t: t + RAMP_SHARE * share,
             target: p,
         });
         keys.push(CommandKey {
@@ -104,5 +158,24 @@ mod tests {
         }
         // Some key has all three components non-zero.
         assert!(k.iter().any(|c| c.target.iter().all(|v| *v != 0.0)));
+    }
+
+    #[test]
+    fn every_grid_speed_is_a_waypoint_and_steps_are_one_grid_step() {
+        let w = waypoints();
+        for &x in GRID_POINTS[0] {
+            for &y in GRID_POINTS[1] {
+                for &t in GRID_POINTS[2] {
+                    assert!(w.contains(&[x, y, t]), "{x} {y} {t}");
+                }
+            }
+        }
+        // In the serpentine part consecutive points differ in one component only.
+        let n = GRID_POINTS.iter().map(|a| a.len()).product::<usize>();
+        let tail = &w[w.len() - 1 - n..w.len() - 1];
+        for p in tail.windows(2) {
+            let changed = (0..3).filter(|&i| p[0][i] != p[1][i]).count();
+            assert_eq!(changed, 1, "{:?} -> {:?}", p[0], p[1]);
+        }
     }
 }

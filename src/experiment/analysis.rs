@@ -51,11 +51,16 @@ pub fn median(v: &mut [f64]) -> Option<f64> {
 }
 
 /// Impulse at which a fall-probability curve (sorted by impulse) first reaches
-/// `level`, linearly interpolated between the two surrounding levels.
+/// `level`, linearly interpolated between the two surrounding levels; `None` if it
+/// never does, or if already the lowest impulse is above `level` (the crossing lies
+/// below the measured range and is not extrapolated).
 pub fn crossing(curve: &[(f64, f64)], level: f64) -> Option<f64> {
     if let Some(&(x0, p0)) = curve.first() {
-        if p0 >= level {
+        if p0 == level {
             return Some(x0);
+        }
+        if p0 > level {
+            return None;
         }
     }
     curve.windows(2).find_map(|w| {
@@ -177,43 +182,63 @@ fn indicator_ids(results: &[TrialResult], condition: &str) -> Vec<String> {
     ids
 }
 
-/// The comparison table: one row per condition and indicator.
+/// The comparison table: one row per condition, indicator and kind of disturbance
+/// (`push`, `wall`); false alarms come from the undisturbed walking of the condition.
 fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String) {
     let mut rows = Vec::new();
     let mut md = String::from(
-        "| condition | indicator | trials | fall probability | false alarm rate | median forewarn [ms] | median detection latency [ms] |\n\
-         | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        "| condition | indicator | disturbance | trials | fall probability | false alarm rate | median forewarn [ms] | median detection latency [ms] |\n\
+         | --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
     );
+    let mut kinds: Vec<String> = results
+        .iter()
+        .filter(|r| r.disturbance != "none")
+        .map(|r| r.disturbance.clone())
+        .collect();
+    kinds.sort();
+    kinds.dedup();
+    if kinds.is_empty() {
+        kinds.push("none".into());
+    }
     for (c, cond) in spec.conditions.iter().enumerate() {
-        let mut fc = FallCount::default();
-        for r in by_condition(spec, results, c).filter(|r| r.disturbance != "none") {
-            fc.add(r);
-        }
-        for id in indicator_ids(results, &cond.name) {
-            let d = detection_stats(by_condition(spec, results, c), &id);
-            let ms = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
-            md.push_str(&format!(
-                "| {} | {} | {} | {} | {:.3}% | {} | {} |\n",
-                cond.name,
-                id,
-                fc.n,
-                fc.probability()
-                    .map_or("–".into(), |p| format!("{:.1}%", 100.0 * p)),
-                100.0 * d.false_alarm_rate,
-                ms(d.median_forewarn_s),
-                ms(d.median_detection_delay_s)
-            ));
-            rows.push(json!({
-                "condition": cond.name,
-                "indicator": id,
-                "trials": fc.n,
-                "falls": fc.falls,
-                "fall_probability": fc.probability(),
-                "false_alarm_rate": d.false_alarm_rate,
-                "median_forewarn_s": d.median_forewarn_s,
-                "median_detection_latency_s": d.median_detection_delay_s,
-                "detected_share": d.detected_share,
-            }));
+        for kind in &kinds {
+            let of_kind = |r: &&TrialResult| r.disturbance == *kind;
+            let mut fc = FallCount::default();
+            for r in by_condition(spec, results, c).filter(of_kind) {
+                fc.add(r);
+            }
+            for id in indicator_ids(results, &cond.name) {
+                let d = detection_stats(
+                    by_condition(spec, results, c)
+                        .filter(|r| r.disturbance == "none" || r.disturbance == *kind),
+                    &id,
+                );
+                let ms = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
+                md.push_str(&format!(
+                    "| {} | {} | {} | {} | {} | {:.3}% | {} | {} |\n",
+                    cond.name,
+                    id,
+                    kind,
+                    fc.n,
+                    fc.probability()
+                        .map_or("–".into(), |p| format!("{:.1}%", 100.0 * p)),
+                    100.0 * d.false_alarm_rate,
+                    ms(d.median_forewarn_s),
+                    ms(d.median_detection_delay_s)
+                ));
+                rows.push(json!({
+                    "condition": cond.name,
+                    "indicator": id,
+                    "disturbance": kind,
+                    "trials": fc.n,
+                    "falls": fc.falls,
+                    "fall_probability": fc.probability(),
+                    "false_alarm_rate": d.false_alarm_rate,
+                    "median_forewarn_s": d.median_forewarn_s,
+                    "median_detection_latency_s": d.median_detection_delay_s,
+                    "detected_share": d.detected_share,
+                }));
+            }
         }
     }
     (rows, md)
@@ -462,6 +487,10 @@ mod tests {
         assert_eq!(value_at(&c, 0.0), Some(0.0));
         assert_eq!(value_at(&c, 9.0), Some(0.9));
         assert_eq!(crossing(&c, 0.95), None);
+        // Not extrapolated below the lowest impulse.
+        let high = [(1.0, 0.3), (2.0, 0.8)];
+        assert_eq!(crossing(&high, 0.1), None);
+        assert_eq!(crossing(&high, 0.3), Some(1.0));
     }
 
     #[test]

@@ -286,6 +286,9 @@ pub fn write_experiment_outputs(
             w.write_all(table.as_bytes())
         })?;
     }
+    if let Some(rows) = summary.get("table").and_then(|v| v.as_array()) {
+        tables::write_matrix_csv(&out_dir.join("matrix.csv"), rows)?;
+    }
     plots::plot_experiment(spec, &summary, out_dir)?;
     Ok(summary)
 }

@@ -34,6 +34,35 @@ pub fn format_experiment(o: &ExperimentOutput) -> String {
             pct(&s["prevented_share_at_wp"]),
         ));
     }
+    if s["kind"].as_str() == Some("Falls") {
+        if s["working_point_impulse_ns"].is_null() {
+            out.push_str(
+                "working point (no reaction falls 10%): not within the measured impulses\n",
+            );
+        }
+        // Fall counts per condition (the first indicator's row holds them).
+        let mut seen = Vec::new();
+        let mut line = String::from("falls:");
+        for row in s["table"].as_array().into_iter().flatten() {
+            let key = (row["condition"].to_string(), row["disturbance"].to_string());
+            if seen.contains(&key) {
+                continue;
+            }
+            seen.push(key);
+            line.push_str(&format!(
+                " {} {}/{} ({});",
+                row["condition"].as_str().unwrap_or("?"),
+                row["falls"],
+                row["trials"],
+                row["disturbance"].as_str().unwrap_or("?"),
+            ));
+        }
+        if line.ends_with(';') {
+            line.pop();
+        }
+        out.push_str(&line);
+        out.push('\n');
+    }
     if let Some(md) = s["matrix_markdown"].as_str() {
         out.push_str(md);
     }

@@ -285,6 +285,10 @@ struct RawCondition<'a> {
 struct RawMatrix<'a> {
     #[serde(borrow)]
     indicators: Vec<&'a RawValue>,
+    /// Indicators every combination has besides its own (e.g. the capture point the
+    /// stop-walk reflex places its steps with); they trigger nothing.
+    #[serde(default, borrow)]
+    common_indicators: Vec<&'a RawValue>,
     #[serde(borrow)]
     reflex_sets: Vec<&'a RawValue>,
 }
@@ -374,6 +378,12 @@ impl ExperimentSpec {
                 "experiment.matrix.indicators",
                 &rm.indicators,
             )?;
+            let common = plugin_specs(
+                file,
+                &parent,
+                "experiment.matrix.common_indicators",
+                &rm.common_indicators,
+            )?;
             for (j, rs) in rm.reflex_sets.iter().enumerate() {
                 let section = format!("experiment.matrix.reflex_sets[{j}]");
                 let set: RawReflexSet<'_> = parse_part(file, &parent, rs, &section)?;
@@ -383,6 +393,7 @@ impl ExperimentSpec {
                     conditions.push(matrix_condition(
                         file,
                         ind,
+                        &common,
                         &set.name,
                         &reflexes,
                         set.forced_reflex.clone(),
@@ -481,6 +492,7 @@ impl ExperimentSpec {
 fn matrix_condition(
     file: &Path,
     ind: &PluginSpec,
+    common: &[PluginSpec],
     set_name: &str,
     reflexes: &[PluginSpec],
     forced_reflex: Option<ForcedReflex>,
@@ -504,7 +516,7 @@ fn matrix_condition(
     }
     Ok(Condition {
         name: format!("{} + {set_name}", ind.id),
-        indicators: Some(vec![ind.clone()]),
+        indicators: Some(std::iter::once(ind.clone()).chain(common.iter().cloned()).collect()),
         reflexes: Some(rs),
         forced_reflex,
     })

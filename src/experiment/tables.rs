@@ -121,3 +121,38 @@ pub fn write_detections_csv(path: &Path, results: &[TrialResult]) -> Result<(), 
         c.flush()
     })
 }
+
+/// Columns of `matrix.csv`, the comparison table (one row per condition, indicator
+/// and kind of disturbance), in order; the same fields as `summary.json`'s `table`.
+pub const MATRIX_COLUMNS: [&str; 10] = [
+    "condition",
+    "indicator",
+    "disturbance",
+    "trials",
+    "falls",
+    "fall_probability",
+    "false_alarm_rate",
+    "median_forewarn_s",
+    "median_detection_latency_s",
+    "detected_share",
+];
+
+/// Writes `matrix.csv` from the `table` rows of a summary; missing values are empty
+/// cells.
+///
+/// # Errors
+/// I/O errors.
+pub fn write_matrix_csv(path: &Path, table: &[serde_json::Value]) -> Result<(), AppError> {
+    write_atomic(path, |w| {
+        let mut c = csv::Writer::from_writer(w);
+        c.write_record(MATRIX_COLUMNS)?;
+        for row in table {
+            c.write_record(MATRIX_COLUMNS.iter().map(|k| match row.get(*k) {
+                None | Some(serde_json::Value::Null) => String::new(),
+                Some(serde_json::Value::String(s)) => s.clone(),
+                Some(v) => v.to_string(),
+            }))?;
+        }
+        c.flush()
+    })
+}

@@ -124,7 +124,11 @@ pub fn enumerate(spec: &ExperimentSpec, seed: u64) -> Vec<TrialSpec> {
                     }
                 }
             }
-            ExperimentKind::Wall => {
+            _ => {}
+        }
+        // Walls: the wall experiment, and the matrix's second kind of disturbance.
+        match spec.kind {
+            ExperimentKind::Wall | ExperimentKind::Matrix => {
                 if let Some(w) = &spec.walls {
                     for &angle_deg in &w.angles_deg {
                         for r in 0..spec.repetitions {
@@ -147,6 +151,7 @@ pub fn enumerate(spec: &ExperimentSpec, seed: u64) -> Vec<TrialSpec> {
                     push(gi, *g, TrialDisturbance::None, r, spec.trial_duration);
                 }
             }
+            _ => {}
         }
     }
     // The seed depends on the factors, not on the condition, so every condition meets

@@ -1,0 +1,77 @@
+//! The attitude model shipped for Jupp (`robots/data/jupp_attitude_model.ron`):
+//! `upright learn` with the built-in learning scenario reproduces it byte for byte,
+//! and with it the `attitude` indicator stays quiet on undisturbed walking at the
+//! speeds the experiments use.
+
+use std::path::PathBuf;
+use std::process::Command;
+
+use upright::attitude_quality::{ModelChoice, QualityOptions, measure_speed};
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+#[test]
+fn upright_learn_reproduces_the_shipped_model_exactly() {
+    let dir = std::env::temp_dir().join(format!("upright_shipped_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let out = dir.join("model.ron");
+    let status = Command::new(env!("CARGO_BIN_EXE_upright"))
+        .current_dir(repo())
+        .args(["learn", "--out"])
+        .arg(&out)
+        .output()
+        .expect("run upright learn");
+    assert!(
+        status.status.success(),
+        "upright learn failed: {}",
+        String::from_utf8_lossy(&status.stderr)
+    );
+    let learned = std::fs::read(&out).expect("learned model");
+    let shipped =
+        std::fs::read(repo().join("robots/data/jupp_attitude_model.ron")).expect("shipped model");
+    let same = learned == shipped;
+    if !same {
+        // Keep the learned file for a diff.
+        eprintln!("learned model left at {}", out.display());
+    } else {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    assert!(
+        same,
+        "upright learn no longer reproduces robots/data/jupp_attitude_model.ron: \
+         re-learn it (`upright learn --out robots/data/jupp_attitude_model.ron`) if the \
+         change to the robot, the fusion or the learner is intended"
+    );
+}
+
+/// Undisturbed walking at the speeds of the experiments: the share of ticks with
+/// τ > 0.5 stays small (measured values are in the closing note of issue 4, from
+/// `cargo run --release --example attitude_quality`).
+#[test]
+fn shipped_model_keeps_false_alarms_low_at_the_experiment_speeds() {
+    let opts = QualityOptions {
+        model: ModelChoice::Default,
+        settle_s: 20.0,
+        measure_s: 20.0,
+        ..QualityOptions::default()
+    };
+    let speeds = [
+        [0.5, 0.0, 0.0],
+        [0.25, 0.0, 0.0],
+        [-0.3, 0.0, 0.0],
+        [0.0, 0.25, 0.0],
+        [0.0, 0.0, 0.5],
+    ];
+    let mut report = String::new();
+    let mut worst: f64 = 0.0;
+    for (k, v) in speeds.iter().enumerate() {
+        let q = measure_speed(*v, 1000 + k as u64, &opts).expect("measurement");
+        assert!(q.fell_at.is_none(), "fell walking at {v:?}");
+        let fa = q.false_alarm_rate();
+        report.push_str(&format!("{v:?}: {:.2}%\n", 100.0 * fa));
+        worst = worst.max(fa);
+    }
+    assert!(worst < 0.02, "false-alarm rate above 2%:\n{report}");
+}

@@ -60,6 +60,11 @@ enum Command {
         /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
         #[arg(long, value_parser = parse_shard, default_value = "1/1")]
         shard: (usize, usize),
+        /// Experiments: no shortcuts, for measuring what they save: every trial walks
+        /// its own warm-up instead of branching from a shared warm state, and runs its
+        /// whole duration instead of ending once the robot is stable again.
+        #[arg(long)]
+        no_shortcuts: bool,
     },
     /// Learn an attitude model: walk the gait test sequence and write the model file.
     Learn {
@@ -138,7 +143,7 @@ enum PlotCommand {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => cmd_run(None, None, None, false, None, (1, 1)),
+        None => cmd_run(None, None, None, false, None, (1, 1), false),
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
         Some(Command::Run {
@@ -148,7 +153,8 @@ fn main() -> ExitCode {
             quick,
             threads,
             shard,
-        }) => cmd_run(scenario, out, seed, quick, threads, shard),
+            no_shortcuts,
+        }) => cmd_run(scenario, out, seed, quick, threads, shard, no_shortcuts),
         Some(Command::Learn {
             scenario,
             robot,
@@ -282,6 +288,7 @@ fn cmd_run(
     quick: bool,
     threads: Option<usize>,
     shard: (usize, usize),
+    no_shortcuts: bool,
 ) -> Result<ExitCode, AppError> {
     let s = load_scenario(scenario.as_deref())?;
     if s.experiment.is_some() {
@@ -292,6 +299,7 @@ fn cmd_run(
             shard,
             seed,
             progress: true,
+            no_shortcuts,
         };
         let o = run_experiment(&s, &opts)?;
         println!("{}", format_experiment(&o));

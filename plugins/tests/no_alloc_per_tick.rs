@@ -1,5 +1,7 @@
 //! The per-tick path of `zmp` and `capture_point` does not allocate (with a robot
-//! whose kinematics does not allocate). Counted with a global allocator that counts
+//! whose kinematics does not allocate), nor that of `attitude_fusion`,
+//! `tilt_threshold`, `slow_down` and `stop_walk` (`attitude`: see
+//! `attitude_no_alloc.rs`). Counted with a global allocator that counts
 //! the allocations of the current thread only, so parallel tests do not interfere.
 
 // A counting allocator needs `unsafe impl GlobalAlloc`; it only forwards to System.
@@ -10,9 +12,13 @@ use std::cell::Cell;
 use std::path::Path;
 
 use upright_core::{
-    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Robot,
-    SignalLayout,
+    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Reflex,
+    Robot, Sensor, SignalLayout,
 };
+use upright_plugins::attitude_fusion::{AttitudeFusionConfig, AttitudeFusionSensor};
+use upright_plugins::slow_down::{SlowDown, SlowDownConfig};
+use upright_plugins::stop_walk::{StopWalk, StopWalkConfig};
+use upright_plugins::tilt_threshold::{TiltThreshold, TiltThresholdConfig};
 use upright_plugins::capture_point::{CapturePointConfig, CapturePointIndicator};
 use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::zmp::{ZmpConfig, ZmpIndicator};
@@ -103,4 +109,42 @@ fn indicators_do_not_allocate_per_tick() {
     }
     assert!(cp.estimate().valid);
     assert_eq!(during, 0, "allocations in 300 ticks of zmp + capture_point");
+
+    // The sensor, the threshold baseline and both reflexes (driven by indicator "x").
+    let mut fusion = AttitudeFusionSensor::new(AttitudeFusionConfig::default(), dt);
+    let mut tilt = TiltThreshold::new(TiltThresholdConfig::default());
+    let mut slow = SlowDown::new(SlowDownConfig {
+        indicator: "x".into(),
+        ..SlowDownConfig::default()
+    });
+    let mut stop = StopWalk::new(StopWalkConfig {
+        indicator: "x".into(),
+        ..StopWalkConfig::default()
+    });
+    fusion.init(&ctx).expect("fusion");
+    tilt.init(&ctx).expect("tilt");
+    slow.init(&ctx).expect("slow");
+    stop.init(&ctx).expect("stop");
+    let mut out_f = vec![0.0; fusion.signal_names().len()];
+    let mut out_t = vec![0.0; tilt.signal_names().len()];
+    let mut out_s = vec![0.0; slow.signal_names().len()];
+    let mut out_w = vec![0.0; stop.signal_names().len()];
+    obs.tau = vec![0.0];
+    let mut during = 0;
+    for (k, (raw, _)) in ticks.iter().enumerate() {
+        obs.raw.clone_from(raw);
+        // A τ that rises and falls so that both reflexes go through their phases.
+        obs.tau[0] = if (100..160).contains(&k) { 0.95 } else { 0.1 };
+        let before = allocations();
+        fusion.update(&mut obs, &mut out_f);
+        let tt = tilt.update(&obs, &mut out_t);
+        let a = slow.update(&obs, &mut out_s);
+        let b = stop.update(&obs, &mut out_w);
+        during += allocations() - before;
+        assert!(tt.is_finite() && a.activation.is_finite() && b.activation.is_finite());
+    }
+    assert_eq!(
+        during, 0,
+        "allocations in 300 ticks of attitude_fusion + tilt_threshold + slow_down + stop_walk"
+    );
 }

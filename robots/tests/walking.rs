@@ -90,11 +90,11 @@ fn every_support_speed_walks_30_s() {
 }
 
 #[test]
-#[ignore = "10 minutes of simulation (about 80 s)"]
-fn walks_through_the_ten_minute_gait_test_sequence() {
-    let keys = gait_test_sequence(600.0);
+#[ignore = "20 minutes of simulation (about 150 s)"]
+fn walks_through_the_twenty_minute_gait_test_sequence() {
+    let keys = gait_test_sequence(1200.0);
     let mut r = robot(1);
-    let st = walk(&mut r, 600.0, 0.0, |t| {
+    let st = walk(&mut r, 1200.0, 0.0, |t| {
         MotionCommand::walk(target_at(&keys, t))
     })
     .expect("walk");

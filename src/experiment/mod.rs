@@ -43,6 +43,12 @@ pub struct ExperimentOptions {
     pub seed: Option<u64>,
     /// Show progress bars on a terminal.
     pub progress: bool,
+    /// No shortcuts (for measuring what they save): every trial walks its own
+    /// warm-up from standstill instead of cloning the group's warm state, and runs
+    /// its whole `trial_duration` (`stable_end` off). The outcome of each trial is
+    /// that of the same trial with shortcuts except where a robot falls after having
+    /// been stable for `stable_end`.
+    pub no_shortcuts: bool,
 }
 
 impl Default for ExperimentOptions {
@@ -54,6 +60,7 @@ impl Default for ExperimentOptions {
             shard: (1, 1),
             seed: None,
             progress: false,
+            no_shortcuts: false,
         }
     }
 }
@@ -130,7 +137,10 @@ pub fn run_experiment(
     if let Some(seed) = opts.seed {
         scenario.seed = seed;
     }
-    let spec = experiment_of(&scenario, opts.quick)?;
+    let mut spec = experiment_of(&scenario, opts.quick)?;
+    if opts.no_shortcuts {
+        spec.stable_end = None;
+    }
     let (k, n) = opts.shard;
     if n == 0 || k == 0 || k > n {
         return Err(AppError::Message(format!(
@@ -217,9 +227,15 @@ pub fn run_experiment(
                     let Some(w) = warm_runs.get(&t.group) else {
                         return;
                     };
-                    let base = match w.lock() {
-                        Ok(g) => g.clone(),
-                        Err(p) => p.into_inner().clone(),
+                    let fresh = if opts.no_shortcuts {
+                        warm_up(scenario, spec, all_groups[t.group]).ok()
+                    } else {
+                        None
+                    };
+                    let base = match (fresh, w.lock()) {
+                        (Some(f), _) => f,
+                        (None, Ok(g)) => g.clone(),
+                        (None, Err(p)) => p.into_inner().clone(),
                     };
                     let r = run_trial(&base, scenario, spec, t);
                     let _ = tx.send(r);

@@ -1,8 +1,9 @@
 //! Soak test: an hour (by default) of simulated walking on Jupp with the speed
 //! changing every few seconds, through the default detection pipeline. Reports per
-//! window: attitude-fusion RMS error against the true tilt, the gyro-bias estimates,
-//! false alarms per indicator, non-finite values; fails if anything turns NaN, the
-//! fusion error or the bias estimate grows, or the robot falls.
+//! window: attitude-fusion RMS error against the true tilt, the gyro-bias estimates
+//! against the simulated IMU's true bias (which random-walks, 0.05 °/s/√s), false
+//! alarms per indicator, non-finite values; fails if anything turns NaN, the fusion
+//! error or the bias-estimate error grows, or the robot falls.
 //!
 //!     cargo run --release --example soak -- [minutes] [seed]
 
@@ -43,6 +44,8 @@ struct Window {
     alarms: [u64; 2],
     non_finite: u64,
     bias: [f64; 2],
+    true_bias: [f64; 2],
+    sq_bias_err: f64,
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
@@ -89,7 +92,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut windows: Vec<Window> = Vec::new();
     let mut w = Window::default();
     let started = std::time::Instant::now();
-    println!("window   t[min]  fusion RMS roll/pitch [deg]  bias roll/pitch [deg/s]  false alarms attitude / tilt  non-finite");
+    println!("window   t[min]  fusion RMS roll/pitch [deg]  bias est. roll/pitch [deg/s]  true bias roll/pitch [deg/s]  bias err RMS [deg/s]  false alarms attitude / tilt  non-finite");
     while run.step() {
         let sig = run.pipeline().signals();
         let truth = run.robot().ground_truth();
@@ -107,16 +110,22 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             w.alarms[k] += u64::from(sig[i] > 0.5);
         }
         w.bias = [sig[rb], sig[pb]];
+        w.true_bias = truth.gyro_bias;
+        w.sq_bias_err +=
+            0.5 * ((sig[rb] - truth.gyro_bias[0]).powi(2) + (sig[pb] - truth.gyro_bias[1]).powi(2));
         if w.ticks == per_window {
             let n = w.ticks as f64;
             println!(
-                "{:>6} {:>8.1}  {:>12.3} / {:<12.3}  {:>10.4} / {:<10.4}  {:>9.3}% / {:<9.3}%  {:>5}",
+                "{:>6} {:>8.1}  {:>12.3} / {:<12.3}  {:>12.3} / {:<12.3}  {:>12.3} / {:<12.3}  {:>12.3}  {:>9.3}% / {:<9.3}%  {:>5}",
                 windows.len() + 1,
                 t / 60.0,
                 (w.sq_roll / n).sqrt().to_degrees(),
                 (w.sq_pitch / n).sqrt().to_degrees(),
                 w.bias[0].to_degrees(),
                 w.bias[1].to_degrees(),
+                w.true_bias[0].to_degrees(),
+                w.true_bias[1].to_degrees(),
+                (w.sq_bias_err / n).sqrt().to_degrees(),
                 100.0 * w.alarms[0] as f64 / n,
                 100.0 * w.alarms[1] as f64 / n,
                 w.non_finite
@@ -158,12 +167,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             ));
         }
     }
-    let max_bias = windows
-        .iter()
-        .map(|w| w.bias[0].abs().max(w.bias[1].abs()))
-        .fold(0.0, f64::max);
-    if max_bias > 5f64.to_radians() {
-        failures.push(format!("gyro bias estimate reached {:.2} °/s", max_bias.to_degrees()));
+    // The bias estimate must follow the drifting true bias: its error may not grow.
+    let bias_rms = |w: &Window| (w.sq_bias_err / w.ticks as f64).sqrt();
+    if let (Some(a), Some(b)) = (windows.first().map(bias_rms), windows.last().map(bias_rms)) {
+        if b > 2.0 * a + 0.5f64.to_radians() {
+            failures.push(format!(
+                "gyro-bias estimate error grew from {:.2} to {:.2} °/s RMS",
+                a.to_degrees(),
+                b.to_degrees()
+            ));
+        }
     }
     if failures.is_empty() {
         println!("soak passed");

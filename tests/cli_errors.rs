@@ -160,3 +160,43 @@ fn list_names_every_registered_plugin() {
         assert!(text.contains(kind), "{text}");
     }
 }
+
+/// The out-of-range values the reliability issue lists, each refused with the field
+/// and the value named: rates that do not divide, speeds outside [-1, 1], the
+/// attitude sigmoid's a ≤ 0 and σ floors ≤ 0.
+#[test]
+fn listed_out_of_range_values_are_named() {
+    let jupp = |indicator_cfg: &str| {
+        format!(
+            "Scenario(\n    name: \"x\",\n    robot: (type: \"jupp\"),\n    \
+             sensors: [(id: \"fusion\", type: \"attitude_fusion\")],\n    \
+             indicators: [(id: \"attitude\", type: \"attitude\", config: ({indicator_cfg}))],\n    \
+             duration: 2.0,\n)\n"
+        )
+    };
+    let cases: Vec<(String, &str, &str)> = vec![
+        (
+            GOOD.replace("duration: 2.0,", "duration: 2.0,\n    control_dt: 0.012,\n    physics_dt: 0.005,"),
+            "physics_dt",
+            "0.005",
+        ),
+        (
+            GOOD.replace("target: (0.5, 0.0, 0.0)", "target: (1.5, 0.0, 0.0)"),
+            "target",
+            "1.5",
+        ),
+        (jupp("a: 0.0"), "`a`", "0"),
+        (jupp("a: -3.0"), "`a`", "-3"),
+        (jupp("sigma_min_tilt: 0.0"), "sigma_min_tilt", "0"),
+        (jupp("sigma_min_rate: -0.01"), "sigma_min_rate", "-0.01"),
+    ];
+    for (text, field, value) in cases {
+        let (code, err) = check_text(&text);
+        let line = first_line(&err);
+        assert_eq!(code, 1, "{line}");
+        assert!(
+            line.contains("s.ron:") && line.contains(field) && line.contains(value),
+            "expected {field} = {value} named: {line}"
+        );
+    }
+}

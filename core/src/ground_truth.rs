@@ -39,6 +39,9 @@ pub struct GroundTruth {
     pub fallen: bool,
     /// Whether any part other than the soles touches the ground.
     pub body_contact: bool,
+    /// The IMU's true gyro bias `[roll, pitch]`, rad/s, where the robot simulates one
+    /// (NaN if unknown): for judging a bias estimate, never visible to plugins.
+    pub gyro_bias: [f64; 2],
 }
 
 /// Why a simulated trial cannot be counted as a result.

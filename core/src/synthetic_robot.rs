@@ -190,6 +190,7 @@ impl Robot for SyntheticRobot {
             trunk_yaw: 0.0,
             fallen: tilt > 1.2,
             body_contact: tilt > 1.2,
+            gyro_bias: [f64::NAN; 2],
         }
     }
 

@@ -445,6 +445,7 @@ impl Robot for LipmDouble {
             },
             fallen: self.fallen,
             body_contact: self.fallen,
+            gyro_bias: [f64::NAN; 2],
         }
     }
 

@@ -486,6 +486,7 @@ impl Robot for CsvLogRobot {
             trunk_yaw: f64::NAN,
             fallen: false,
             body_contact: false,
+            gyro_bias: [f64::NAN; 2],
         }
     }
 

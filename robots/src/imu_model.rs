@@ -144,6 +144,12 @@ impl ImuModel {
         }
     }
 
+    /// The current gyro bias per axis `[roll, pitch, yaw]`, rad/s (ground truth for
+    /// judging a bias estimate).
+    pub fn gyro_bias(&self) -> [f64; 3] {
+        self.gyro_bias
+    }
+
     /// Re-seeds the noise generator (biases are kept: they belong to the hardware).
     pub fn reseed(&mut self, seed: u64) {
         self.rng = ChaCha8Rng::seed_from_u64(seed);

@@ -889,6 +889,10 @@ impl Robot for JuppRobot {
             },
             fallen,
             body_contact,
+            gyro_bias: {
+                let b = self.imu.gyro_bias();
+                [b[0], b[1]]
+            },
         }
     }
 

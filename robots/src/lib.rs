@@ -30,7 +30,7 @@
 //!
 //! - All 60 support speeds (method.md §3) walk 30 s from standstill, noise on
 //!   (`cargo run -p upright-robots --release --example support_grid`: 60 of 60), and
-//!   the 10-minute gait test sequence of [`test_sequence`] walks without a fall
+//!   the 20-minute gait test sequence of [`test_sequence`] walks without a fall
 //!   (`cargo test -p upright-robots --release --test walking -- --ignored`).
 //! - Speed at full command, measured over 12 s of steady walking: 0.26 m/s forward,
 //!   0.09 m/s sideways, 0.69 rad/s turning ([`GaitParams::max_speed`]); backward at
@@ -65,8 +65,9 @@
 //!   trunk_front 0.6, trunk_rear 0.5, trunk_left 0.7, trunk_right 0.7, arm_front 0.7,
 //!   arm_rear 0.5 N·s (`push_curve -- stand 0.1`).
 //! - Speed (`cargo bench -p upright-robots --bench jupp_step`): a 12 ms control tick
-//!   of walking takes 1.46 ms, 8.3 simulated seconds per wall second, 120 µs per 1 ms
-//!   physics step, of which rapier's `PhysicsPipeline::step` is 119.7 µs (≈100%).
+//!   of walking takes 1.54 ms (2026-12-15; 1.46 ms in an earlier run), 7.8 simulated
+//!   seconds per wall second, 128 µs per 1 ms physics step, against 124.4 µs for
+//!   rapier's `PhysicsPipeline::step` alone on the same bodies and joints (3% over).
 //!   Cloning a snapshot takes 11 µs.
 //! - rapier facts re-checked on this model: with `MotorModel::AccelerationBased` and
 //!   the same gains the standing robot collapses within 2 s; leaving rapier's default

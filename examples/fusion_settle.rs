@@ -2,10 +2,13 @@
 //! 5 s window, the fused and the accelerometer-only roll/pitch errors against the
 //! ground truth, the gyro-bias estimates against the IMU's true bias, and the true
 //! roll. Made to study the false alarms while turning (issue 4): at
-//! (0.25, −0.25, −1) the roll bias estimate wanders from −0.7 to +0.75 °/s and settles
-//! near 0 (true bias −1.0 °/s) only after 40–50 s, the pitch estimate at −2.5 °/s (true
-//! −0.7): the calibration absorbs the rate error the accelerometer's steady tilt error
-//! causes through the Euler coupling.
+//! (0.25, −0.25, −1) with `(euler_coupling: true, bias_gain: 0.5)` the roll bias
+//! estimate wandered from −0.7 to +0.75 °/s and settled near 0 (true bias −1.0 °/s)
+//! only after 40–50 s, the pitch estimate at −2.5 °/s (true −0.7): the calibration
+//! absorbed the rate error that the accelerometer's steady tilt error causes through
+//! the Euler coupling. With the defaults (no coupling, gain 1.0) the roll bias
+//! estimate settles at +1.8 °/s (absorbing tan θ · r) 10–15 s after the speed is
+//! reached, without overshoot.
 //!
 //! ```text
 //! cargo run --release --example fusion_settle -- ["vx, vy, vθ"] [FUSION_RON] [ROBOT_RON]

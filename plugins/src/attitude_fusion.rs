@@ -74,13 +74,15 @@ pub struct AttitudeFusionConfig {
     pub time_constant: f64,
     /// Gyro bias calibration window, s (default 2.4, the paper's).
     pub bias_window: f64,
-    /// Smallest gain of the bias update per window, (0, 1] (default 0.5: after the
-    /// first 2 windows, an exponential average over about 2 windows, 5 s). The
-    /// effective bias during walking depends on the gait speed (coning of the
-    /// periodic roll, pitch and yaw), so it must settle within a few seconds after a
-    /// speed change; with 0.2 the fused roll error of Jupp turning in place kept
-    /// growing from 0.6° after 6 s to 2.2° after 48 s, so the model learned during
-    /// the gait test sequence's holds did not match steady walking.
+    /// Smallest gain of the bias update per window, (0, 1] (default 1.0: each window
+    /// pair's estimate replaces the bias). The effective bias during walking depends
+    /// on the gait speed (while turning, the roll gyro reads tan θ · r besides the
+    /// roll rate, and coning of the periodic roll, pitch and yaw), so it must settle
+    /// within a few seconds after a speed change, or the attitude model learned during
+    /// the gait test sequence's holds does not match steady walking. Measured on Jupp
+    /// (`examples/attitude_quality.rs`, 60 support speeds, support speeds with false
+    /// alarms above 0.5%): gain 0.5 with `euler_coupling` 27, gain 0.5 without 20,
+    /// gain 1.0 without 8.
     pub bias_gain: f64,
     /// Largest plausible gyro bias, rad/s (default 0.35 ≈ 20 °/s); window estimates
     /// beyond it are discarded.
@@ -100,7 +102,14 @@ pub struct AttitudeFusionConfig {
     pub gyro_limit: Option<f64>,
     /// Readings unchanged bit for bit for this long are flagged frozen, s (default 0.5).
     pub frozen_time: f64,
-    /// Use the yaw rate in the Euler-rate kinematics (default true).
+    /// Use the yaw rate in the Euler-rate kinematics (default false). Exact with a
+    /// yaw gyro; without one (Jupp, the paper's robot) the yaw rate is the commanded
+    /// turning speed, and the coupling then mixes the accelerometer's steady tilt
+    /// error in a turn between roll and pitch: with it the bias calibration settled
+    /// only after 40–50 s of turning, with an overshoot, against ~10 s without
+    /// (`examples/fusion_settle.rs`), and the turning false alarms were more (see
+    /// `bias_gain`). Without it the bias calibration absorbs the tan θ · r term of a
+    /// steady turn.
     pub euler_coupling: bool,
     /// Without a yaw gyro, take the yaw rate from the commanded turning speed
     /// (default true).
@@ -122,7 +131,7 @@ impl Default for AttitudeFusionConfig {
         Self {
             time_constant: 2.0,
             bias_window: 2.4,
-            bias_gain: 0.5,
+            bias_gain: 1.0,
             max_bias: 0.35,
             initial_bias: [0.0, 0.0],
             gravity: 9.81,
@@ -130,7 +139,7 @@ impl Default for AttitudeFusionConfig {
             accel_limit: Some(1.5 * 9.80665),
             gyro_limit: Some(300f64.to_radians()),
             frozen_time: 0.5,
-            euler_coupling: true,
+            euler_coupling: false,
             yaw_rate_from_gait: true,
             bias_pause_yaw_rate: None,
         }
@@ -539,8 +548,18 @@ mod tests {
     /// (about 2 m/s² laterally, 1 m/s² sagittally and vertically), a gyro bias and
     /// noise; returns the RMS error after `settle` seconds.
     fn walk(dual_axis: bool, bias: [f64; 2], seconds: f64, settle: f64) -> Walk {
+        walk_with(AttitudeFusionConfig::default(), dual_axis, bias, seconds, settle)
+    }
+
+    fn walk_with(
+        cfg: AttitudeFusionConfig,
+        dual_axis: bool,
+        bias: [f64; 2],
+        seconds: f64,
+        settle: f64,
+    ) -> Walk {
         let dt = 0.012;
-        let mut f = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
+        let mut f = AttitudeFusion::new(cfg, dt);
         let mut rng = Lcg(99);
         let w = TAU * 1.75;
         let (mut se, mut n) = ([0.0; 2], 0.0);
@@ -605,16 +624,26 @@ mod tests {
     #[test]
     fn walking_with_gyro_bias_error_is_small_and_bias_converges() {
         let bias = [0.03, -0.02];
-        for dual in [false, true] {
-            let r = walk(dual, bias, 90.0, 30.0);
-            eprintln!(
-                "dual_axis={dual}: RMS roll {:.3}°, pitch {:.3}°, worst {:.3}°, bias {:?}",
-                r.rms[0], r.rms[1], r.worst, r.bias
-            );
-            assert!(r.rms[0] < 0.5 && r.rms[1] < 0.5, "{:?}", r.rms);
-            assert!(r.worst < 1.5, "{}", r.worst);
-            for (k, (got, want)) in r.bias.iter().zip(bias).enumerate() {
-                assert!((got - want).abs() < 0.003, "axis {k}: {got} vs {want}");
+        // The default gain (1.0) follows a changing bias within a window pair, at the
+        // price of one window's estimation noise; a smaller gain averages it out. Both
+        // must converge: the default within 0.006 rad/s (0.34 °/s), gain 0.2 within
+        // 0.003 rad/s.
+        let averaging = AttitudeFusionConfig {
+            bias_gain: 0.2,
+            ..AttitudeFusionConfig::default()
+        };
+        for (cfg, tol) in [(AttitudeFusionConfig::default(), 0.006), (averaging, 0.003)] {
+            for dual in [false, true] {
+                let r = walk_with(cfg.clone(), dual, bias, 90.0, 30.0);
+                eprintln!(
+                    "gain {} dual_axis={dual}: RMS roll {:.3}°, pitch {:.3}°, worst {:.3}°, bias {:?}",
+                    cfg.bias_gain, r.rms[0], r.rms[1], r.worst, r.bias
+                );
+                assert!(r.rms[0] < 0.5 && r.rms[1] < 0.5, "{:?}", r.rms);
+                assert!(r.worst < 1.5, "{}", r.worst);
+                for (k, (got, want)) in r.bias.iter().zip(bias).enumerate() {
+                    assert!((got - want).abs() < tol, "axis {k}: {got} vs {want}");
+                }
             }
         }
     }
@@ -726,10 +755,14 @@ mod tests {
                 gyro_yaw: yaw,
             }
         };
-        let mut with = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
-        let mut without = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
+        let coupled = AttitudeFusionConfig {
+            euler_coupling: true,
+            ..AttitudeFusionConfig::default()
+        };
+        let mut with = AttitudeFusion::new(coupled.clone(), dt);
+        let mut without = AttitudeFusion::new(coupled.clone(), dt);
         let (mut a, mut b) = (AttitudeEstimate::default(), AttitudeEstimate::default());
-        let mut hinted = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
+        let mut hinted = AttitudeFusion::new(coupled, dt);
         let mut h = AttitudeEstimate::default();
         for _ in 0..200 {
             a = with.update(&imu(Some(r)), dt).0;

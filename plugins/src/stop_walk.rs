@@ -70,9 +70,10 @@ pub struct StopWalkConfig {
     /// default `Some(0.02)`; `None`: never defer). A robot pushed forward
     /// recovers better by walking on than by stopping; the trigger comes as soon as
     /// the deviation has dropped while τ is still above ε2. A forced stop is never
-    /// deferred. Measured on Jupp with `scenarios/demo.ron`'s 36 pushes (front and
-    /// rear, 0.4 and 0.45 N·s, three support phases, 3 repetitions) with slow-down
-    /// and stop-walk: falls 16/36 with `None` and with `Some(0.0)`, 16/36 with
+    /// deferred. Measured on Jupp with `scenarios/demo.ron`'s pushes at 3 repetitions
+    /// (36: front and rear, 0.4 and 0.45 N·s, three support phases) with slow-down
+    /// and stop-walk, and the fusion's earlier defaults (bias gain 0.5, Euler
+    /// coupling): falls 16/36 with `None` and with `Some(0.0)`, 16/36 with
     /// `Some(0.03)`, 13/36 with `Some(0.02)` and `Some(0.01)`; no reaction: 21/36.
     pub defer_forward: Option<f64>,
     /// While the stop is deferred because the capture point is ahead, and for this

@@ -6,8 +6,8 @@
 //! The third part visits every support speed of the learner's grid along a
 //! serpentine path (neighbouring waypoints differ by one grid step in one
 //! component), so that every support model gets data of its own speed, not only of
-//! the ramps between the box corners (the corners alone left 8 of the 60 Jupp models
-//! without a single period).
+//! the ramps between the box corners (the corners alone left 4 of the 60 Jupp models
+//! without a single period and 30 with less than 10 periods' weight).
 
 use upright_core::scenario::CommandKey;
 

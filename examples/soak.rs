@@ -70,7 +70,10 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         ];
         keys.push(CommandKey { t, target: v });
         t += 8.0 + 12.0 * rng.next();
-        keys.push(CommandKey { t: t - 3.0, target: v });
+        keys.push(CommandKey {
+            t: t - 3.0,
+            target: v,
+        });
     }
     s.command = keys;
     s.judge.settle_time = 10.0;
@@ -92,7 +95,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut windows: Vec<Window> = Vec::new();
     let mut w = Window::default();
     let started = std::time::Instant::now();
-    println!("window   t[min]  fusion RMS roll/pitch [deg]  bias est. roll/pitch [deg/s]  true bias roll/pitch [deg/s]  bias err RMS [deg/s]  false alarms attitude / tilt  non-finite");
+    println!(
+        "window   t[min]  fusion RMS roll/pitch [deg]  bias est. roll/pitch [deg/s]  true bias roll/pitch [deg/s]  bias err RMS [deg/s]  false alarms attitude / tilt  non-finite"
+    );
     while run.step() {
         let sig = run.pipeline().signals();
         let truth = run.robot().ground_truth();

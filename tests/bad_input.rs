@@ -72,7 +72,10 @@ fn model_error(model_text: &str) -> (String, bool) {
     let run = upright(&["run", "s.ron", "--out", "out"], dir.path());
     assert_eq!(run.status.code(), Some(2), "{}", stderr(&run));
     let wrote_nothing = !dir.path().join("out").exists();
-    (stderr(&check).lines().next().unwrap_or("").to_string(), wrote_nothing)
+    (
+        stderr(&check).lines().next().unwrap_or("").to_string(),
+        wrote_nothing,
+    )
 }
 
 #[test]
@@ -87,14 +90,23 @@ fn broken_model_files_are_refused_with_place_and_reason() {
     // Truncated.
     let (line, clean) = model_error(&good[..good.len() / 2]);
     assert!(line.starts_with("error: s.ron:5:"), "{line}");
-    assert!(line.contains("id \"att\"") && line.contains("field `model`"), "{line}");
-    assert!(line.contains("m.ron:"), "names the model file with a position: {line}");
+    assert!(
+        line.contains("id \"att\"") && line.contains("field `model`"),
+        "{line}"
+    );
+    assert!(
+        line.contains("m.ron:"),
+        "names the model file with a position: {line}"
+    );
     assert!(clean, "nothing written");
 
     // Corrupted number.
     let corrupted = good.replacen("format_version: 1", "format_version: one", 1);
     let (line, clean) = model_error(&corrupted);
-    assert!(line.contains("m.ron:") && line.contains("field `model`"), "{line}");
+    assert!(
+        line.contains("m.ron:") && line.contains("field `model`"),
+        "{line}"
+    );
     assert!(clean);
 
     // Another format version.
@@ -106,7 +118,10 @@ fn broken_model_files_are_refused_with_place_and_reason() {
     let other = good.replacen("model_key: \"synthetic-v1\"", "model_key: \"jupp-v1\"", 1);
     assert_ne!(other, good, "the learned model names its robot");
     let (line, clean) = model_error(&other);
-    assert!(line.contains("jupp-v1") && line.contains("synthetic-v1"), "{line}");
+    assert!(
+        line.contains("jupp-v1") && line.contains("synthetic-v1"),
+        "{line}"
+    );
     assert!(clean);
 
     // Missing file.
@@ -117,7 +132,8 @@ fn broken_model_files_are_refused_with_place_and_reason() {
     assert!(stderr(&o).contains("nope.ron"), "{}", stderr(&o));
 }
 
-const HEADER: &str = "t,accel_x,accel_y,gyro_roll,gyro_pitch,gait_phase,gait_v_x,gait_v_y,gait_v_theta";
+const HEADER: &str =
+    "t,accel_x,accel_y,gyro_roll,gyro_pitch,gait_phase,gait_v_x,gait_v_y,gait_v_theta";
 
 fn log_error(log: &str) -> String {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -144,15 +160,29 @@ fn log_error(log: &str) -> String {
 fn broken_csv_logs_are_refused_with_row_column_and_value() {
     let row = "0,0,0,0,0,0,0.5,0,0";
     let l = log_error("t,accel_x\n0,0\n");
-    assert!(l.contains("log.csv") && l.contains("missing column") && l.contains("gyro_roll"), "{l}");
+    assert!(
+        l.contains("log.csv") && l.contains("missing column") && l.contains("gyro_roll"),
+        "{l}"
+    );
     let l = log_error(&format!("{HEADER}\n{row}\n0.012,0,zero,0,0,0,0.5,0,0\n"));
-    assert!(l.contains("row 3, column `accel_y`") && l.contains("\"zero\""), "{l}");
-    let l = log_error(&format!("{HEADER}\n0.5,0,0,0,0,0,0.5,0,0\n0.2,0,0,0,0,0,0.5,0,0\n"));
+    assert!(
+        l.contains("row 3, column `accel_y`") && l.contains("\"zero\""),
+        "{l}"
+    );
+    let l = log_error(&format!(
+        "{HEADER}\n0.5,0,0,0,0,0,0.5,0,0\n0.2,0,0,0,0,0,0.5,0,0\n"
+    ));
     assert!(l.contains("row 3, column `t`") && l.contains("0.2"), "{l}");
     let l = log_error(&format!("{HEADER}\n{row}\n0.012,0,0,NaN,0,0,0.5,0,0\n"));
-    assert!(l.contains("row 3, column `gyro_roll`") && l.contains("NaN"), "{l}");
+    assert!(
+        l.contains("row 3, column `gyro_roll`") && l.contains("NaN"),
+        "{l}"
+    );
     let l = log_error(&format!("{HEADER}\n{row}\n0.012,0,0,0,inf,0,0.5,0,0\n"));
-    assert!(l.contains("column `gyro_pitch`") && l.contains("not finite"), "{l}");
+    assert!(
+        l.contains("column `gyro_pitch`") && l.contains("not finite"),
+        "{l}"
+    );
     let l = log_error(&format!("{HEADER}\n{row}\n0.012,0,0,0,0\n"));
     assert!(l.contains("row 3") || l.contains("line 3"), "{l}");
     let l = log_error(&format!("{HEADER}\n"));

@@ -176,7 +176,10 @@ fn listed_out_of_range_values_are_named() {
     };
     let cases: Vec<(String, &str, &str)> = vec![
         (
-            GOOD.replace("duration: 2.0,", "duration: 2.0,\n    control_dt: 0.012,\n    physics_dt: 0.005,"),
+            GOOD.replace(
+                "duration: 2.0,",
+                "duration: 2.0,\n    control_dt: 0.012,\n    physics_dt: 0.005,",
+            ),
             "physics_dt",
             "0.005",
         ),

@@ -33,7 +33,13 @@ fn run_quick(name: &str, out: &Path) -> Value {
     )
     .expect(name);
     assert_eq!(o.summary["invalid_trials"], 0, "{name}: invalid trials");
-    for f in ["trials.csv", "detections.csv", "summary.json", "matrix.md", "matrix.csv"] {
+    for f in [
+        "trials.csv",
+        "detections.csv",
+        "summary.json",
+        "matrix.md",
+        "matrix.csv",
+    ] {
         assert!(o.out_dir.join(f).is_file(), "{name}: {f} missing");
     }
     o.summary
@@ -49,8 +55,12 @@ fn temp(name: &str) -> PathBuf {
 fn falls_quick_reflexes_lower_the_fall_probability_at_the_working_point() {
     let dir = temp("falls");
     let s = run_quick("falls", &dir);
-    let wp = s["working_point_impulse_ns"].as_f64().expect("a working point");
-    let none = s["falls_no_reaction_at_wp"].as_f64().expect("no-reaction falls");
+    let wp = s["working_point_impulse_ns"]
+        .as_f64()
+        .expect("a working point");
+    let none = s["falls_no_reaction_at_wp"]
+        .as_f64()
+        .expect("no-reaction falls");
     let reflexes = s["falls_reflexes_at_wp"].as_f64().expect("reflex falls");
     assert!((none - 0.1).abs() < 1e-9, "working point at 10%: {none}");
     assert!(
@@ -97,15 +107,20 @@ fn wall_overspeed_and_matrix_quick_write_their_summaries() {
     let dir = temp("others");
     let wall = run_quick("wall", &dir);
     let rows = wall["wall"].as_array().expect("wall rows");
-    assert!(rows.iter().all(|r| r["angle_deg"].is_number() && r["fall_probability"].is_number()));
+    assert!(
+        rows.iter()
+            .all(|r| r["angle_deg"].is_number() && r["fall_probability"].is_number())
+    );
     let over = run_quick("overspeed", &dir);
     let rows = over["overspeed"].as_array().expect("overspeed rows");
     assert!(rows.iter().all(|r| r["rms_trunk_rate_deg_s"].is_number()));
     let matrix = run_quick("matrix", &dir);
     let table = matrix["table"].as_array().expect("table");
     // 3 indicators × 2 reflex sets, each with pushes and walls.
-    let conditions: std::collections::BTreeSet<&str> =
-        table.iter().filter_map(|r| r["condition"].as_str()).collect();
+    let conditions: std::collections::BTreeSet<&str> = table
+        .iter()
+        .filter_map(|r| r["condition"].as_str())
+        .collect();
     assert_eq!(conditions.len(), 6, "{conditions:?}");
     assert!(table.iter().any(|r| r["disturbance"] == "wall"));
     assert!(table.iter().any(|r| r["disturbance"] == "push"));

@@ -548,7 +548,13 @@ mod tests {
     /// (about 2 m/s² laterally, 1 m/s² sagittally and vertically), a gyro bias and
     /// noise; returns the RMS error after `settle` seconds.
     fn walk(dual_axis: bool, bias: [f64; 2], seconds: f64, settle: f64) -> Walk {
-        walk_with(AttitudeFusionConfig::default(), dual_axis, bias, seconds, settle)
+        walk_with(
+            AttitudeFusionConfig::default(),
+            dual_axis,
+            bias,
+            seconds,
+            settle,
+        )
     }
 
     fn walk_with(

@@ -377,7 +377,12 @@ mod tests {
         let m = default_model("jupp-v1").expect("the shipped Jupp model loads");
         assert_eq!(m.grid.len(), 60);
         assert!(default_model_text("synthetic-v1").is_none());
-        let e = default_model("synthetic-v1").expect_err("must fail").to_string();
-        assert!(e.contains("synthetic-v1") && e.contains("upright learn"), "{e}");
+        let e = default_model("synthetic-v1")
+            .expect_err("must fail")
+            .to_string();
+        assert!(
+            e.contains("synthetic-v1") && e.contains("upright learn"),
+            "{e}"
+        );
     }
 }

@@ -33,9 +33,9 @@ pub use speed_grid::SpeedGrid;
 pub mod slow_down;
 pub mod slow_down_profile;
 pub mod standstill_indicator;
+pub mod step_placement;
 pub mod stop_walk;
 pub mod stop_walk_profile;
-pub mod step_placement;
 
 pub mod capture_point;
 pub mod capture_point_oracle;

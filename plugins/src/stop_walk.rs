@@ -242,14 +242,16 @@ impl Reflex for StopWalk {
         let phase = obs.raw.gait.phase;
         let rel = self.capture_rel(obs);
         let dev = match (&self.deviation, rel) {
-            (Some(model), Some(rel)) if self.cfg.placement.is_some() => {
-                model.deviation(phase, rel)
-            }
+            (Some(model), Some(rel)) if self.cfg.placement.is_some() => model.deviation(phase, rel),
             _ => [f64::NAN; 2],
         };
         let ahead = self.cfg.defer_forward.is_some_and(|d| dev[0] >= d);
         let deferred = self.profile.phase() == StopWalkPhase::Idle && ahead;
-        self.since_ahead = if ahead { 0.0 } else { self.since_ahead + obs.dt };
+        self.since_ahead = if ahead {
+            0.0
+        } else {
+            self.since_ahead + obs.dt
+        };
         self.profile
             .update(if deferred { 0.0 } else { tau }, standstill, obs.dt);
         match self.profile.phase() {

@@ -12,15 +12,15 @@ use std::cell::Cell;
 use std::path::Path;
 
 use upright_core::{
-    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Reflex,
-    Robot, Sensor, SignalLayout,
+    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Reflex, Robot,
+    Sensor, SignalLayout,
 };
 use upright_plugins::attitude_fusion::{AttitudeFusionConfig, AttitudeFusionSensor};
+use upright_plugins::capture_point::{CapturePointConfig, CapturePointIndicator};
+use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::slow_down::{SlowDown, SlowDownConfig};
 use upright_plugins::stop_walk::{StopWalk, StopWalkConfig};
 use upright_plugins::tilt_threshold::{TiltThreshold, TiltThresholdConfig};
-use upright_plugins::capture_point::{CapturePointConfig, CapturePointIndicator};
-use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::zmp::{ZmpConfig, ZmpIndicator};
 
 thread_local! {

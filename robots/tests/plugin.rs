@@ -115,7 +115,10 @@ fn stop_parameters_keep_the_model_key_walking_parameters_change_it() {
         };
         r.info().model_key.clone()
     };
-    assert_eq!(key("(gait: (stop: (crouch_trunk_pitch: 0.0, max_steps: 1)))"), "jupp-v1");
+    assert_eq!(
+        key("(gait: (stop: (crouch_trunk_pitch: 0.0, max_steps: 1)))"),
+        "jupp-v1"
+    );
     assert_ne!(key("(gait: (step_x: 0.2))"), "jupp-v1");
     let _ = std::fs::remove_dir_all(&dir);
 }

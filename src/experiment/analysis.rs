@@ -213,7 +213,8 @@ fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String)
                         .filter(|r| r.disturbance == "none" || r.disturbance == *kind),
                     &id,
                 );
-                let ms = |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
+                let ms =
+                    |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
                 md.push_str(&format!(
                     "| {} | {} | {} | {} | {} | {:.3}% | {} | {} |\n",
                     cond.name,

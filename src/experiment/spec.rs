@@ -516,7 +516,11 @@ fn matrix_condition(
     }
     Ok(Condition {
         name: format!("{} + {set_name}", ind.id),
-        indicators: Some(std::iter::once(ind.clone()).chain(common.iter().cloned()).collect()),
+        indicators: Some(
+            std::iter::once(ind.clone())
+                .chain(common.iter().cloned())
+                .collect(),
+        ),
         reflexes: Some(rs),
         forced_reflex,
     })

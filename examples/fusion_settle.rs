@@ -12,49 +12,59 @@
 //!
 //! ```text
 //! cargo run --release --example fusion_settle -- ["vx, vy, vθ"] [FUSION_RON] [ROBOT_RON]
-//! e.g. cargo run --release --example fusion_settle -- "0.25, -0.25, -1.0" "(euler_coupling: false)"
+//! e.g. cargo run --release --example fusion_settle -- "0.25, -0.25, -1.0" "(euler_coupling: true, bias_gain: 0.5)"
 //! ```
+use std::io::Write;
 use std::path::Path;
+
+use upright::attitude_quality::{ModelChoice, QualityOptions, scenario_text};
 use upright_core::{Run, Scenario};
-fn main() {
-    // Walk from standstill (6 s standing for the bias calibration, 3 s ramp), 120 s.
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
     let a: Vec<String> = std::env::args().skip(1).collect();
-    let speed = a.first().cloned().unwrap_or("0.25, -0.25, -1.0".into());
-    let fusion = a.get(1).cloned().unwrap_or_default();
-    let robot = a.get(2).cloned().unwrap_or_default();
-    let cfg = |c: &str| {
-        if c.is_empty() {
-            String::new()
-        } else {
-            format!(", config: {c}")
-        }
+    let speed_text = a.first().map_or("0.25, -0.25, -1.0", String::as_str);
+    let v: Vec<f64> = speed_text
+        .split(',')
+        .map(|x| x.trim().parse::<f64>())
+        .collect::<Result<_, _>>()
+        .map_err(|e| format!("speed {speed_text:?}: {e} (want \"vx, vy, vθ\")"))?;
+    let speed: [f64; 3] = v
+        .try_into()
+        .map_err(|_| format!("speed {speed_text:?}: want three numbers \"vx, vy, vθ\""))?;
+    // The walk of `attitude_quality`: 6 s standing (bias calibration), a ramp to the
+    // speed until 9 s, then 120 s in all; no indicator.
+    let opts = QualityOptions {
+        model: ModelChoice::None,
+        fusion_config: a.get(1).cloned().unwrap_or_default(),
+        robot_config: a.get(2).cloned().unwrap_or_default(),
+        settle_s: 0.0,
+        measure_s: 120.0,
+        ..QualityOptions::default()
     };
-    let text = format!(
-        "Scenario(name: \"s\", robot: (type: \"jupp\"{}), sensors: [(id: \"fusion\", type: \"attitude_fusion\"{})], command: [(t: 0.0, target: (0.0,0.0,0.0)), (t: 6.0, target: (0.0,0.0,0.0)), (t: 9.0, target: ({speed}))], duration: 120.0, seed: 1)",
-        cfg(&robot),
-        cfg(&fusion)
-    );
-    let s = Scenario::from_str_at(&text, Path::new("x")).expect("diagnostic");
-    let mut run =
-        Run::from_scenario(&s, upright::registry().expect("diagnostic")).expect("diagnostic");
+    let s = Scenario::from_str_at(&scenario_text(speed, &opts), Path::new("<fusion_settle>"))?;
+    let mut run = Run::from_scenario(&s, upright::registry()?)?;
     let lay = run.pipeline().layout().clone();
-    let id = |n: &str| lay.names().iter().position(|x| x == n).expect("diagnostic");
-    let (ia, ib, ir) = (
-        id("fusion.accel_roll"),
-        id("fusion.roll_bias"),
-        id("fusion.roll"),
-    );
-    let (iap, ibp, ip) = (
-        id("fusion.accel_pitch"),
-        id("fusion.pitch_bias"),
-        id("fusion.pitch"),
-    );
-    let mut acc = [0.0f64; 9];
-    let mut n = 0.0;
-    let mut t0 = 0.0;
-    println!(
+    let id = |n: &str| {
+        lay.names()
+            .iter()
+            .position(|x| x == n)
+            .ok_or_else(|| format!("no signal {n}"))
+    };
+    let ids = [
+        id("fusion.roll")?,
+        id("fusion.pitch")?,
+        id("fusion.accel_roll")?,
+        id("fusion.accel_pitch")?,
+        id("fusion.roll_bias")?,
+        id("fusion.pitch_bias")?,
+    ];
+    let mut out = std::io::stdout().lock();
+    writeln!(
+        out,
         "  t   | fused err r/p | accel err r/p | bias est r/p | true bias r/p | truth r/p (deg, deg/s)"
-    );
+    )?;
+    let mut acc = [0.0f64; 9];
+    let (mut n, mut t0) = (0.0, 0.0);
     loop {
         let truth = run.robot().ground_truth();
         if !run.step() {
@@ -62,29 +72,31 @@ fn main() {
         }
         let sg = run.pipeline().signals();
         let v = [
-            sg[ir] - truth.roll,
-            sg[ip] - truth.pitch,
-            sg[ia] - truth.roll,
-            sg[iap] - truth.pitch,
-            sg[ib],
-            sg[ibp],
+            sg[ids[0]] - truth.roll,
+            sg[ids[1]] - truth.pitch,
+            sg[ids[2]] - truth.roll,
+            sg[ids[3]] - truth.pitch,
+            sg[ids[4]],
+            sg[ids[5]],
             truth.gyro_bias[0],
             truth.gyro_bias[1],
             truth.roll,
         ];
-        for k in 0..9 {
-            acc[k] += v[k];
+        for (a, x) in acc.iter_mut().zip(v) {
+            *a += x;
         }
         n += 1.0;
         if truth.t - t0 >= 5.0 - 1e-9 {
-            let m: Vec<f64> = acc.iter().map(|x| (x / n).to_degrees()).collect();
-            println!(
+            let m = acc.map(|x| (x / n).to_degrees());
+            writeln!(
+                out,
                 "{:5.0} | {:+.2} {:+.2} | {:+.2} {:+.2} | {:+.2} {:+.2} | {:+.2} {:+.2} | {:+.2}",
                 truth.t, m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]
-            );
+            )?;
             acc = [0.0; 9];
             n = 0.0;
             t0 = truth.t;
         }
     }
+    Ok(())
 }

@@ -348,17 +348,11 @@ pub fn measure_speed(
     Ok(q)
 }
 
-/// The paper's 60 support speeds, `[v_x, v_y, v_θ]`, v_θ fastest.
+/// The paper's 60 support speeds (the learner's default grid), `[v_x, v_y, v_θ]`,
+/// v_θ fastest.
 pub fn support_speeds() -> Vec<[f64; 3]> {
-    let mut v = Vec::with_capacity(60);
-    for x in [-0.3, 0.0, 0.25, 0.5] {
-        for y in [-0.25, 0.0, 0.25] {
-            for t in [-1.0, -0.5, 0.0, 0.5, 1.0] {
-                v.push([x, y, t]);
-            }
-        }
-    }
-    v
+    let grid = upright_plugins::speed_grid::SpeedGrid::default();
+    (0..grid.len()).map(|j| grid.speed(j)).collect()
 }
 
 /// Speeds between the support speeds (on no grid line in at least one axis), spread

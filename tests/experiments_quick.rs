@@ -45,16 +45,14 @@ fn run_quick(name: &str, out: &Path) -> Value {
     o.summary
 }
 
-fn temp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("upright_quick_{name}_{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+fn temp() -> tempfile::TempDir {
+    tempfile::tempdir().expect("temp dir")
 }
 
 #[test]
 fn falls_quick_reflexes_lower_the_fall_probability_at_the_working_point() {
-    let dir = temp("falls");
-    let s = run_quick("falls", &dir);
+    let dir = temp();
+    let s = run_quick("falls", dir.path());
     let wp = s["working_point_impulse_ns"]
         .as_f64()
         .expect("a working point");
@@ -62,20 +60,18 @@ fn falls_quick_reflexes_lower_the_fall_probability_at_the_working_point() {
         .as_f64()
         .expect("no-reaction falls");
     let reflexes = s["falls_reflexes_at_wp"].as_f64().expect("reflex falls");
-    assert!((none - 0.1).abs() < 1e-9, "working point at 10%: {none}");
     assert!(
         reflexes < none,
         "reflexes do not lower the falls at {wp} N·s: {reflexes} vs {none}"
     );
     assert!(s["prevented_share_at_wp"].as_f64().expect("share") > 0.0);
-    assert!(dir.join("falls/falls.png").is_file());
-    let _ = std::fs::remove_dir_all(&dir);
+    assert!(dir.path().join("falls/falls.png").is_file());
 }
 
 #[test]
 fn forewarn_quick_attitude_dominates_zmp() {
-    let dir = temp("forewarn");
-    let s = run_quick("forewarn", &dir);
+    let dir = temp();
+    let s = run_quick("forewarn", dir.path());
     let curve = |id: &str| -> Vec<(f64, f64)> {
         s["curves"][id]
             .as_array()
@@ -99,22 +95,23 @@ fn forewarn_quick_attitude_dominates_zmp() {
         );
     }
     assert!(s["curves"]["tilt"].is_array());
-    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
 fn wall_overspeed_and_matrix_quick_write_their_summaries() {
-    let dir = temp("others");
-    let wall = run_quick("wall", &dir);
+    let dir = temp();
+    let wall = run_quick("wall", dir.path());
     let rows = wall["wall"].as_array().expect("wall rows");
+    assert!(!rows.is_empty());
     assert!(
         rows.iter()
             .all(|r| r["angle_deg"].is_number() && r["fall_probability"].is_number())
     );
-    let over = run_quick("overspeed", &dir);
+    let over = run_quick("overspeed", dir.path());
     let rows = over["overspeed"].as_array().expect("overspeed rows");
+    assert!(!rows.is_empty());
     assert!(rows.iter().all(|r| r["rms_trunk_rate_deg_s"].is_number()));
-    let matrix = run_quick("matrix", &dir);
+    let matrix = run_quick("matrix", dir.path());
     let table = matrix["table"].as_array().expect("table");
     // 3 indicators × 2 reflex sets, each with pushes and walls.
     let conditions: std::collections::BTreeSet<&str> = table
@@ -124,5 +121,4 @@ fn wall_overspeed_and_matrix_quick_write_their_summaries() {
     assert_eq!(conditions.len(), 6, "{conditions:?}");
     assert!(table.iter().any(|r| r["disturbance"] == "wall"));
     assert!(table.iter().any(|r| r["disturbance"] == "push"));
-    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -112,7 +112,7 @@ fn pipeline(info: &RobotInfo) -> Pipeline {
 /// A value that is usually plausible and sometimes broken.
 fn value(scale: f64) -> impl Strategy<Value = f64> {
     prop_oneof![
-        8 => (-scale..scale),
+        8 => -scale..scale,
         1 => Just(f64::NAN),
         1 => Just(f64::INFINITY),
         1 => Just(f64::NEG_INFINITY),
@@ -160,7 +160,7 @@ fn tick(joints: usize) -> impl Strategy<Value = Tick> {
             value(0.1),
             value(0.1),
         ]),
-        prop_oneof![6 => Just(1u64), 1 => Just(0u64), 1 => (2u64..6)],
+        prop_oneof![6 => Just(1u64), 1 => Just(0u64), 1 => 2u64..6],
         prop::bool::weighted(0.1),
         prop::bool::weighted(0.1),
     )

@@ -114,16 +114,6 @@ pub struct AttitudeFusionConfig {
     /// Without a yaw gyro, take the yaw rate from the commanded turning speed
     /// (default true).
     pub yaw_rate_from_gait: bool,
-    /// Pause the gyro-bias calibration while the yaw rate (yaw gyro, or the hint
-    /// from the gait) exceeds this, rad/s (default `None`: never pause). While
-    /// turning, the accelerometer tilt carries a steady error and the Euler coupling
-    /// mixes it between roll and pitch, and the calibration absorbs part of it into
-    /// the bias estimate. Pausing keeps the straight-walking estimate instead; on
-    /// Jupp this made the turning false alarms worse (39 instead of 27 of the 60
-    /// support speeds above 0.5%, `examples/attitude_quality.rs`), because the
-    /// effective bias during steady walking depends on the speed (coning of the
-    /// gait's periodic roll, pitch and yaw), so it stays off by default.
-    pub bias_pause_yaw_rate: Option<f64>,
 }
 
 impl Default for AttitudeFusionConfig {
@@ -141,7 +131,6 @@ impl Default for AttitudeFusionConfig {
             frozen_time: 0.5,
             euler_coupling: false,
             yaw_rate_from_gait: true,
-            bias_pause_yaw_rate: None,
         }
     }
 }
@@ -174,9 +163,6 @@ impl Validate for AttitudeFusionConfig {
         }
         if let Some(l) = self.gyro_limit {
             check::positive("gyro_limit", l)?;
-        }
-        if let Some(r) = self.bias_pause_yaw_rate {
-            check::non_negative("bias_pause_yaw_rate", r)?;
         }
         check::positive("frozen_time", self.frozen_time)
     }
@@ -384,16 +370,11 @@ impl AttitudeFusion {
             ),
         };
 
-        let turning = match (self.cfg.bias_pause_yaw_rate, yaw) {
-            (Some(limit), Some(r)) => r.abs() > limit,
-            _ => false,
-        };
-        let calibrate = !gyro_sat && !turning;
         let (roll, roll_rate) = self.axes[0].step(
             AxisInput {
                 rate: roll_rate,
                 accel_tilt: tilt.map(|t| t.0),
-                gyro_trusted: calibrate,
+                gyro_trusted: !gyro_sat,
             },
             dt,
         );
@@ -401,7 +382,7 @@ impl AttitudeFusion {
             AxisInput {
                 rate: pitch_rate,
                 accel_tilt: tilt.map(|t| t.1),
-                gyro_trusted: calibrate,
+                gyro_trusted: !gyro_sat,
             },
             dt,
         );
@@ -547,17 +528,7 @@ mod tests {
     /// frequency, slow lean changes) with the linear accelerations of a swaying trunk
     /// (about 2 m/s² laterally, 1 m/s² sagittally and vertically), a gyro bias and
     /// noise; returns the RMS error after `settle` seconds.
-    fn walk(dual_axis: bool, bias: [f64; 2], seconds: f64, settle: f64) -> Walk {
-        walk_with(
-            AttitudeFusionConfig::default(),
-            dual_axis,
-            bias,
-            seconds,
-            settle,
-        )
-    }
-
-    fn walk_with(
+    fn walk(
         cfg: AttitudeFusionConfig,
         dual_axis: bool,
         bias: [f64; 2],
@@ -640,7 +611,7 @@ mod tests {
         };
         for (cfg, tol) in [(AttitudeFusionConfig::default(), 0.006), (averaging, 0.003)] {
             for dual in [false, true] {
-                let r = walk_with(cfg.clone(), dual, bias, 90.0, 30.0);
+                let r = walk(cfg.clone(), dual, bias, 90.0, 30.0);
                 eprintln!(
                     "gain {} dual_axis={dual}: RMS roll {:.3}°, pitch {:.3}°, worst {:.3}°, bias {:?}",
                     cfg.bias_gain, r.rms[0], r.rms[1], r.worst, r.bias

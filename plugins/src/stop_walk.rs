@@ -79,8 +79,9 @@ pub struct StopWalkConfig {
     /// While the stop is deferred because the capture point is ahead, and for this
     /// long after, s, the reflex sets a speed floor of 1 so that a slow-down reflex
     /// cannot take the speed the robot needs to step out of the push (default 1.0;
-    /// measured on Jupp: slowing down after a push from behind turned 6/16 falls
-    /// into 16/16). Negative: no floor.
+    /// negative: no floor). Measured on Jupp with `scenarios/demo.ron`'s pushes at 3
+    /// repetitions (36) and slow-down + stop-walk: 13/36 falls with the floor, 25/36
+    /// without (no reaction: 21/36); 3 s and 6 s instead of 1 s changed nothing.
     pub forward_hold_s: f64,
 }
 

@@ -11,15 +11,15 @@
 
 use upright_core::scenario::CommandKey;
 
-/// Limits of the support grid, normalised: `[min, max]` per axis (x forward, y left,
-/// θ turning left).
-pub const GRID_LIMITS: [[f64; 2]; 3] = [[-0.3, 0.5], [-0.25, 0.25], [-1.0, 1.0]];
-
 /// Share of each waypoint's time spent ramping from the previous one; the rest is
 /// held, so that the attitude estimate settles at every speed.
 pub const RAMP_SHARE: f64 = 0.3;
 
-/// The default support grid of the learner (method.md §3: 4 × 3 × 5 = 60 speeds).
+/// The default support grid of the learner (method.md §3: 4 × 3 × 5 = 60 speeds,
+/// normalised, per axis x forward, y left, θ turning left), the same as
+/// `upright_plugins::speed_grid::SpeedGrid::default()` (this crate does not depend on
+/// the plugins; `upright learn` passes the learner's own grid to
+/// [`gait_test_sequence_over`]).
 pub const GRID_POINTS: [&[f64]; 3] = [
     &[-0.3, 0.0, 0.25, 0.5],
     &[-0.25, 0.0, 0.25],
@@ -154,7 +154,8 @@ mod tests {
                 .iter()
                 .map(|c| c.target[axis])
                 .fold(f64::NEG_INFINITY, f64::max);
-            assert_eq!([lo, hi], GRID_LIMITS[axis]);
+            let points = GRID_POINTS[axis];
+            assert_eq!([lo, hi], [points[0], points[points.len() - 1]]);
         }
         // Some key has all three components non-zero.
         assert!(k.iter().any(|c| c.target.iter().all(|v| *v != 0.0)));

@@ -227,6 +227,8 @@ pub fn run_experiment(
                     let Some(w) = warm_runs.get(&t.group) else {
                         return;
                     };
+                    // The group's warm-up already succeeded with the same inputs and is
+                    // deterministic, so walking it again cannot fail.
                     let fresh = if opts.no_shortcuts {
                         warm_up(scenario, spec, all_groups[t.group]).ok()
                     } else {

@@ -40,28 +40,22 @@ pub fn format_experiment(o: &ExperimentOutput) -> String {
                 "working point (no reaction falls 10%): not within the measured impulses\n",
             );
         }
-        // Fall counts per condition (the first indicator's row holds them).
-        let mut seen = Vec::new();
-        let mut line = String::from("falls:");
+        // Fall counts per condition and disturbance: every indicator's row of a
+        // condition carries the same counts, so take the first.
+        let mut parts: Vec<String> = Vec::new();
+        let mut seen = std::collections::BTreeSet::new();
         for row in s["table"].as_array().into_iter().flatten() {
-            let key = (row["condition"].to_string(), row["disturbance"].to_string());
-            if seen.contains(&key) {
-                continue;
+            if seen.insert((row["condition"].to_string(), row["disturbance"].to_string())) {
+                parts.push(format!(
+                    "{} {}/{} ({})",
+                    row["condition"].as_str().unwrap_or("?"),
+                    row["falls"],
+                    row["trials"],
+                    row["disturbance"].as_str().unwrap_or("?"),
+                ));
             }
-            seen.push(key);
-            line.push_str(&format!(
-                " {} {}/{} ({});",
-                row["condition"].as_str().unwrap_or("?"),
-                row["falls"],
-                row["trials"],
-                row["disturbance"].as_str().unwrap_or("?"),
-            ));
         }
-        if line.ends_with(';') {
-            line.pop();
-        }
-        out.push_str(&line);
-        out.push('\n');
+        out.push_str(&format!("falls: {}\n", parts.join("; ")));
     }
     if let Some(md) = s["matrix_markdown"].as_str() {
         out.push_str(md);

@@ -53,7 +53,12 @@ fn record() -> Recording {
     let mut obs = Vec::new();
     while run.step() {
         raw.push(run.pipeline().observation().raw.clone());
-        obs.push(run.pipeline().observation().clone());
+        // Without the pipeline's shared forward kinematics, so that each plugin alone
+        // pays for its own (the pipeline figure shares one pass between ZMP and
+        // capture point).
+        let mut o = run.pipeline().observation().clone();
+        o.body = None;
+        obs.push(o);
     }
     Recording {
         run: fresh,
@@ -152,6 +157,23 @@ fn benches(c: &mut Criterion) {
                 obs.raw.clone_from(&rec.raw[k % n]);
                 s.update(&mut obs, &mut out);
                 k += 1;
+            })
+        });
+    }
+    {
+        let kin = rec
+            .run
+            .robot()
+            .info()
+            .kinematics
+            .clone()
+            .expect("Jupp's kinematics");
+        let mut k = 0;
+        g.bench_function("body_kinematics", |b| {
+            b.iter(|| {
+                let body = kin.body_in_trunk(&rec.raw[k % n].joint_positions);
+                k += 1;
+                body
             })
         });
     }

@@ -2,6 +2,7 @@
 
 use crate::command::MotionCommand;
 use crate::readings::RawReadings;
+use crate::robot::BodyKinematics;
 use crate::signals::SignalId;
 
 /// Attitude estimate of the trunk, as produced by an attitude-fusion [`crate::Sensor`].
@@ -38,6 +39,14 @@ pub struct Observation {
     pub dt: f64,
     /// The robot's raw readings at `t`.
     pub raw: RawReadings,
+    /// Forward kinematics of `raw.joint_positions` (centre of mass and sole poses in
+    /// the trunk frame, m), computed once per tick by the [`crate::Pipeline`] when a
+    /// plugin asks for it (`uses_body_kinematics`) and the robot has
+    /// [`crate::RobotInfo::kinematics`]; `None` otherwise. Plugins that need it fall
+    /// back to their own [`crate::Kinematics::body_in_trunk`] call when it is `None`
+    /// (e.g. in observations built by hand). Sensed, not ground truth: it comes from
+    /// the encoders.
+    pub body: Option<BodyKinematics>,
     /// Trunk attitude, if an attitude-fusion sensor runs before the reader.
     pub attitude: Option<AttitudeEstimate>,
     /// Instability τ ∈ [0, 1] of each indicator, in the scenario's indicator order.

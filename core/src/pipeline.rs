@@ -2,6 +2,7 @@
 
 use std::ops::Range;
 use std::path::Path;
+use std::sync::Arc;
 
 use crate::command::{GaitTarget, MotionCommand};
 use crate::error::PluginError;
@@ -10,7 +11,7 @@ use crate::observation::Observation;
 use crate::plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
 use crate::readings::RawReadings;
 use crate::reflex_output::ReflexOutput;
-use crate::robot::RobotInfo;
+use crate::robot::{Kinematics, RobotInfo};
 use crate::signals::SignalLayout;
 
 /// Signals the pipeline itself publishes, before any plugin's: the raw readings and
@@ -56,6 +57,8 @@ pub struct Pipeline {
     scratch: Vec<f64>,
     reflex_outputs: Vec<ReflexOutput>,
     command: MotionCommand,
+    /// The robot's kinematics when some plugin reads [`Observation::body`].
+    body_kinematics: Option<Arc<dyn Kinematics>>,
 }
 
 impl Pipeline {
@@ -118,6 +121,8 @@ impl Pipeline {
             })
             .collect();
         let indicator_ids: Vec<String> = indicators.iter().map(|s| s.id.clone()).collect();
+        let wants_body = indicators.iter().any(|s| s.plugin.uses_body_kinematics())
+            || reflexes.iter().any(|s| s.plugin.uses_body_kinematics());
         let mut pipeline = Self {
             obs: Observation {
                 dt: control_dt,
@@ -132,6 +137,7 @@ impl Pipeline {
             reflexes,
             layout,
             command: MotionCommand::default(),
+            body_kinematics: robot.kinematics.clone().filter(|_| wants_body),
         };
         let layout = pipeline.layout.clone();
         macro_rules! init_all {
@@ -227,6 +233,10 @@ impl Pipeline {
         obs.tick = tick;
         obs.t = raw.t;
         obs.raw.clone_from(raw);
+        obs.body = self
+            .body_kinematics
+            .as_ref()
+            .map(|k| k.body_in_trunk(&raw.joint_positions));
         obs.attitude = None;
         obs.last_command = self.command;
         write_builtin(&mut obs.signals, raw, &self.command);

@@ -108,6 +108,12 @@ pub trait InstabilityIndicator: DynClone + Send {
     /// valid value and flagged in `"<id>.fault"`.
     fn update(&mut self, obs: &Observation, out: &mut [f64]) -> f64;
 
+    /// Whether this indicator reads [`Observation::body`]; if any plugin does, the
+    /// pipeline computes the forward kinematics once per tick for all of them.
+    fn uses_body_kinematics(&self) -> bool {
+        false
+    }
+
     /// True for an *oracle*: a comparison indicator that reads the simulator's ground
     /// truth through [`InstabilityIndicator::observe_truth`], which no real robot
     /// could. Oracles are marked as such in `upright list`; use them only to compare.
@@ -140,6 +146,12 @@ pub trait Reflex: DynClone + Send {
     /// One tick: returns what the reflex asks of the gait; writes the extra signals to
     /// `out`. Several reflexes' outputs are combined by [`ReflexOutput::combine`].
     fn update(&mut self, obs: &Observation, out: &mut [f64]) -> ReflexOutput;
+
+    /// Whether this reflex reads [`Observation::body`] (see
+    /// [`InstabilityIndicator::uses_body_kinematics`]).
+    fn uses_body_kinematics(&self) -> bool {
+        false
+    }
 
     /// Starts the reflex now regardless of the indicators (the paper's forced stop
     /// before a scheduled push). Reflexes that cannot be forced ignore it.

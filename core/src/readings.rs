@@ -58,7 +58,10 @@ pub struct GaitReading {
 
 /// Everything the robot's sensors report in one control tick. Plugins see only this
 /// (plus what sensor plugins derive from it), never the simulator's ground truth.
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+///
+/// `clone_from` reuses the vectors' buffers, so the pipeline's per-tick copy does not
+/// allocate.
+#[derive(Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct RawReadings {
     /// Robot time of the sample, s since the start of the run.
     pub t: f64,
@@ -72,4 +75,64 @@ pub struct RawReadings {
     pub feet: Option<[FootForceReading; 2]>,
     /// Gait engine state.
     pub gait: GaitReading,
+}
+
+impl Clone for RawReadings {
+    fn clone(&self) -> Self {
+        Self {
+            t: self.t,
+            imu: self.imu,
+            joint_positions: self.joint_positions.clone(),
+            joint_torques: self.joint_torques.clone(),
+            feet: self.feet,
+            gait: self.gait,
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.t = source.t;
+        self.imu = source.imu;
+        self.joint_positions.clone_from(&source.joint_positions);
+        self.joint_torques.clone_from(&source.joint_torques);
+        self.feet = source.feet;
+        self.gait = source.gait;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample(n: usize, k: f64) -> RawReadings {
+        RawReadings {
+            t: k,
+            imu: ImuReading {
+                accel_x: k,
+                ..ImuReading::default()
+            },
+            joint_positions: (0..n).map(|i| k + i as f64).collect(),
+            joint_torques: (0..n).map(|i| k - i as f64).collect(),
+            feet: Some([FootForceReading::default(); 2]),
+            gait: GaitReading {
+                phase: k,
+                ..GaitReading::default()
+            },
+        }
+    }
+
+    #[test]
+    fn clone_from_copies_every_field_and_keeps_the_buffers() {
+        let src = sample(19, 2.0);
+        let mut dst = sample(19, 1.0);
+        let buffer = dst.joint_positions.as_ptr();
+        dst.clone_from(&src);
+        assert_eq!(dst, src);
+        assert_eq!(dst.joint_positions.as_ptr(), buffer);
+        assert_eq!(src.clone(), src);
+        // Shorter and longer sources too.
+        dst.clone_from(&sample(3, 4.0));
+        assert_eq!(dst, sample(3, 4.0));
+        dst.clone_from(&sample(25, 5.0));
+        assert_eq!(dst, sample(25, 5.0));
+    }
 }

@@ -56,7 +56,11 @@ pub enum PlaneNorm {
 impl PlaneNorm {
     fn combine(self, a: f64, b: f64) -> f64 {
         match self {
-            Self::Euclidean => a.hypot(b),
+            Self::Euclidean => {
+                let d = (a * a + b * b).sqrt();
+                // `hypot` where the squares overflow (it is slower per tick).
+                if d.is_finite() { d } else { a.hypot(b) }
+            }
             Self::MaxAbs => a.abs().max(b.abs()),
         }
     }

@@ -223,7 +223,7 @@ impl CapturePointIndicator {
         }
         let frame = GroundFrame::from_observation(obs);
         self.state.attitude_source = Some(frame.source);
-        let body = kin.body_in_trunk(q);
+        let body = obs.body.unwrap_or_else(|| kin.body_in_trunk(q));
         let soles = body.soles.map(|s| frame.pose(&s));
         self.state.soles = soles.map(|s| [s.translation.x, s.translation.y]);
         let feet = if self.has_feet {
@@ -328,6 +328,10 @@ impl InstabilityIndicator for CapturePointIndicator {
         self.filter = RecursiveFilter::for_dt(rates, ctx.control_dt);
         self.estimator = ComEstimator::new(self.cfg.estimator.clone(), ctx.control_dt);
         Ok(())
+    }
+
+    fn uses_body_kinematics(&self) -> bool {
+        true
     }
 
     fn update(&mut self, obs: &Observation, out: &mut [f64]) -> f64 {

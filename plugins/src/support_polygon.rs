@@ -49,6 +49,20 @@ fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
 }
 
+/// Squared distance from `p` to the segment `a`–`b`, m² (a square root fewer per edge
+/// when only the nearest edge matters).
+fn segment_distance_squared(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    let t = if len2 > 0.0 {
+        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    let (ex, ey) = (p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
+    ex * ex + ey * ey
+}
+
 impl SupportPolygon {
     /// The empty polygon.
     pub const EMPTY: Self = Self {
@@ -173,14 +187,22 @@ impl SupportPolygon {
             2 => -segment_distance(p, v[0], v[1]),
             n => {
                 let mut inside = true;
-                let mut d = f64::INFINITY;
+                let mut d2 = f64::INFINITY;
                 for i in 0..n {
                     let (a, b) = (v[i], v[(i + 1) % n]);
                     if cross(a, b, p) < 0.0 {
                         inside = false;
                     }
-                    d = d.min(segment_distance(p, a, b));
+                    d2 = d2.min(segment_distance_squared(p, a, b));
                 }
+                let d = if d2.is_finite() {
+                    d2.sqrt()
+                } else {
+                    // The square overflowed (p ≥ 1e154 m away): the exact way.
+                    (0..n)
+                        .map(|i| segment_distance(p, v[i], v[(i + 1) % n]))
+                        .fold(f64::INFINITY, f64::min)
+                };
                 if inside { d } else { -d }
             }
         }
@@ -452,5 +474,18 @@ mod tests {
                 );
             }
         }
+    }
+
+    /// Far away points still get a finite distance (the squared distance overflows
+    /// there) equal to the exact one.
+    #[test]
+    fn distance_of_far_points_is_finite() {
+        let square = SupportPolygon::hull(&[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]);
+        for p in [[1e200, 0.5], [-3e300, 2e300], [0.5, 1e160]] {
+            let d = square.signed_distance(p);
+            assert!(d.is_finite() && d < 0.0, "{p:?}: {d}");
+        }
+        assert_eq!(square.signed_distance([3.0, 0.5]), -2.0);
+        assert_eq!(square.signed_distance([0.5, 0.25]), 0.25);
     }
 }

@@ -211,7 +211,8 @@ impl ZmpIndicator {
             return f64::NAN;
         }
         let frame = GroundFrame::from_observation(obs);
-        let soles = kin.soles_in_trunk(q).map(|s| frame.pose(&s));
+        let soles_trunk = obs.body.map_or_else(|| kin.soles_in_trunk(q), |b| b.soles);
+        let soles = soles_trunk.map(|s| frame.pose(&s));
         let Some(support) = estimate_support(&soles, self.sole, Some(feet), &self.cfg.support)
         else {
             return f64::NAN;
@@ -279,6 +280,10 @@ impl InstabilityIndicator for ZmpIndicator {
         self.unloaded_for = 0.0;
         self.dt = ctx.control_dt;
         Ok(())
+    }
+
+    fn uses_body_kinematics(&self) -> bool {
+        true
     }
 
     fn update(&mut self, obs: &Observation, out: &mut [f64]) -> f64 {

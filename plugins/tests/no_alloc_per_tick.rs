@@ -1,7 +1,7 @@
 //! The per-tick path of `zmp` and `capture_point` does not allocate (with a robot
 //! whose kinematics does not allocate), nor that of `attitude_fusion`,
 //! `tilt_threshold`, `slow_down` and `stop_walk` (`attitude`: see
-//! `attitude_no_alloc.rs`). Counted with a global allocator that counts
+//! `attitude_no_alloc.rs`), nor the whole pipeline's tick. Counted with a global allocator that counts
 //! the allocations of the current thread only, so parallel tests do not interfere.
 
 // A counting allocator needs `unsafe impl GlobalAlloc`; it only forwards to System.
@@ -12,8 +12,8 @@ use std::cell::Cell;
 use std::path::Path;
 
 use upright_core::{
-    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Reflex, Robot,
-    Sensor, SignalLayout,
+    AttitudeEstimate, InitContext, InstabilityIndicator, MotionCommand, Observation, Pipeline,
+    Reflex, Robot, Sensor, SignalLayout,
 };
 use upright_plugins::attitude_fusion::{AttitudeFusionConfig, AttitudeFusionSensor};
 use upright_plugins::capture_point::{CapturePointConfig, CapturePointIndicator};
@@ -147,4 +147,74 @@ fn indicators_do_not_allocate_per_tick() {
         during, 0,
         "allocations in 300 ticks of attitude_fusion + tilt_threshold + slow_down + stop_walk"
     );
+}
+
+/// The whole pipeline's tick (copy of the readings, the shared forward kinematics,
+/// every stage, the combination of the reflexes) does not allocate either.
+#[test]
+fn pipeline_tick_does_not_allocate() {
+    let dt = 0.012;
+    let mut robot = LipmDouble::new(LipmParams::default());
+    let info = robot.info().clone();
+    let mut ticks = Vec::new();
+    for _ in 0..300 {
+        ticks.push(robot.readings().clone());
+        robot
+            .step(&MotionCommand::walk([0.6, 0.0, 0.2]))
+            .expect("step");
+    }
+    let sensors: Vec<(String, Box<dyn Sensor>)> = vec![(
+        "fusion".into(),
+        Box::new(AttitudeFusionSensor::new(
+            AttitudeFusionConfig::default(),
+            dt,
+        )),
+    )];
+    let indicators: Vec<(String, Box<dyn InstabilityIndicator>)> = vec![
+        (
+            "x".into(),
+            Box::new(ZmpIndicator::new(ZmpConfig::default())),
+        ),
+        (
+            "cp".into(),
+            Box::new(CapturePointIndicator::new(CapturePointConfig::default())),
+        ),
+        (
+            "tilt".into(),
+            Box::new(TiltThreshold::new(TiltThresholdConfig::default())),
+        ),
+    ];
+    let reflexes: Vec<(String, Box<dyn Reflex>)> = vec![
+        (
+            "slow".into(),
+            Box::new(SlowDown::new(SlowDownConfig {
+                indicator: "x".into(),
+                ..SlowDownConfig::default()
+            })),
+        ),
+        (
+            "stop".into(),
+            Box::new(StopWalk::new(StopWalkConfig {
+                indicator: "x".into(),
+                ..StopWalkConfig::default()
+            })),
+        ),
+    ];
+    let mut pipeline =
+        Pipeline::new(&info, dt, Path::new("."), sensors, indicators, reflexes).expect("pipeline");
+    // First tick sizes every buffer.
+    pipeline.tick(0, &ticks[0], [0.6, 0.0, 0.2]);
+    assert!(
+        pipeline.observation().body.is_some(),
+        "zmp asks for the shared kinematics"
+    );
+    let mut during = 0;
+    for (k, raw) in ticks.iter().enumerate().skip(1) {
+        let before = allocations();
+        let cmd = pipeline.tick(k as u64, raw, [0.6, 0.0, 0.2]);
+        during += allocations() - before;
+        assert!(cmd.speed_scale.is_finite());
+    }
+    assert!(pipeline.tau().iter().all(|t| t.is_finite()));
+    assert_eq!(during, 0, "allocations in 299 pipeline ticks");
 }

@@ -1,7 +1,7 @@
 //! Forward kinematics of the URDF chain from joint angles: what the robot can compute
 //! on board from its encoders (centre of mass and sole poses in the trunk frame).
 
-use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
 use crate::error::RobotsError;
@@ -128,12 +128,13 @@ impl KinematicTree {
                 None => Isometry3::identity(),
                 Some(p) => {
                     let angle = l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0);
-                    out[p]
-                        * l.origin
-                        * Isometry3::from_parts(
-                            Translation3::identity(),
-                            UnitQuaternion::from_axis_angle(&l.axis, angle),
-                        )
+                    let joint_frame = out[p] * l.origin;
+                    // `joint_frame * Isometry(0, R)` without rotating the zero
+                    // translation: the same numbers, one vector rotation less.
+                    Isometry3::from_parts(
+                        joint_frame.translation,
+                        rotated_about(joint_frame.rotation, &l.axis, angle),
+                    )
                 }
             };
             out.push(pose);
@@ -153,6 +154,30 @@ impl KinematicTree {
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
     }
+}
+
+/// `q * UnitQuaternion::from_axis_angle(axis, angle)`, with the same numbers, but
+/// without the products with zero when `axis` is a coordinate axis (every joint of
+/// Jupp's URDF): the forward kinematics runs every control tick.
+pub fn rotated_about(
+    q: UnitQuaternion<f64>,
+    axis: &Unit<Vector3<f64>>,
+    angle: f64,
+) -> UnitQuaternion<f64> {
+    let a = axis.as_ref();
+    let (s, c) = (angle / 2.0).sin_cos();
+    // nalgebra's coordinates are (i, j, k, w).
+    let [x, y, z, w] = [q.coords[0], q.coords[1], q.coords[2], q.coords[3]];
+    let (nx, ny, nz, nw) = if a.x == 1.0 && a.y == 0.0 && a.z == 0.0 {
+        (w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s)
+    } else if a.x == 0.0 && a.y == 1.0 && a.z == 0.0 {
+        (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s)
+    } else if a.x == 0.0 && a.y == 0.0 && a.z == 1.0 {
+        (x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s)
+    } else {
+        return q * UnitQuaternion::from_axis_angle(axis, angle);
+    };
+    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(nw, nx, ny, nz))
 }
 
 /// [`Kinematics`] of Jupp from measured joint angles.
@@ -213,5 +238,45 @@ impl Kinematics for JuppKinematics {
                 soles: self.tree.feet.map(|f| poses[f] * self.tree.sole_offset),
             }
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Uniform};
+
+    /// The specialised product gives the generic product's numbers bit for bit, for
+    /// each coordinate axis and for a general axis.
+    #[test]
+    fn rotated_about_equals_the_generic_product_bit_for_bit() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        let mut uniform = |a: f64, b: f64| Uniform::new(a, b).expect("range").sample(&mut rng);
+        let axes = [
+            Vector3::x_axis(),
+            Vector3::y_axis(),
+            Vector3::z_axis(),
+            Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8)),
+        ];
+        for _ in 0..10_000 {
+            let q = UnitQuaternion::from_euler_angles(
+                uniform(-3.2, 3.2),
+                uniform(-1.6, 1.6),
+                uniform(-3.2, 3.2),
+            );
+            let angle = uniform(-4.0, 4.0);
+            for axis in &axes {
+                let fast = rotated_about(q, axis, angle);
+                let generic = q * UnitQuaternion::from_axis_angle(axis, angle);
+                for k in 0..4 {
+                    assert_eq!(
+                        fast.coords[k].to_bits(),
+                        generic.coords[k].to_bits(),
+                        "axis {axis:?} angle {angle} q {q:?}"
+                    );
+                }
+            }
+        }
     }
 }

@@ -23,7 +23,7 @@ where
         _ => PathBuf::from("."),
     };
     std::fs::create_dir_all(&dir).map_err(io)?;
-    let mut tmp = tempfile::NamedTempFile::new_in(&dir).map_err(io)?;
+    let mut tmp = temp_file_builder().tempfile_in(&dir).map_err(io)?;
     {
         let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
         fill(&mut buf).map_err(io)?;
@@ -32,6 +32,20 @@ where
     tmp.as_file().sync_all().map_err(io)?;
     tmp.persist(path).map_err(|e| io(e.error))?;
     Ok(())
+}
+
+/// A temporary-file builder whose files get the mode an ordinary `File::create`
+/// would give (0666 less the umask), not tempfile's private 0600: results are meant
+/// to be read by others.
+pub fn temp_file_builder() -> tempfile::Builder<'static, 'static> {
+    let mut b = tempfile::Builder::new();
+    b.prefix(".upright-").suffix(".tmp");
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        b.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    b
 }
 
 /// Writes a value as pretty JSON, atomically.
@@ -63,5 +77,24 @@ mod tests {
         assert_eq!(leftovers, 0, "temporary file removed");
         write_atomic(&path, |w| w.write_all(b"whole")).expect("write");
         assert_eq!(std::fs::read_to_string(&path).expect("read"), "whole");
+    }
+}
+
+#[cfg(all(test, unix))]
+mod mode_tests {
+    use super::*;
+    use std::os::unix::fs::PermissionsExt;
+
+    /// Result files get the same mode as a file made by `File::create`.
+    #[test]
+    fn atomic_files_get_an_ordinary_mode() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let atomic = dir.path().join("a.txt");
+        write_atomic(&atomic, |w| w.write_all(b"x")).expect("write");
+        let plain = dir.path().join("b.txt");
+        std::fs::File::create(&plain).expect("create");
+        let mode = |p: &Path| std::fs::metadata(p).expect("meta").permissions().mode() & 0o777;
+        assert_eq!(mode(&atomic), mode(&plain));
+        assert_eq!(std::fs::read(&atomic).expect("read"), b"x");
     }
 }

@@ -231,7 +231,8 @@ fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
             .and_then(|s| {
                 Run::from_scenario(&s, reg)
                     .map(|_| ())
-                    .map_err(AppError::from)
+                    .map_err(AppError::from)?;
+                upright::experiment::check_experiment(&s)
             });
         match result {
             Ok(()) => println!("ok: {}", f.display()),

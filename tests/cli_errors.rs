@@ -203,3 +203,21 @@ fn listed_out_of_range_values_are_named() {
         );
     }
 }
+
+/// `upright check` builds the plugins of every experiment condition: a matrix naming
+/// an unknown indicator is caught with its location and the condition, not only at
+/// `upright run`.
+#[test]
+fn check_builds_the_plugins_of_matrix_conditions() {
+    let matrix = std::fs::read_to_string(repo().join("scenarios/matrix.ron")).expect("read");
+    assert!(matrix.contains(r#"type: "tilt_threshold""#));
+    let (code, err) =
+        check_text(&matrix.replace(r#"type: "tilt_threshold""#, r#"type: "tilt_treshold""#));
+    assert_eq!(code, 1, "{err}");
+    let l = first_line(&err);
+    assert!(l.starts_with("error: s.ron: experiment condition"), "{l}");
+    assert!(
+        l.contains("s.ron:24:17:") && l.contains("unknown indicator plugin `tilt_treshold`"),
+        "{l}"
+    );
+}

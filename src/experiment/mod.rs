@@ -94,6 +94,35 @@ pub fn experiment_of(scenario: &Scenario, quick: bool) -> Result<ExperimentSpec,
     Ok(if quick { spec.quick() } else { spec })
 }
 
+/// Checks an experiment without running it: its section parses (full and `--quick`),
+/// and the plugins of every condition (matrix combinations and sweep variants
+/// included) build and wire on the robot. Scenarios without an experiment pass.
+///
+/// # Errors
+/// The first malformed section or plugin that does not build, naming the condition.
+pub fn check_experiment(scenario: &Scenario) -> Result<(), AppError> {
+    if scenario.experiment.is_none() {
+        return Ok(());
+    }
+    let registry = crate::registry()?;
+    for quick in [false, true] {
+        let spec = experiment_of(scenario, quick)?;
+        let speed = spec.speeds.first().copied().unwrap_or([0.0; 3]);
+        for (c, cond) in spec.conditions.iter().enumerate() {
+            let s = trial::condition_scenario(scenario, &spec, c, speed)?;
+            upright_core::Run::from_scenario(&s, registry).map_err(|e| {
+                AppError::Message(format!(
+                    "{}: experiment condition {:?}{}: {e}",
+                    scenario.file.display(),
+                    cond.name,
+                    if quick { " (--quick)" } else { "" }
+                ))
+            })?;
+        }
+    }
+    Ok(())
+}
+
 /// The default output directory of an experiment.
 pub fn default_out_dir(scenario: &Scenario, quick: bool) -> PathBuf {
     let name = if quick {

@@ -97,6 +97,10 @@ enum Command {
         /// The shards were run with --quick.
         #[arg(long)]
         quick: bool,
+        /// The seed the shards were run with (`--seed` of `upright run`), if not the
+        /// scenario's.
+        #[arg(long)]
+        seed: Option<u64>,
     },
     /// Plots.
     Plot {
@@ -167,7 +171,8 @@ fn main() -> ExitCode {
             dirs,
             out,
             quick,
-        }) => cmd_merge(&scenario, &dirs, &out, quick),
+            seed,
+        }) => cmd_merge(&scenario, &dirs, &out, quick, seed),
         Some(Command::Plot { what }) => match what {
             PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
             PlotCommand::Model {
@@ -371,8 +376,12 @@ fn cmd_merge(
     dirs: &[PathBuf],
     out: &std::path::Path,
     quick: bool,
+    seed: Option<u64>,
 ) -> Result<ExitCode, AppError> {
-    let s = load_scenario(Some(scenario))?;
+    let mut s = load_scenario(Some(scenario))?;
+    if let Some(seed) = seed {
+        s.seed = seed;
+    }
     let summary = merge(&s, dirs, out, quick)?;
     println!(
         "merged {} trials of {} into {}",

@@ -152,6 +152,24 @@ fn shards_merge_to_the_whole() {
     // Missing shards are reported.
     let e = merge(&s, &dirs[..2], &dir.path().join("partial"), false).expect_err("missing shard");
     assert!(e.to_string().contains("missing"), "{e}");
+    // Shards of another seed are refused, and merge with that seed when it is given.
+    let mut reseeded = Vec::new();
+    for k in 1..=3 {
+        let d = dir.path().join(format!("seed9-shard{k}"));
+        let o = ExperimentOptions {
+            shard: (k, 3),
+            seed: Some(9),
+            ..opts(&d, 1)
+        };
+        run_experiment(&s, &o).expect("reseeded shard");
+        reseeded.push(d);
+    }
+    let e = merge(&s, &reseeded, &dir.path().join("wrong"), false).expect_err("other seed");
+    assert!(e.to_string().contains("another experiment"), "{e}");
+    let mut s9 = s.clone();
+    s9.seed = 9;
+    let summary9 = merge(&s9, &reseeded, &dir.path().join("seed9"), false).expect("merge seed 9");
+    assert_eq!(summary9["seed"], 9);
 }
 
 #[test]

@@ -139,17 +139,23 @@ fn header(
     opts: &ExperimentOptions,
     total: usize,
 ) -> JournalHeader {
-    let mut s = scenario.clone();
-    s.file = PathBuf::new();
-    let def = format!("{s:?}\n{spec:?}");
     JournalHeader {
         format: "upright-trials-v1".into(),
-        experiment: fnv1a(&[def.as_bytes(), env!("CARGO_PKG_VERSION").as_bytes()]),
+        experiment: experiment_hash(scenario, spec),
         scenario: scenario.name.clone(),
         quick: opts.quick,
         shard: [opts.shard.0, opts.shard.1],
         trials_total: total,
     }
+}
+
+/// The identity of an experiment in its journal: a hash of the parsed scenario (its
+/// seed included, not its file's path), the experiment as run and the upright version.
+fn experiment_hash(scenario: &Scenario, spec: &ExperimentSpec) -> String {
+    let mut s = scenario.clone();
+    s.file = PathBuf::new();
+    let def = format!("{s:?}\n{spec:?}");
+    fnv1a(&[def.as_bytes(), env!("CARGO_PKG_VERSION").as_bytes()])
 }
 
 /// Runs (or resumes) an experiment and writes its outputs.
@@ -353,6 +359,14 @@ pub fn merge(
 ) -> Result<serde_json::Value, AppError> {
     let spec = experiment_of(scenario, quick)?;
     let all = enumerate(&spec, scenario.seed);
+    // What a shard of this scenario (with this seed and --quick) has in its journal,
+    // with or without --no-shortcuts.
+    let mut no_shortcuts = spec.clone();
+    no_shortcuts.stable_end = None;
+    let expected = [
+        experiment_hash(scenario, &spec),
+        experiment_hash(scenario, &no_shortcuts),
+    ];
     let mut merged: BTreeMap<usize, TrialResult> = BTreeMap::new();
     let mut hash: Option<String> = None;
     for d in dirs {
@@ -362,13 +376,28 @@ pub fn merge(
             path: path.clone(),
             message: "empty journal".into(),
         })?;
+        if !expected.contains(&h.experiment) {
+            return Err(AppError::BadData {
+                path,
+                message: format!(
+                    "journal of another experiment than {} with seed {}{} (hash {}, expected {}): \
+                     another scenario text, --seed, --quick or upright version",
+                    scenario.file.display(),
+                    scenario.seed,
+                    if quick { " and --quick" } else { "" },
+                    h.experiment,
+                    expected[0]
+                ),
+            });
+        }
         match &hash {
             None => hash = Some(h.experiment.clone()),
             Some(x) if *x != h.experiment => {
                 return Err(AppError::BadData {
                     path,
                     message: format!(
-                        "journal of another experiment (hash {} vs {x})",
+                        "journal of another experiment (hash {} vs {x}): shards run with and \
+                         without --no-shortcuts",
                         h.experiment
                     ),
                 });

@@ -325,11 +325,7 @@ fn falls_summary(
             .collect()
     };
     let base = spec.baseline_index();
-    let headline = if spec.conditions.len() > 1 {
-        usize::from(base == 0)
-    } else {
-        base
-    };
+    let headline = spec.headline_index();
     let base_curve = prob(&curves[base]);
     let wp = crossing(&base_curve, 0.10);
     let mut per_condition = serde_json::Map::new();

@@ -472,11 +472,7 @@ fn record_example(
     out_dir: &Path,
 ) -> Result<(), AppError> {
     let base = spec.baseline_index();
-    let headline = if spec.conditions.len() > 1 {
-        usize::from(base == 0)
-    } else {
-        base
-    };
+    let headline = spec.headline_index();
     let by_index: BTreeMap<usize, &TrialResult> = results.iter().map(|r| (r.trial, r)).collect();
     let same_factors = |a: &TrialSpec, b: &TrialSpec| {
         a.speed == b.speed && a.disturbance == b.disturbance && a.repetition == b.repetition

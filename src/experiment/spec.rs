@@ -485,6 +485,24 @@ impl ExperimentSpec {
             .and_then(|b| self.conditions.iter().position(|c| &c.name == b))
             .unwrap_or(0)
     }
+
+    /// Index of the headline condition, compared with the baseline in the summary
+    /// (`falls_reflexes_at_wp`, …) and the example plot: the first other condition
+    /// whose reflexes (or forced reflex) differ from the baseline's, so that in a
+    /// matrix it is a cell with reactions, not another indicator without any; else
+    /// the first other condition; the baseline itself when it is the only one.
+    pub fn headline_index(&self) -> usize {
+        let base = self.baseline_index();
+        let b = &self.conditions[base];
+        let others = || (0..self.conditions.len()).filter(move |&c| c != base);
+        others()
+            .find(|&c| {
+                let c = &self.conditions[c];
+                c.reflexes != b.reflexes || c.forced_reflex != b.forced_reflex
+            })
+            .or_else(|| others().next())
+            .unwrap_or(base)
+    }
 }
 
 /// A matrix cell: indicator `ind` driving the reflexes of a set (each reflex's

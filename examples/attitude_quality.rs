@@ -40,8 +40,8 @@ struct Args {
     /// Model file for the indicator (default: the shipped model; `none`: no indicator).
     #[arg(long)]
     model: Option<String>,
-    /// support | between | all | "x,y,t;x,y,t;...".
-    #[arg(long, default_value = "all")]
+    /// support | between | all | "x,y,t;x,y,t;..." (may start with a minus sign).
+    #[arg(long, default_value = "all", allow_hyphen_values = true)]
     speeds: String,
     /// Measured seconds per speed after the settle time.
     #[arg(long, default_value_t = 60.0)]

@@ -39,19 +39,19 @@ fn cross(o: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
 
 /// Distance of `p` to the segment `a`–`b`, m.
 fn segment_distance(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p[0] - a[0] - t * dx).hypot(p[1] - a[1] - t * dy)
+    let (ex, ey) = offset_from_segment(p, a, b);
+    ex.hypot(ey)
 }
 
 /// Squared distance from `p` to the segment `a`–`b`, m² (a square root fewer per edge
 /// when only the nearest edge matters).
 fn segment_distance_squared(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
+    let (ex, ey) = offset_from_segment(p, a, b);
+    ex * ex + ey * ey
+}
+
+/// `p` minus its nearest point on the segment `a`–`b`, m.
+fn offset_from_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> (f64, f64) {
     let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
     let len2 = dx * dx + dy * dy;
     let t = if len2 > 0.0 {
@@ -59,8 +59,7 @@ fn segment_distance_squared(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     } else {
         0.0
     };
-    let (ex, ey) = (p[0] - a[0] - t * dx, p[1] - a[1] - t * dy);
-    ex * ex + ey * ey
+    (p[0] - a[0] - t * dx, p[1] - a[1] - t * dy)
 }
 
 impl SupportPolygon {

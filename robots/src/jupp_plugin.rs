@@ -145,6 +145,7 @@ impl JuppConfig {
             solver_iterations: self.solver_iterations,
             pgs_iterations: self.pgs_iterations,
             fall_tilt: self.fall_tilt,
+            ..JuppOptions::default()
         };
         let mut r = JuppRobot::new(desc, &urdf_text, &urdf_file, opts)
             .map_err(|e| ConfigError::Other(e.to_string()))?;

@@ -52,6 +52,12 @@ pub struct JuppOptions {
     pub pgs_iterations: usize,
     /// Tilt beyond which the robot counts as fallen, rad.
     pub fall_tilt: f64,
+    /// Half the side of the square ground tile, m. The tile is flat and follows the
+    /// robot: when the trunk is more than half this from the tile's centre along x or
+    /// y (world frame), the tile moves under it in steps of half this size, so a walk
+    /// of any length stays on the ground. Walks that stay within that distance of the
+    /// origin never move it.
+    pub ground_half_size: f64,
 }
 
 impl Default for JuppOptions {
@@ -66,6 +72,7 @@ impl Default for JuppOptions {
             solver_iterations: 1,
             pgs_iterations: 8,
             fall_tilt: 1.0,
+            ground_half_size: 50.0,
         }
     }
 }
@@ -94,6 +101,7 @@ struct Shared {
     foot_bodies: [RigidBodyHandle; 2],
     soles: [ColliderHandle; 2],
     ground: ColliderHandle,
+    ground_body: RigidBodyHandle,
     parts: Vec<(ColliderHandle, Part)>,
     mb: MultibodyIndex,
     push_points: Vec<(usize, Point3<f64>, Vector3<f64>)>,
@@ -139,6 +147,20 @@ fn iso(p: &Pose) -> Isometry3<f64> {
             f64::from(p.rotation.z),
         )),
     )
+}
+
+/// The new centre (x, y) of the ground tile, m, world frame, when the trunk at
+/// `trunk` (x, y) is more than `step` from the tile's centre `centre` along x or y:
+/// the trunk's position rounded to a multiple of `step` on both axes (exact in f32
+/// for the multiples of a whole `step`). `None` while the trunk is within `step`.
+fn ground_tile_centre(trunk: [Real; 2], centre: [Real; 2], step: Real) -> Option<(Real, Real)> {
+    let far = (0..2).any(|i| (trunk[i] - centre[i]).abs() > step);
+    far.then(|| {
+        (
+            (trunk[0] / step).round() * step,
+            (trunk[1] / step).round() * step,
+        )
+    })
 }
 
 fn v3(v: Vector) -> Vector3<f64> {
@@ -271,9 +293,17 @@ impl JuppRobot {
         let dt = opts.physics_dt;
         let mut world = PhysicsWorld3::new(dt, opts.solver_iterations, opts.pgs_iterations);
         let mu = desc.sole_friction as Real;
+        let ground_half = opts.ground_half_size;
+        if !(ground_half.is_finite() && ground_half >= 1.0) {
+            return Err(RobotsError::field(
+                "JuppOptions",
+                "ground_half_size",
+                format!("must be a number of at least 1 m, got {ground_half}"),
+            ));
+        }
         let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
         let ground = world.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(50.0, 50.0, 0.5)
+            ColliderBuilder::cuboid(ground_half as Real, ground_half as Real, 0.5)
                 .translation(Vector::new(0.0, 0.0, -0.5))
                 .friction(mu),
             ground_body,
@@ -478,6 +508,7 @@ impl JuppRobot {
             foot_bodies,
             soles,
             ground,
+            ground_body,
             parts,
             mb,
             push_points,
@@ -659,6 +690,19 @@ impl JuppRobot {
         [w.x, w.y, w.z]
     }
 
+    /// Centre (x, y) of the ground tile, m, world frame (see
+    /// [`JuppOptions::ground_half_size`]).
+    pub fn ground_centre(&self) -> [f64; 2] {
+        self.world
+            .bodies
+            .get(self.sh.ground_body)
+            .map(|b| {
+                let t = b.position().translation;
+                [f64::from(t.x), f64::from(t.y)]
+            })
+            .unwrap_or_default()
+    }
+
     /// Ground truth: the pose of the sole frame of foot `side` (0 left, 1 right) in
     /// the world (centre of the sole's bottom face). For tests and probes only: a
     /// controller cannot see it.
@@ -719,6 +763,25 @@ impl JuppRobot {
         let rate = self.imu_rate();
         self.imu.filter(sf, rate, dt);
         self.check_state()
+    }
+
+    /// Moves the ground tile under the trunk once the trunk is more than half the
+    /// tile's half size from its centre (see [`JuppOptions::ground_half_size`]).
+    fn keep_ground_under_trunk(&mut self) {
+        let Some(trunk) = self.world.bodies.get(self.sh.trunk_body) else {
+            return;
+        };
+        let p = trunk.position().translation;
+        let Some(ground) = self.world.bodies.get(self.sh.ground_body) else {
+            return;
+        };
+        let c = ground.position().translation;
+        let step = (self.sh.opts.ground_half_size / 2.0) as Real;
+        if let Some((x, y)) = ground_tile_centre([p.x, p.y], [c.x, c.y], step) {
+            if let Some(g) = self.world.bodies.get_mut(self.sh.ground_body) {
+                g.set_translation(Vector::new(x, y, c.z), false);
+            }
+        }
     }
 
     fn check_state(&self) -> Result<(), RobotError> {
@@ -916,6 +979,7 @@ impl Robot for JuppRobot {
         for _ in 0..sh.substeps {
             self.physics_step()?;
         }
+        self.keep_ground_under_trunk();
         self.ticks += 1;
         self.update_readings();
         Ok(())
@@ -976,5 +1040,25 @@ impl Robot for JuppRobot {
 
     fn reseed(&mut self, seed: u64) {
         self.imu.reseed(seed);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ground_tile_centre;
+
+    #[test]
+    fn ground_tile_stays_while_the_trunk_is_near_and_follows_it_in_whole_steps() {
+        assert_eq!(ground_tile_centre([24.9, -24.9], [0.0, 0.0], 25.0), None);
+        assert_eq!(
+            ground_tile_centre([25.1, 3.0], [0.0, 0.0], 25.0),
+            Some((25.0, 0.0))
+        );
+        assert_eq!(
+            ground_tile_centre([-40.0, 62.6], [0.0, 50.0], 25.0),
+            Some((-50.0, 75.0))
+        );
+        // Once moved, the tile stays until the trunk is a whole step away again.
+        assert_eq!(ground_tile_centre([37.0, 0.0], [25.0, 0.0], 25.0), None);
     }
 }

@@ -2,8 +2,8 @@
 //! The long tests are `#[ignore]`d; run them with
 //! `cargo test -p upright-robots --release --test walking -- --ignored --nocapture`.
 
-use upright_core::MotionCommand;
 use upright_core::scenario::target_at;
+use upright_core::{MotionCommand, Robot};
 use upright_robots::test_sequence::gait_test_sequence;
 use upright_robots::walk_stats::walk;
 use upright_robots::{JuppOptions, JuppRobot};
@@ -133,4 +133,27 @@ fn commanded_speed_maps_monotonically_to_measured_speed() {
         }
     }
     assert!(problems.is_empty(), "{problems:?}");
+}
+
+/// A walk longer than the ground tile (here a 2 m tile) stays on the ground: the tile
+/// follows the robot. With a fixed tile the robot walks off its edge after about 1 m.
+#[test]
+fn ground_tile_follows_a_long_walk() {
+    let mut r = JuppRobot::default_robot(JuppOptions {
+        ground_half_size: 1.0,
+        ..JuppOptions::default()
+    })
+    .expect("robot");
+    let cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+    for _ in 0..(20.0 / 0.012) as usize {
+        r.step(&cmd).expect("step");
+    }
+    let x = r.trunk_pose().translation.x;
+    assert!(x > 1.8, "walked only to x = {x:.2} m");
+    assert!(!r.ground_truth().fallen, "fell at x = {x:.2} m");
+    let c = r.ground_centre();
+    assert!(
+        c[0] >= 1.0 && c[0] <= x + 0.5,
+        "tile centre {c:?}, trunk x {x:.2}"
+    );
 }

@@ -43,18 +43,35 @@ pub enum ExperimentKind {
 /// Where in the gait cycle a push lands.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum SupportPhase {
-    /// Double support (Θ = −π/2, the transfer from left to right support).
+    /// Double support (centred on Θ = ±π/2, the two weight transfers).
     Double,
-    /// Left single support (Θ = ±π).
+    /// Left single support (centred on Θ = ±π).
     SingleLeft,
-    /// Right single support (Θ = 0).
+    /// Right single support (centred on Θ = 0).
     SingleRight,
     /// Any gait phase, rad.
     Phase(f64),
 }
 
 impl SupportPhase {
-    /// The gait phase Θ of the push, rad.
+    /// The gait phase Θ of a push in this support phase, rad, in (−π, π]: the
+    /// phase's centre moved by `(2u − 1)` times its half-width in `spread`; for
+    /// `Double`, `v < 0.5` picks the transfer at −π/2, else the one at +π/2.
+    /// `u`, `v` in [0, 1) (uniform draws from the trial's seed). `Phase(θ)` is θ.
+    pub fn sample_theta(self, spread: &PhaseSpread, u: f64, v: f64) -> f64 {
+        use std::f64::consts::{FRAC_PI_2, PI};
+        let (centre, half) = match self {
+            Self::Double if v < 0.5 => (-FRAC_PI_2, spread.double_rad),
+            Self::Double => (FRAC_PI_2, spread.double_rad),
+            Self::SingleLeft => (PI, spread.single_rad),
+            Self::SingleRight => (0.0, spread.single_rad),
+            Self::Phase(p) => return p,
+        };
+        let t = centre + (2.0 * u - 1.0) * half;
+        if t > PI { t - 2.0 * PI } else { t }
+    }
+
+    /// The centre of the phase's window, rad (for `Double`, the transfer at −π/2).
     pub fn theta(self) -> f64 {
         match self {
             Self::Double => -std::f64::consts::FRAC_PI_2,
@@ -117,6 +134,32 @@ pub struct PushFactors {
     /// Push duration, s (default 0.01).
     #[serde(default = "default_push_duration")]
     pub duration: f64,
+    /// How far from the centre of its support phase a push may land.
+    #[serde(default)]
+    pub phase_spread: PhaseSpread,
+}
+
+/// Half-widths of the gait-phase windows that pushes of a named support phase are
+/// drawn from (uniformly, from the trial's seed), rad of gait phase Θ. The defaults
+/// stay inside Jupp's phases (swing ratio 0.9: single support ±1.41 rad around
+/// 0 and π, double support ±0.157 rad around ±π/2); zero puts every push on the
+/// phase's centre.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PhaseSpread {
+    /// Half-width around the middle of single support, rad (default 1.2).
+    pub single_rad: f64,
+    /// Half-width around the middle of each double support, rad (default 0.15).
+    pub double_rad: f64,
+}
+
+impl Default for PhaseSpread {
+    fn default() -> Self {
+        Self {
+            single_rad: 1.2,
+            double_rad: 0.15,
+        }
+    }
 }
 
 fn default_push_duration() -> f64 {
@@ -581,6 +624,8 @@ impl Validate for ExperimentSpec {
                 check::non_negative("impulses", v)?;
             }
             check::positive("duration", p.duration)?;
+            check::in_range("phase_spread.single_rad", p.phase_spread.single_rad, 0.0, 1.5)?;
+            check::in_range("phase_spread.double_rad", p.phase_spread.double_rad, 0.0, 0.5)?;
         }
         if let Some(w) = &self.walls {
             for a in &w.angles_deg {
@@ -625,5 +670,39 @@ impl Validate for ExperimentSpec {
             ));
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::f64::consts::{FRAC_PI_2, PI};
+
+    #[test]
+    fn sampled_push_phases_stay_in_their_support_phase_window() {
+        let s = PhaseSpread::default();
+        for k in 0..=100 {
+            let u = k as f64 / 100.0 * 0.999_999;
+            let r = SupportPhase::SingleRight.sample_theta(&s, u, 0.0);
+            assert!(r.abs() <= s.single_rad + 1e-12, "{r}");
+            let l = SupportPhase::SingleLeft.sample_theta(&s, u, 0.0);
+            assert!(l > -PI && l <= PI, "{l}");
+            assert!(PI - l.abs() <= s.single_rad + 1e-12, "{l}");
+            for v in [0.2, 0.7] {
+                let d = SupportPhase::Double.sample_theta(&s, u, v);
+                assert!((d.abs() - FRAC_PI_2).abs() <= s.double_rad + 1e-12, "{d}");
+                assert_eq!(d < 0.0, v < 0.5, "{d} for v = {v}");
+            }
+        }
+        // The window's ends are reached, and a zero spread is the centre.
+        let r0 = SupportPhase::SingleRight.sample_theta(&s, 0.0, 0.0);
+        assert!((r0 + s.single_rad).abs() < 1e-12);
+        let zero = PhaseSpread {
+            single_rad: 0.0,
+            double_rad: 0.0,
+        };
+        assert_eq!(SupportPhase::Double.sample_theta(&zero, 0.3, 0.1), -FRAC_PI_2);
+        assert_eq!(SupportPhase::SingleLeft.sample_theta(&zero, 0.9, 0.1), PI);
+        assert_eq!(SupportPhase::Phase(0.4).sample_theta(&s, 0.9, 0.9), 0.4);
     }
 }

@@ -360,7 +360,8 @@ pub fn run_trial_recorded(
     run.reset_judge(judge);
     let t0 = run.time();
     run.set_duration(t0 + t.duration);
-    // Jitter the push within a gait period so repetitions land in different steps.
+    // Jitter the push within a gait period so repetitions land in different steps,
+    // and draw its gait phase within its support phase's window.
     let period = 1.0 / run.robot().info().gait_frequency.max(0.1);
     let jitter = (t.seed >> 11) as f64 / (1u64 << 53) as f64;
     let mut kind = "none";
@@ -379,10 +380,12 @@ pub fn run_trial_recorded(
             point = p.clone();
             impulse = *j;
             phase_label = phase.label();
+            let spread = spec.pushes.as_ref().map(|p| p.phase_spread).unwrap_or_default();
+            let draw = |stream: u64| (mix_seed(t.seed, stream) >> 11) as f64 / (1u64 << 53) as f64;
             run.schedule_push(
                 PushTiming::Phase {
                     after: t0 + 0.1 + jitter * period,
-                    phase: phase.theta(),
+                    phase: phase.sample_theta(&spread, draw(1), draw(2)),
                 },
                 Push {
                     point: p.clone(),

@@ -221,3 +221,21 @@ fn check_builds_the_plugins_of_matrix_conditions() {
         "{l}"
     );
 }
+
+/// A push-phase window wider than a support phase is refused, naming the field.
+#[test]
+fn phase_spread_out_of_range_is_refused() {
+    let demo = std::fs::read_to_string(repo().join("scenarios/demo.ron")).expect("demo");
+    let bad = demo.replace(
+        "phases: [Double, SingleLeft, SingleRight],",
+        "phases: [Double, SingleLeft, SingleRight], phase_spread: (single_rad: 2.0),",
+    );
+    assert_ne!(bad, demo, "the demo's phases line moved");
+    let (code, err) = check_text(&bad);
+    assert_eq!(code, 1, "{err}");
+    let l = first_line(&err);
+    assert!(
+        l.starts_with("error: s.ron:") && l.contains("phase_spread.single_rad") && l.contains("2.0"),
+        "{l}"
+    );
+}

@@ -798,7 +798,11 @@ impl JuppRobot {
         let reason = if !p.iter().all(|x| x.is_finite()) {
             Some(format!("trunk position is not finite: {p:?}"))
         } else if p.norm() > 1e3 {
-            Some(format!("trunk position {:.1} m from the origin", p.norm()))
+            Some(format!(
+                "trunk {:.1} m from the origin, beyond the simulated range of 1 km \
+                 (rapier's f32 positions lose millimetres there)",
+                p.norm()
+            ))
         } else if !(v.norm() < 50.0) {
             Some(format!("trunk speed {:.1} m/s", v.norm()))
         } else if !(w.norm() < 500.0) {

@@ -800,7 +800,7 @@ impl JuppRobot {
         } else if p.norm() > 1e3 {
             Some(format!(
                 "trunk {:.1} m from the origin, beyond the simulated range of 1 km \
-                 (rapier's f32 positions lose millimetres there)",
+                 (rapier's f32 positions resolve only 0.06 mm there)",
                 p.norm()
             ))
         } else if !(v.norm() < 50.0) {

@@ -55,7 +55,15 @@ pub struct StopParams {
     /// Share of the crouch trunk pitch made by the trunk joint (the rest by the hips),
     /// in [0, 1] (default 0.5).
     pub crouch_waist_share: f64,
-    /// Time to crouch from depth 0 to 1 (and to stand up again), s (default 0.4).
+    /// Time to crouch from depth 0 to 1 (and to stand up again), s (default 1.0).
+    /// A fast crouch throws the robot: measured with the `stop_tilt_probe` example
+    /// (walking at command v_x = 0.5, stop with crouch 1 requested at 20 gait phases,
+    /// a 10 ms push 0.1 s after the request, falls out of 20 for trunk left/right
+    /// 0.2, front/rear 0.4, left/right 0.3, front/rear 0.45 N·s and arm front/rear
+    /// 0.4 N·s): 0.4 s → 9, 11, 5, 4, 8, 10, 17, 8, 6, 6 (84 of 200, more than the
+    /// 61 of walking on without a stop); 0.7 s → front/rear 0.45: 15, 4, arm 0, 0;
+    /// 1.0 s → 0, 0, 0, 0, 6, 6, 8, 2, 0, 0 (22 of 200). The 0.4 s crouch felled
+    /// the robot from lateral pushes as small as 0.1 N·s (8 of 20), 1.0 s from none.
     pub crouch_blend_s: f64,
     /// Time to blend the lateral weight shift out after the stop's touchdown, s
     /// (default 0.25).
@@ -95,7 +103,7 @@ impl Default for StopParams {
             crouch_extension: 0.15,
             crouch_trunk_pitch: 0.3,
             crouch_waist_share: 0.5,
-            crouch_blend_s: 0.4,
+            crouch_blend_s: 1.0,
             shift_blend_s: 0.25,
             min_foot_gap: 0.07,
             max_step_x: 0.12,

@@ -235,7 +235,9 @@ fn phase_spread_out_of_range_is_refused() {
     assert_eq!(code, 1, "{err}");
     let l = first_line(&err);
     assert!(
-        l.starts_with("error: s.ron:") && l.contains("phase_spread.single_rad") && l.contains("2.0"),
+        l.starts_with("error: s.ron:")
+            && l.contains("phase_spread.single_rad")
+            && l.contains("2.0"),
         "{l}"
     );
 }

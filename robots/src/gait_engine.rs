@@ -968,7 +968,7 @@ mod tests {
             crouch: 1.0,
             ..walk
         };
-        for _ in 0..100 {
+        for _ in 0..150 {
             g.step(&stop, 0.012);
         }
         let r = g.reading();

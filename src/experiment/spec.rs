@@ -624,8 +624,18 @@ impl Validate for ExperimentSpec {
                 check::non_negative("impulses", v)?;
             }
             check::positive("duration", p.duration)?;
-            check::in_range("phase_spread.single_rad", p.phase_spread.single_rad, 0.0, 1.5)?;
-            check::in_range("phase_spread.double_rad", p.phase_spread.double_rad, 0.0, 0.5)?;
+            check::in_range(
+                "phase_spread.single_rad",
+                p.phase_spread.single_rad,
+                0.0,
+                1.5,
+            )?;
+            check::in_range(
+                "phase_spread.double_rad",
+                p.phase_spread.double_rad,
+                0.0,
+                0.5,
+            )?;
         }
         if let Some(w) = &self.walls {
             for a in &w.angles_deg {
@@ -701,7 +711,10 @@ mod tests {
             single_rad: 0.0,
             double_rad: 0.0,
         };
-        assert_eq!(SupportPhase::Double.sample_theta(&zero, 0.3, 0.1), -FRAC_PI_2);
+        assert_eq!(
+            SupportPhase::Double.sample_theta(&zero, 0.3, 0.1),
+            -FRAC_PI_2
+        );
         assert_eq!(SupportPhase::SingleLeft.sample_theta(&zero, 0.9, 0.1), PI);
         assert_eq!(SupportPhase::Phase(0.4).sample_theta(&s, 0.9, 0.9), 0.4);
     }

@@ -380,7 +380,11 @@ pub fn run_trial_recorded(
             point = p.clone();
             impulse = *j;
             phase_label = phase.label();
-            let spread = spec.pushes.as_ref().map(|p| p.phase_spread).unwrap_or_default();
+            let spread = spec
+                .pushes
+                .as_ref()
+                .map(|p| p.phase_spread)
+                .unwrap_or_default();
             let draw = |stream: u64| (mix_seed(t.seed, stream) >> 11) as f64 / (1u64 << 53) as f64;
             run.schedule_push(
                 PushTiming::Phase {

@@ -14,6 +14,7 @@
 use std::f64::consts::{PI, TAU};
 
 use upright_core::{Disturbance, MotionCommand, Push, Robot, StepTarget};
+use upright_robots::walk_stats::snapshots_at_phases;
 use upright_robots::{GaitParams, JuppOptions, JuppRobot};
 
 const BINS: usize = 32;
@@ -90,21 +91,11 @@ fn main() {
     }
     let nominal: [[f64; 2]; BINS] =
         std::array::from_fn(|b| [sum[b][0] / cnt[b].max(1.0), sum[b][1] / cnt[b].max(1.0)]);
-    let mut snaps = Vec::new();
-    for j in 0..20 {
-        let goal = -PI + TAU * (j as f64 + 0.5) / 20.0;
-        let mut s = base.clone();
-        let mut prev = s.readings().gait.phase;
-        loop {
-            s.step(&walk).expect("to phase");
-            let ph = s.readings().gait.phase;
-            if (goal - prev).rem_euclid(TAU) <= (ph - prev).rem_euclid(TAU) {
-                break;
-            }
-            prev = ph;
-        }
-        snaps.push(s);
-    }
+    let snaps: Vec<JuppRobot> = snapshots_at_phases(&base, &walk, 20)
+        .expect("to phase")
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
     for m in margins {
         let mut falls = Vec::new();
         for (j, snap) in snaps.iter().enumerate() {

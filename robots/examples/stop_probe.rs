@@ -4,9 +4,8 @@
 //!
 //! `cargo run -p upright-robots --release --example stop_probe -- POINT IMPULSE [factors,...]`
 
-use std::f64::consts::{PI, TAU};
-
 use upright_core::{Disturbance, MotionCommand, Push, Robot};
+use upright_robots::walk_stats::snapshots_at_phases;
 use upright_robots::{GaitParams, JuppOptions, JuppRobot};
 
 fn main() {
@@ -21,21 +20,11 @@ fn main() {
     for _ in 0..(10.0 / 0.012) as usize {
         base.step(&walk).expect("warm-up");
     }
-    let mut snaps = Vec::new();
-    for j in 0..20 {
-        let target = -PI + TAU * (j as f64 + 0.5) / 20.0;
-        let mut s = base.clone();
-        let mut prev = s.readings().gait.phase;
-        loop {
-            s.step(&walk).expect("to phase");
-            let ph = s.readings().gait.phase;
-            if (target - prev).rem_euclid(TAU) <= (ph - prev).rem_euclid(TAU) {
-                break;
-            }
-            prev = ph;
-        }
-        snaps.push(s);
-    }
+    let snaps: Vec<JuppRobot> = snapshots_at_phases(&base, &walk, 20)
+        .expect("to phase")
+        .into_iter()
+        .map(|(_, s)| s)
+        .collect();
     let run_t = |snap: &JuppRobot, stop: Option<f64>| -> Option<f64> {
         let mut r = snap.clone();
         if let Some(f) = stop {

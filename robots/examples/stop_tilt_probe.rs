@@ -8,9 +8,8 @@
 //!
 //! `cargo run -p upright-robots --release --example stop_tilt_probe -- [VX VY VTH [POINT IMPULSE DELAY]]`
 
-use std::f64::consts::{PI, TAU};
-
 use upright_core::{Disturbance, MotionCommand, Push, Robot};
+use upright_robots::walk_stats::snapshots_at_phases;
 use upright_robots::{JuppOptions, JuppRobot};
 
 fn main() {
@@ -78,18 +77,7 @@ fn main() {
         (m.to_degrees(), at)
     };
     println!("phase  walk-on  stop(crouch 0) [at s]  stop(crouch 1) [at s]");
-    for j in 0..20 {
-        let target = -PI + TAU * (j as f64 + 0.5) / 20.0;
-        let mut s = base.clone();
-        let mut prev = s.readings().gait.phase;
-        loop {
-            s.step(&walk).expect("to phase");
-            let ph = s.readings().gait.phase;
-            if (target - prev).rem_euclid(TAU) <= (ph - prev).rem_euclid(TAU) {
-                break;
-            }
-            prev = ph;
-        }
+    for (target, s) in snapshots_at_phases(&base, &walk, 20).expect("to phase") {
         let (w, _) = max_tilt(&s, &walk);
         let stop0 = MotionCommand {
             stop: true,

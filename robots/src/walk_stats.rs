@@ -157,3 +157,34 @@ pub fn mean_sd(v: &[f64]) -> (f64, f64) {
     };
     (m, sd)
 }
+
+/// Copies of `base`, walked on under `cmd` to `n` gait phases spread evenly over the
+/// cycle: for k = 0…n−1 the target Θ_k = −π + 2π(k + ½)/n, rad, and the copy stops at
+/// the first control tick whose gait phase has reached or passed Θ_k. Returns
+/// `(Θ_k, copy)` pairs, for probes that start something at many phases.
+///
+/// # Errors
+/// A [`RobotError`] from the robot (divergence) while walking a copy on.
+pub fn snapshots_at_phases<R: Robot + Clone>(
+    base: &R,
+    cmd: &MotionCommand,
+    n: usize,
+) -> Result<Vec<(f64, R)>, RobotError> {
+    use std::f64::consts::{PI, TAU};
+    let mut out = Vec::with_capacity(n);
+    for k in 0..n {
+        let target = -PI + TAU * (k as f64 + 0.5) / n as f64;
+        let mut s = base.clone();
+        let mut prev = s.readings().gait.phase;
+        loop {
+            s.step(cmd)?;
+            let ph = s.readings().gait.phase;
+            if (target - prev).rem_euclid(TAU) <= (ph - prev).rem_euclid(TAU) {
+                break;
+            }
+            prev = ph;
+        }
+        out.push((target, s));
+    }
+    Ok(out)
+}

@@ -71,16 +71,6 @@ impl SupportPhase {
         if t > PI { t - 2.0 * PI } else { t }
     }
 
-    /// The centre of the phase's window, rad (for `Double`, the transfer at −π/2).
-    pub fn theta(self) -> f64 {
-        match self {
-            Self::Double => -std::f64::consts::FRAC_PI_2,
-            Self::SingleLeft => -std::f64::consts::PI,
-            Self::SingleRight => 0.0,
-            Self::Phase(p) => p,
-        }
-    }
-
     /// Label for tables.
     pub fn label(self) -> String {
         match self {

@@ -70,6 +70,11 @@ pub fn mix_seed(seed: u64, index: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// The top 53 bits of `x` as a number in [0, 1), uniform when `x` is.
+fn unit_interval(x: u64) -> f64 {
+    (x >> 11) as f64 / (1u64 << 53) as f64
+}
+
 /// The groups of an experiment, condition-major.
 pub fn groups(spec: &ExperimentSpec) -> Vec<Group> {
     (0..spec.conditions.len())
@@ -363,7 +368,7 @@ pub fn run_trial_recorded(
     // Jitter the push within a gait period so repetitions land in different steps,
     // and draw its gait phase within its support phase's window.
     let period = 1.0 / run.robot().info().gait_frequency.max(0.1);
-    let jitter = (t.seed >> 11) as f64 / (1u64 << 53) as f64;
+    let jitter = unit_interval(t.seed);
     let mut kind = "none";
     let (mut point, mut impulse, mut phase_label, mut angle) =
         (String::new(), 0.0, String::new(), 0.0);
@@ -385,11 +390,14 @@ pub fn run_trial_recorded(
                 .as_ref()
                 .map(|p| p.phase_spread)
                 .unwrap_or_default();
-            let draw = |stream: u64| (mix_seed(t.seed, stream) >> 11) as f64 / (1u64 << 53) as f64;
             run.schedule_push(
                 PushTiming::Phase {
                     after: t0 + 0.1 + jitter * period,
-                    phase: phase.sample_theta(&spread, draw(1), draw(2)),
+                    phase: phase.sample_theta(
+                        &spread,
+                        unit_interval(mix_seed(t.seed, 1)),
+                        unit_interval(mix_seed(t.seed, 2)),
+                    ),
                 },
                 Push {
                     point: p.clone(),

@@ -35,7 +35,12 @@ fn main() {
     }
     // Stop parameters from the environment (probe only): CROUCH_PITCH, CROUCH_EXT,
     // CROUCH_BLEND, SHIFT_BLEND.
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    let env = |k: &str| {
+        std::env::var(k).ok().map(|v| {
+            v.parse::<f64>()
+                .unwrap_or_else(|_| panic!("{k}={v}: not a number"))
+        })
+    };
     let mut p = *base.gait().params();
     if let Some(x) = env("CROUCH_PITCH") {
         p.stop.crouch_trunk_pitch = x;

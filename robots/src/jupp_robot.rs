@@ -778,6 +778,9 @@ impl JuppRobot {
         let c = ground.position().translation;
         let step = (self.sh.opts.ground_half_size / 2.0) as Real;
         if let Some((x, y)) = ground_tile_centre([p.x, p.y], [c.x, c.y], step) {
+            // `get_mut` only when moving: it marks the body modified for rapier, and
+            // taking it every tick changed the numbers (`zmp_capture_point.ron`'s
+            // signals differed), though the tile stayed where it was.
             if let Some(g) = self.world.bodies.get_mut(self.sh.ground_body) {
                 g.set_translation(Vector::new(x, y, c.z), false);
             }

@@ -143,6 +143,15 @@ pub struct JuppDescription {
 }
 
 impl JuppDescription {
+    /// The servo of a joint with this role: [`Self::arm_servo`] for the arm joints,
+    /// [`Self::leg_servo`] for the others.
+    pub fn servo(&self, role: JointRole) -> ServoSpec {
+        match role {
+            JointRole::LeftArm(_) | JointRole::RightArm(_) => self.arm_servo,
+            _ => self.leg_servo,
+        }
+    }
+
     /// Parses a RON description; `file` names it in errors.
     ///
     /// # Errors

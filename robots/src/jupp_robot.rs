@@ -243,14 +243,7 @@ impl JuppRobot {
             arm_idx[1][k] = idx(JointRole::RightArm(aj[k]))?;
         }
         let trunk_idx = idx(JointRole::TrunkPitch)?;
-        let specs: Vec<ServoSpec> = desc
-            .joints
-            .iter()
-            .map(|j| match j.role {
-                JointRole::LeftArm(_) | JointRole::RightArm(_) => desc.arm_servo,
-                _ => desc.leg_servo,
-            })
-            .collect();
+        let specs: Vec<ServoSpec> = desc.joints.iter().map(|j| desc.servo(j.role)).collect();
         let n = desc.joints.len();
 
         // Initial posture and the height that puts the soles on the ground.

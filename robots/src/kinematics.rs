@@ -1,6 +1,8 @@
 //! Forward kinematics of the URDF chain from joint angles: what the robot can compute
 //! on board from its encoders (centre of mass and sole poses in the trunk frame).
 
+use std::sync::Arc;
+
 use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
@@ -37,6 +39,103 @@ pub struct KinematicTree {
     pub feet: [usize; 2],
     /// Sole frame in the foot link frame.
     pub sole_offset: Isometry3<f64>,
+    /// Per joint (readings order), the half-angle table of its encoder, if it has a
+    /// finite resolution (joints with the same resolution share one table).
+    half_angles: Vec<Option<HalfAngleTable>>,
+}
+
+/// `sin` and `cos` of half a joint angle, looked up for the angles an encoder of
+/// `resolution` rad per count reads (whole counts, |angle| ≤ π), computed for others.
+///
+/// The forward kinematics needs `(angle / 2).sin_cos()` of every joint every control
+/// tick, and libm's `sin_cos` was a sixth of the whole detection pipeline's
+/// instructions. An encoder reading is `n · resolution` for a whole count n
+/// ([`crate::ServoSpec::encode`]); the table holds `(n · resolution / 2).sin_cos()` for
+/// every n, and a lookup is taken only when the angle is that product bit for bit,
+/// so the numbers are exactly those of `sin_cos` for every angle.
+#[derive(Clone, Debug)]
+pub struct HalfAngleTable {
+    /// rad per count.
+    resolution: f64,
+    inv_resolution: f64,
+    /// The table covers counts −max_count ..= max_count.
+    max_count: i64,
+    values: Arc<[(f64, f64)]>,
+}
+
+impl HalfAngleTable {
+    /// Largest table built, counts on each side of zero (a resolution finer than
+    /// 2π / 2¹⁷ rad gets no table).
+    const MAX_COUNTS: f64 = 65_536.0;
+
+    /// The table for an encoder of `resolution` rad per count, covering ±π (and one
+    /// count more); `None` unless 2π / 2¹⁷ ≤ `resolution` < ∞.
+    pub fn new(resolution: f64) -> Option<Self> {
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return None;
+        }
+        let max = (std::f64::consts::PI / resolution).ceil() + 1.0;
+        if max > Self::MAX_COUNTS {
+            return None;
+        }
+        let max_count = max as i64;
+        let values = (-max_count..=max_count)
+            .map(|n| (n as f64 * resolution / 2.0).sin_cos())
+            .collect();
+        Some(Self {
+            resolution,
+            inv_resolution: 1.0 / resolution,
+            max_count,
+            values,
+        })
+    }
+
+    /// Encoder resolution of the table, rad per count.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
+    /// `(angle / 2).sin_cos()` from the table, if `angle` is a whole number of counts
+    /// within its range (bit for bit: −0 is not, +0 is).
+    #[inline]
+    pub fn lookup(&self, angle: f64) -> Option<(f64, f64)> {
+        let x = angle * self.inv_resolution;
+        // Also false for NaN.
+        if !(x.abs() <= self.max_count as f64) {
+            return None;
+        }
+        // The nearest count (a guess: the bitwise test below decides).
+        let n = (x + 0.5f64.copysign(x)) as i64;
+        if (n as f64 * self.resolution).to_bits() != angle.to_bits() {
+            return None;
+        }
+        usize::try_from(n + self.max_count)
+            .ok()
+            .and_then(|i| self.values.get(i))
+            .copied()
+    }
+
+    /// `(angle / 2).sin_cos()`, from the table where it covers `angle`.
+    #[inline]
+    pub fn half_sin_cos(&self, angle: f64) -> (f64, f64) {
+        self.lookup(angle)
+            .unwrap_or_else(|| (angle / 2.0).sin_cos())
+    }
+}
+
+/// One table per distinct resolution, shared by the joints that have it.
+fn half_angle_tables(resolutions: impl Iterator<Item = f64>) -> Vec<Option<HalfAngleTable>> {
+    let mut made: Vec<HalfAngleTable> = Vec::new();
+    resolutions
+        .map(|r| {
+            if let Some(t) = made.iter().find(|t| t.resolution.to_bits() == r.to_bits()) {
+                return Some(t.clone());
+            }
+            let t = HalfAngleTable::new(r)?;
+            made.push(t.clone());
+            Some(t)
+        })
+        .collect()
 }
 
 impl KinematicTree {
@@ -111,11 +210,17 @@ impl KinematicTree {
         let feet = [foot(&desc.feet.0)?, foot(&desc.feet.1)?];
         let total_mass = links.iter().map(|l| l.mass).sum();
         let (x, y, z) = desc.sole_offset;
+        let half_angles = half_angle_tables(
+            desc.joints
+                .iter()
+                .map(|j| desc.servo(j.role).encoder_resolution),
+        );
         Ok(Self {
             links,
             total_mass,
             feet,
             sole_offset: Isometry3::translation(x, y, z),
+            half_angles,
         })
     }
 
@@ -128,12 +233,16 @@ impl KinematicTree {
                 None => Isometry3::identity(),
                 Some(p) => {
                     let angle = l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0);
+                    let half = match l.joint.and_then(|i| self.half_angle_table(i)) {
+                        Some(t) => t.half_sin_cos(angle),
+                        None => (angle / 2.0).sin_cos(),
+                    };
                     let joint_frame = out[p] * l.origin;
                     // `joint_frame * Isometry(0, R)` without rotating the zero
                     // translation: the same numbers, one vector rotation less.
                     Isometry3::from_parts(
                         joint_frame.translation,
-                        rotated_about(joint_frame.rotation, &l.axis, angle),
+                        rotated_about_half(joint_frame.rotation, &l.axis, angle, half),
                     )
                 }
             };
@@ -150,6 +259,12 @@ impl KinematicTree {
         s / self.total_mass
     }
 
+    /// The half-angle table of joint `joint` (readings order), if its encoder has a
+    /// finite resolution.
+    pub fn half_angle_table(&self, joint: usize) -> Option<&HalfAngleTable> {
+        self.half_angles.get(joint).and_then(Option::as_ref)
+    }
+
     /// Index of a link by name.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
@@ -164,8 +279,19 @@ pub fn rotated_about(
     axis: &Unit<Vector3<f64>>,
     angle: f64,
 ) -> UnitQuaternion<f64> {
+    rotated_about_half(q, axis, angle, (angle / 2.0).sin_cos())
+}
+
+/// [`rotated_about`] given `half = (angle / 2).sin_cos()` (e.g. from a
+/// [`HalfAngleTable`]).
+pub fn rotated_about_half(
+    q: UnitQuaternion<f64>,
+    axis: &Unit<Vector3<f64>>,
+    angle: f64,
+    half: (f64, f64),
+) -> UnitQuaternion<f64> {
     let a = axis.as_ref();
-    let (s, c) = (angle / 2.0).sin_cos();
+    let (s, c) = half;
     // nalgebra's coordinates are (i, j, k, w).
     let [x, y, z, w] = [q.coords[0], q.coords[1], q.coords[2], q.coords[3]];
     let (nx, ny, nz, nw) = if a.x == 1.0 && a.y == 0.0 && a.z == 0.0 {
@@ -277,6 +403,60 @@ mod tests {
                     );
                 }
             }
+        }
+    }
+
+    /// The table gives `sin_cos` of the half angle bit for bit, looked up for every
+    /// whole count within ±π and computed for everything else.
+    #[test]
+    fn half_angle_table_equals_sin_cos_bit_for_bit() {
+        let res = std::f64::consts::TAU / 4096.0;
+        let t = HalfAngleTable::new(res).expect("table");
+        let same = |a: (f64, f64), b: (f64, f64)| {
+            a.0.to_bits() == b.0.to_bits() && a.1.to_bits() == b.1.to_bits()
+        };
+        let servo = crate::servo::ServoSpec {
+            stiffness: 1.0,
+            damping: 1.0,
+            max_torque: 1.0,
+            max_speed: 1.0,
+            encoder_resolution: res,
+        };
+        let mut hits = 0;
+        for n in -2049..=2049 {
+            // What the encoder reads for an angle near n counts.
+            let angle = servo.encode(n as f64 * res + 1e-5);
+            let looked = t.lookup(angle);
+            assert!(looked.is_some(), "count {n}: {angle} not looked up");
+            assert!(same(looked.unwrap(), (angle / 2.0).sin_cos()), "count {n}");
+            hits += 1;
+        }
+        assert_eq!(hits, 4099);
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for _ in 0..20_000 {
+            let angle = Uniform::new(-7.0, 7.0).expect("range").sample(&mut rng);
+            assert!(
+                same(t.half_sin_cos(angle), (angle / 2.0).sin_cos()),
+                "{angle}"
+            );
+        }
+        for angle in [-0.0, 0.0, 4.0, -4.0, 1e300, f64::INFINITY, f64::NAN] {
+            let direct = (angle / 2.0).sin_cos();
+            let got = t.half_sin_cos(angle);
+            assert!(
+                same(got, direct) || (got.0.is_nan() && direct.0.is_nan()),
+                "{angle}"
+            );
+        }
+        assert!(
+            t.lookup(-0.0).is_none(),
+            "−0 is not the count 0 bit for bit"
+        );
+        assert!(t.lookup(0.0).is_some());
+        assert!(t.lookup(f64::NAN).is_none());
+        assert!(t.lookup(4.0).is_none(), "beyond the table");
+        for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e-9] {
+            assert!(HalfAngleTable::new(bad).is_none(), "resolution {bad}");
         }
     }
 }

@@ -94,7 +94,7 @@ pub use error::RobotsError;
 pub use gait_engine::{GaitEngine, GaitOutput, GaitParams, StepGeometry, StopParams};
 pub use jupp_description::JuppDescription;
 pub use jupp_robot::{JuppOptions, JuppRobot};
-pub use kinematics::{JuppKinematics, KinematicTree};
+pub use kinematics::{HalfAngleTable, JuppKinematics, KinematicTree};
 pub use leg_ik::{LegInterface, LegKinematics};
 pub mod jupp_plugin;
 pub mod test_sequence;

@@ -133,3 +133,42 @@ fn embedded_gait_and_imu_are_the_documented_defaults() {
     assert_eq!(desc.gait, upright_robots::GaitParams::default());
     assert_eq!(desc.imu, upright_robots::imu_model::ImuParams::default());
 }
+
+/// Every encoder angle Jupp reads while walking is a whole number of counts, so the
+/// forward kinematics looks up every joint's half-angle `sin_cos` (no libm call).
+#[test]
+fn walking_readings_are_looked_up_in_the_half_angle_tables() {
+    use upright_core::{MotionCommand, Robot};
+    let (_, tree, _) = setup();
+    let mut robot = upright_robots::JuppRobot::default_robot(upright_robots::JuppOptions {
+        seed: 3,
+        ..upright_robots::JuppOptions::default()
+    })
+    .expect("robot");
+    let cmd = MotionCommand {
+        target: [0.5, 0.1, 0.3],
+        ..MotionCommand::default()
+    };
+    let (mut hits, mut misses) = (0usize, 0usize);
+    for _ in 0..200 {
+        robot.step(&cmd).expect("step");
+        for (i, &q) in robot.readings().joint_positions.iter().enumerate() {
+            let t = tree
+                .half_angle_table(i)
+                .expect("every Jupp joint has an encoder");
+            match t.lookup(q) {
+                Some(_) => hits += 1,
+                // −0 reads as no count bit for bit; `sin_cos` is called, as before.
+                None if q.to_bits() == (-0.0f64).to_bits() => {}
+                None => misses += 1,
+            }
+        }
+    }
+    assert!(hits > 0);
+    assert_eq!(
+        misses,
+        0,
+        "{misses} of {} readings not in the table",
+        hits + misses
+    );
+}

@@ -131,13 +131,16 @@ pub fn estimate_support(
 ) -> Option<SupportEstimate> {
     let key = MemoKey::new(soles, sole, feet, cfg);
     LAST.with(|cell| {
-        let (last_key, last) = cell.get();
-        if last_key == Some(key) {
-            return last;
+        // Compared and written in place: the estimate is ~0.3 kB, and copying the
+        // memo in and out of a `Cell` was a tenth of the pipeline's instructions.
+        let Ok(mut last) = cell.try_borrow_mut() else {
+            return estimate_support_uncached(soles, sole, feet, cfg);
+        };
+        if last.0.as_ref() != Some(&key) {
+            last.1 = estimate_support_uncached(soles, sole, feet, cfg);
+            last.0 = Some(key);
         }
-        let est = estimate_support_uncached(soles, sole, feet, cfg);
-        cell.set((Some(key), est));
-        est
+        last.1
     })
 }
 
@@ -191,8 +194,8 @@ impl MemoKey {
 }
 
 thread_local! {
-    static LAST: std::cell::Cell<(Option<MemoKey>, Option<SupportEstimate>)> =
-        const { std::cell::Cell::new((None, None)) };
+    static LAST: std::cell::RefCell<(Option<MemoKey>, Option<SupportEstimate>)> =
+        const { std::cell::RefCell::new((None, None)) };
 }
 
 /// [`estimate_support`] without the memory of the last call.

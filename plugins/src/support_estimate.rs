@@ -132,7 +132,7 @@ pub fn estimate_support(
     let key = MemoKey::new(soles, sole, feet, cfg);
     LAST.with(|cell| {
         // Compared and written in place: the estimate is ~0.3 kB, and copying the
-        // memo in and out of a `Cell` was a tenth of the pipeline's instructions.
+        // memo out of and into a `Cell` cost ~1% of the pipeline's instructions.
         let Ok(mut last) = cell.try_borrow_mut() else {
             return estimate_support_uncached(soles, sole, feet, cfg);
         };

@@ -48,9 +48,10 @@ pub struct KinematicTree {
 /// `resolution` rad per count reads (whole counts, |angle| ≤ π), computed for others.
 ///
 /// The forward kinematics needs `(angle / 2).sin_cos()` of every joint every control
-/// tick, and libm's `sin_cos` was a sixth of the whole detection pipeline's
-/// instructions. An encoder reading is `n · resolution` for a whole count n
-/// ([`crate::ServoSpec::encode`]); the table holds `(n · resolution / 2).sin_cos()` for
+/// tick, and libm's `sin_cos` of the 19 joint angles was a quarter of the forward
+/// kinematics' instructions (callgrind; 5,380 → 4,110 per pass with the table). An
+/// encoder reading is `n · resolution` for a whole count n
+/// ([`crate::servo::ServoSpec::encode`]); the table holds `(n · resolution / 2).sin_cos()` for
 /// every n, and a lookup is taken only when the angle is that product bit for bit,
 /// so the numbers are exactly those of `sin_cos` for every angle.
 #[derive(Clone, Debug)]

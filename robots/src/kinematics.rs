@@ -101,8 +101,7 @@ impl HalfAngleTable {
     #[inline]
     pub fn lookup(&self, angle: f64) -> Option<(f64, f64)> {
         let x = angle * self.inv_resolution;
-        // Also false for NaN.
-        if !(x.abs() <= self.max_count as f64) {
+        if x.is_nan() || x.abs() > self.max_count as f64 {
             return None;
         }
         // The nearest count (a guess: the bitwise test below decides).
@@ -427,9 +426,10 @@ mod tests {
         for n in -2049..=2049 {
             // What the encoder reads for an angle near n counts.
             let angle = servo.encode(n as f64 * res + 1e-5);
-            let looked = t.lookup(angle);
-            assert!(looked.is_some(), "count {n}: {angle} not looked up");
-            assert!(same(looked.unwrap(), (angle / 2.0).sin_cos()), "count {n}");
+            let looked = t
+                .lookup(angle)
+                .unwrap_or_else(|| panic!("count {n}: {angle} not looked up"));
+            assert!(same(looked, (angle / 2.0).sin_cos()), "count {n}");
             hits += 1;
         }
         assert_eq!(hits, 4099);

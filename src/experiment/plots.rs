@@ -307,7 +307,7 @@ fn plot_overspeed(spec: &ExperimentSpec, summary: &Value, out: &Path) -> Result<
             .iter()
             .filter_map(|r| f(&r[*field]))
             .fold(0.0f64, f64::max)
-            .max(if pi == 0 { 1.0 } else { 1.0 });
+            .max(1.0);
         let mut chart = ChartBuilder::on(&panels[pi])
             .caption(
                 if pi == 0 {

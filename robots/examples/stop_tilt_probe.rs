@@ -37,8 +37,10 @@ fn main() {
     // CROUCH_BLEND, SHIFT_BLEND.
     let env = |k: &str| {
         std::env::var(k).ok().map(|v| {
-            v.parse::<f64>()
-                .unwrap_or_else(|_| panic!("{k}={v}: not a number"))
+            v.parse::<f64>().unwrap_or_else(|_| {
+                eprintln!("error: environment variable {k}={v:?}: not a number");
+                std::process::exit(2)
+            })
         })
     };
     let mut p = *base.gait().params();

@@ -91,11 +91,6 @@ impl HalfAngleTable {
         })
     }
 
-    /// Encoder resolution of the table, rad per count.
-    pub fn resolution(&self) -> f64 {
-        self.resolution
-    }
-
     /// `(angle / 2).sin_cos()` from the table, if `angle` is a whole number of counts
     /// within its range (bit for bit: −0 is not, +0 is).
     #[inline]
@@ -271,19 +266,10 @@ impl KinematicTree {
     }
 }
 
-/// `q * UnitQuaternion::from_axis_angle(axis, angle)`, with the same numbers, but
-/// without the products with zero when `axis` is a coordinate axis (every joint of
-/// Jupp's URDF): the forward kinematics runs every control tick.
-pub fn rotated_about(
-    q: UnitQuaternion<f64>,
-    axis: &Unit<Vector3<f64>>,
-    angle: f64,
-) -> UnitQuaternion<f64> {
-    rotated_about_half(q, axis, angle, (angle / 2.0).sin_cos())
-}
-
-/// [`rotated_about`] given `half = (angle / 2).sin_cos()` (e.g. from a
-/// [`HalfAngleTable`]).
+/// `q * UnitQuaternion::from_axis_angle(axis, angle)`, with the same numbers, given
+/// `half = (angle / 2).sin_cos()` (e.g. from a [`HalfAngleTable`]), and without the
+/// products with zero when `axis` is a coordinate axis (every joint of Jupp's URDF):
+/// the forward kinematics runs every control tick.
 pub fn rotated_about_half(
     q: UnitQuaternion<f64>,
     axis: &Unit<Vector3<f64>>,
@@ -393,7 +379,7 @@ mod tests {
             );
             let angle = uniform(-4.0, 4.0);
             for axis in &axes {
-                let fast = rotated_about(q, axis, angle);
+                let fast = rotated_about_half(q, axis, angle, (angle / 2.0).sin_cos());
                 let generic = q * UnitQuaternion::from_axis_angle(axis, angle);
                 for k in 0..4 {
                     assert_eq!(
@@ -422,7 +408,6 @@ mod tests {
             max_speed: 1.0,
             encoder_resolution: res,
         };
-        let mut hits = 0;
         for n in -2049..=2049 {
             // What the encoder reads for an angle near n counts.
             let angle = servo.encode(n as f64 * res + 1e-5);
@@ -430,9 +415,7 @@ mod tests {
                 .lookup(angle)
                 .unwrap_or_else(|| panic!("count {n}: {angle} not looked up"));
             assert!(same(looked, (angle / 2.0).sin_cos()), "count {n}");
-            hits += 1;
         }
-        assert_eq!(hits, 4099);
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
         for _ in 0..20_000 {
             let angle = Uniform::new(-7.0, 7.0).expect("range").sample(&mut rng);

@@ -36,7 +36,7 @@ use serde::{Deserialize, Serialize};
 use upright_core::{AttitudeEstimate, GaitReading};
 
 use crate::attitude_model::{AttitudeModel, MeanStd, SENSOR_COUNT, SpeedModel};
-use crate::fourier_series::{self, bin_centre};
+use crate::fourier_series::{self, Phase, bin_centre};
 use crate::gait_period::{PeriodLimits, PeriodTracker};
 use crate::instability_filter::{RecursiveFilter, Sigmoid};
 use crate::symmetry::{SymmetryFilter, case_evidence};
@@ -128,6 +128,10 @@ pub struct AttitudeDetector {
     symmetry: SymmetryFilter,
     filter: RecursiveFilter,
     mean_bins: [Vec<f64>; SENSOR_COUNT],
+    /// `cos Θ_j`, `sin Θ_j` of every bin centre, computed once: deciding the case
+    /// evaluates the model mean of each sensor at every bin (the same numbers as
+    /// [`fourier_series::eval`] at `bin_centre(j, bins)`).
+    bin_phases: Vec<Phase>,
     was_walking: Option<bool>,
     /// Periods still to go before the periodic model applies again.
     resume_left: u32,
@@ -145,6 +149,7 @@ impl AttitudeDetector {
             symmetry: SymmetryFilter::new(params.symmetry_gamma),
             filter: RecursiveFilter::new(params.zeta, params.gamma),
             mean_bins: std::array::from_fn(|_| vec![0.0; bins]),
+            bin_phases: (0..bins).map(|j| Phase::new(bin_centre(j, bins))).collect(),
             model,
             speed_model,
             standing,
@@ -180,10 +185,9 @@ impl AttitudeDetector {
     /// Decides the symmetric case of the period the tracker just finished, with the
     /// model of that period.
     fn decide_case(&mut self) {
-        let n = self.mean_bins[0].len();
         for (i, mb) in self.mean_bins.iter_mut().enumerate() {
-            for (j, m) in mb.iter_mut().enumerate() {
-                *m = fourier_series::eval(&self.speed_model.mean[i], bin_centre(j, n));
+            for (m, &phase) in mb.iter_mut().zip(&self.bin_phases) {
+                *m = fourier_series::eval_with(&self.speed_model.mean[i], phase);
             }
         }
         let evidence = case_evidence(&self.tracker.finished().bins, &self.mean_bins);

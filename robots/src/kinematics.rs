@@ -226,22 +226,74 @@ impl KinematicTree {
         for l in &self.links {
             let pose = match l.parent {
                 None => Isometry3::identity(),
-                Some(p) => {
-                    let angle = l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0);
-                    let half = match l.joint.and_then(|i| self.half_angle_table(i)) {
-                        Some(t) => t.half_sin_cos(angle),
-                        None => (angle / 2.0).sin_cos(),
-                    };
-                    let joint_frame = out[p] * l.origin;
-                    // `joint_frame * Isometry(0, R)` without rotating the zero
-                    // translation: the same numbers, one vector rotation less.
-                    Isometry3::from_parts(
-                        joint_frame.translation,
-                        rotated_about_half(joint_frame.rotation, &l.axis, angle, half),
-                    )
-                }
+                Some(p) => self.link_pose(l, &out[p], Self::angle(l, q)),
             };
             out.push(pose);
+        }
+    }
+
+    /// The angle of `l`'s joint in `q` (0 for a link without a joint reading).
+    #[inline]
+    fn angle(l: &TreeLink, q: &[f64]) -> f64 {
+        l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0)
+    }
+
+    /// Pose of link `l` in the trunk frame from its parent's pose and its joint angle.
+    #[inline]
+    fn link_pose(&self, l: &TreeLink, parent: &Isometry3<f64>, angle: f64) -> Isometry3<f64> {
+        let half = match l.joint.and_then(|i| self.half_angle_table(i)) {
+            Some(t) => t.half_sin_cos(angle),
+            None => (angle / 2.0).sin_cos(),
+        };
+        let joint_frame = parent * l.origin;
+        // `joint_frame * Isometry(0, R)` without rotating the zero translation: the
+        // same numbers, one vector rotation less.
+        Isometry3::from_parts(
+            joint_frame.translation,
+            rotated_about_half(joint_frame.rotation, &l.axis, angle, half),
+        )
+    }
+
+    /// `mass · position` of link `l`'s centre of mass in the trunk frame, kg·m, for
+    /// its pose `pose`: the terms summed by [`Self::com_from_poses`].
+    #[inline]
+    fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
+        l.mass * (pose * Point3::from(l.com)).coords
+    }
+
+    /// [`Self::link_poses`] and each link's [`Self::mass_moment`] into `memo`,
+    /// recomputing only the links whose joint angle (bit for bit) or an ancestor's
+    /// changed since the pass `memo` holds (`reuse`; false recomputes every link).
+    /// The numbers are those of a full pass: a link's pose is a pure function of its
+    /// ancestors' angles.
+    fn update_memo(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
+        let n = self.links.len();
+        let reuse = reuse && memo.poses.len() == n;
+        if !reuse {
+            memo.poses.clear();
+            memo.poses.resize(n, Isometry3::identity());
+            memo.moments.clear();
+            memo.moments.resize(n, Vector3::zeros());
+            memo.angles.clear();
+            memo.angles.resize(n, 0);
+            memo.kept.clear();
+            memo.kept.resize(n, false);
+        }
+        for (i, l) in self.links.iter().enumerate() {
+            let angle = Self::angle(l, q);
+            let kept =
+                reuse && memo.angles[i] == angle.to_bits() && l.parent.is_none_or(|p| memo.kept[p]);
+            memo.kept[i] = kept;
+            if kept {
+                continue;
+            }
+            memo.angles[i] = angle.to_bits();
+            let pose = match l.parent {
+                None => Isometry3::identity(),
+                Some(p) => self.link_pose(l, &memo.poses[p], angle),
+            };
+            memo.poses[i] = pose;
+            memo.moments[i] = Self::mass_moment(l, &pose);
         }
     }
 
@@ -249,7 +301,7 @@ impl KinematicTree {
     pub fn com_from_poses(&self, poses: &[Isometry3<f64>]) -> Vector3<f64> {
         let mut s = Vector3::zeros();
         for (l, p) in self.links.iter().zip(poses) {
-            s += l.mass * (p * Point3::from(l.com)).coords;
+            s += Self::mass_moment(l, p);
         }
         s / self.total_mass
     }
@@ -293,15 +345,27 @@ pub fn rotated_about_half(
 }
 
 /// [`Kinematics`] of Jupp from measured joint angles.
+///
+/// Each thread remembers its last pass (link poses and mass moments, with the joint
+/// angles they were computed for) and recomputes only the links whose angle or an
+/// ancestor's angle changed: in walking the arms, head and hip yaws often read the
+/// same encoder count as one control tick earlier. The numbers are bit for bit those
+/// of a full pass ([`KinematicTree::link_poses`], [`KinematicTree::com_from_poses`]).
 #[derive(Clone, Debug)]
 pub struct JuppKinematics {
     tree: KinematicTree,
+    /// Identifies `tree` for the per-thread memory (a clone shares it: same tree).
+    id: u64,
 }
 
 impl JuppKinematics {
     /// Wraps a kinematic tree.
     pub fn new(tree: KinematicTree) -> Self {
-        Self { tree }
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+        Self {
+            tree,
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
+        }
     }
 
     /// The tree.
@@ -310,24 +374,42 @@ impl JuppKinematics {
     }
 }
 
+/// One forward-kinematics pass, per link (see [`JuppKinematics`]).
+#[derive(Debug, Default)]
+struct PassMemo {
+    /// The [`JuppKinematics`] id of the pass (0: none yet).
+    owner: u64,
+    /// Bits of each link's joint angle in the pass.
+    angles: Vec<u64>,
+    /// Link poses in the trunk frame.
+    poses: Vec<Isometry3<f64>>,
+    /// `mass · CoM position` per link, kg·m.
+    moments: Vec<Vector3<f64>>,
+    /// Whether the link was kept from the previous pass (scratch of the pass).
+    kept: Vec<bool>,
+}
+
 thread_local! {
-    /// Per-thread scratch for the link poses, so forward kinematics allocates only on
-    /// a thread's first call (the kinematics is shared between threads by `Arc`).
-    static POSES: std::cell::RefCell<Vec<Isometry3<f64>>> = const { std::cell::RefCell::new(Vec::new()) };
+    /// Per-thread memory of the last pass, so forward kinematics allocates only on a
+    /// thread's first call and recomputes only what changed (the kinematics is shared
+    /// between threads by `Arc`).
+    static PASS: std::cell::RefCell<PassMemo> = std::cell::RefCell::new(PassMemo::default());
 }
 
 impl JuppKinematics {
-    fn with_poses<R>(&self, q: &[f64], f: impl FnOnce(&[Isometry3<f64>]) -> R) -> R {
-        POSES.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut poses) => {
-                self.tree.link_poses(q, &mut poses);
-                f(&poses)
+    fn with_pass<R>(&self, q: &[f64], f: impl FnOnce(&PassMemo) -> R) -> R {
+        PASS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut memo) => {
+                let reuse = memo.owner == self.id;
+                memo.owner = self.id;
+                self.tree.update_memo(q, &mut memo, reuse);
+                f(&memo)
             }
-            // Re-entrant call (cannot happen today): fall back to a fresh buffer.
+            // Re-entrant call (cannot happen today): a fresh pass.
             Err(_) => {
-                let mut poses = Vec::with_capacity(self.tree.links.len());
-                self.tree.link_poses(q, &mut poses);
-                f(&poses)
+                let mut memo = PassMemo::default();
+                self.tree.update_memo(q, &mut memo, false);
+                f(&memo)
             }
         })
     }
@@ -343,11 +425,19 @@ impl Kinematics for JuppKinematics {
     }
 
     fn body_in_trunk(&self, q: &[f64]) -> upright_core::BodyKinematics {
-        self.with_poses(q, |poses| {
-            let c = self.tree.com_from_poses(poses);
+        self.with_pass(q, |memo| {
+            // Summed in link order, as `com_from_poses` does.
+            let mut s = Vector3::zeros();
+            for m in &memo.moments {
+                s += m;
+            }
+            let c = s / self.tree.total_mass;
             upright_core::BodyKinematics {
                 com: [c.x, c.y, c.z],
-                soles: self.tree.feet.map(|f| poses[f] * self.tree.sole_offset),
+                soles: self
+                    .tree
+                    .feet
+                    .map(|f| memo.poses[f] * self.tree.sole_offset),
             }
         })
     }

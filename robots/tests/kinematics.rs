@@ -172,3 +172,82 @@ fn walking_readings_are_looked_up_in_the_half_angle_tables() {
         hits + misses
     );
 }
+
+/// The per-thread memory of the last forward-kinematics pass gives the numbers of a
+/// full pass bit for bit: over walking readings (where some joints read the same
+/// count as one tick earlier, so links are kept), with two kinematics of different
+/// trees called in turn on the same thread (each must not use the other's pass).
+#[test]
+fn remembered_passes_equal_full_passes_bit_for_bit() {
+    use upright_core::{Kinematics, MotionCommand, Robot};
+    let (_, tree, _) = setup();
+    let mut other_tree = tree.clone();
+    for l in &mut other_tree.links {
+        l.mass *= 1.5;
+        l.origin.translation.vector.x += 0.01;
+    }
+    let kin = [
+        upright_robots::JuppKinematics::new(tree.clone()),
+        upright_robots::JuppKinematics::new(other_tree),
+    ];
+    let mut robot = upright_robots::JuppRobot::default_robot(upright_robots::JuppOptions {
+        seed: 5,
+        ..upright_robots::JuppOptions::default()
+    })
+    .expect("robot");
+    let cmd = MotionCommand {
+        target: [0.4, -0.1, 0.2],
+        ..MotionCommand::default()
+    };
+    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    let mut poses = Vec::new();
+    let mut last: Option<Vec<f64>> = None;
+    let mut repeated = 0;
+    for tick in 0..300 {
+        robot.step(&cmd).expect("step");
+        let q = robot.readings().joint_positions.clone();
+        if let Some(l) = &last {
+            repeated += l
+                .iter()
+                .zip(&q)
+                .filter(|(a, b)| a.to_bits() == b.to_bits())
+                .count();
+        }
+        // Every third tick twice in a row (all links kept), the other kinematics in
+        // between on odd ticks.
+        let order: &[usize] = match tick % 3 {
+            0 => &[0, 0],
+            1 => &[1, 0],
+            _ => &[0],
+        };
+        for &k in order {
+            let t = kin[k].tree();
+            let got = kin[k].body_in_trunk(&q);
+            t.link_poses(&q, &mut poses);
+            let com = t.com_from_poses(&poses);
+            let soles = t.feet.map(|f| poses[f] * t.sole_offset);
+            assert_eq!(
+                bits(&got.com),
+                bits(&[com.x, com.y, com.z]),
+                "tick {tick} kinematics {k}"
+            );
+            for s in 0..2 {
+                let flat = |p: &nalgebra::Isometry3<f64>| {
+                    let mut v = p.translation.vector.as_slice().to_vec();
+                    v.extend_from_slice(p.rotation.coords.as_slice());
+                    v
+                };
+                assert_eq!(
+                    bits(&flat(&got.soles[s])),
+                    bits(&flat(&soles[s])),
+                    "tick {tick} kinematics {k} sole {s}"
+                );
+            }
+        }
+        last = Some(q);
+    }
+    assert!(
+        repeated > 1000,
+        "only {repeated} repeated readings: the memory is not exercised"
+    );
+}

@@ -15,8 +15,10 @@
 //!   yaw are `s` times the step amplitudes times the gait speed (lateral and turning
 //!   steps are offset outward so the feet do not cross).
 //!
-//! The commanded speed is acceleration-limited per axis, and the stepping amplitude
-//! and speed are ramped in from standstill over `start_ramp_s`.
+//! The commanded speed is first limited in its combined size (|v_x| + |v_y| + |v_θ|
+//! at most `combined_speed_limit`, see [`limit_combined_speed`]), then
+//! acceleration-limited per axis, and the stepping amplitude and speed are ramped in
+//! from standstill over `start_ramp_s`.
 //!
 //! Stop (for the stop-walk reflex, see [`StopParams`]): the engine makes the last
 //! step `last_step_factor` longer, waits for that step's touchdown, freezes the
@@ -164,6 +166,32 @@ pub struct GaitParams {
     /// Speeds reached at command 1 (measured, see the crate docs): m/s forward, m/s
     /// left, rad/s turning left. Reported as `RobotInfo::max_speed`.
     pub max_speed: [f64; 3],
+    /// Largest combined normalised speed |v_x| + |v_y| + |v_θ| the gait walks at
+    /// (dimensionless, each component in units of [`GaitParams::max_speed`]; default
+    /// 1.6, i.e. 0.26 m/s, 0.09 m/s and 0.69 rad/s each count 1). A target beyond it
+    /// (after the command's speed scale) is scaled down uniformly onto the limit, so
+    /// the walking direction and the path's curvature stay those commanded; a target
+    /// inside is used unchanged, bit for bit. The gait reading reports the limited
+    /// speed, i.e. the speed the robot walks. In (0, 3]; 3 never limits, as each
+    /// component is at most 1.
+    ///
+    /// Measured undisturbed with the `corner_probe` example (trunk roll
+    /// peak-to-peak per gait period after 20 s) and `attitude_quality --minutes 10`.
+    /// Without a limit (0.5, 0.25, 1) fell after 158 s and (0.5, −0.25, −1) after
+    /// 242 s (sum 1.75), from an irregular lateral rocking (roll peak-to-peak s.d.
+    /// 1.9° and 1.5°) that grows over three steps to the fall. At full forward speed
+    /// and full turning the leg yaw (±0.2 rad, applied before the leg pitch in the
+    /// leg chain) turns the leg-pitch step (±0.105 rad) partly sideways, shifting both feet towards the turn by up to about 5 mm, as
+    /// much as the whole lateral step at v_y = 0.25; a lateral step the same way adds
+    /// to it. In 120 s runs 13 other grid speeds rocked with s.d. 0.1–0.3°, 0.5–0.65°
+    /// for (0.5, 0, ±1) and (0.25, −0.25, −1), 0.9° and 1.1° for the mirrored
+    /// corners (0.5, ∓0.25, ±1), and walked. The two falling corners scaled by 0.9 and 0.95 (the default limit
+    /// scales them by 0.914) rock with s.d. 0.6° and 1.3°, at most 6.9° and 8.6° in
+    /// 150 s (25° and 15° before the falls without a limit), and with the default
+    /// both walk 10 min. Of the support grid (v_x ∈ {−0.3, 0, 0.25, 0.5},
+    /// v_y ∈ {0, ±0.25}, v_θ ∈ {0, ±0.5, ±1}) the default limits only the four
+    /// corners (0.5, ±0.25, ±1).
+    pub combined_speed_limit: f64,
     /// Stop and crouch.
     pub stop: StopParams,
 }
@@ -192,6 +220,7 @@ impl Default for GaitParams {
             start_ramp_s: 3.0,
             resume_ramp_s: 1.5,
             max_speed: [0.26, 0.09, 0.69],
+            combined_speed_limit: 1.6,
             stop: StopParams::default(),
         }
     }
@@ -300,6 +329,16 @@ impl GaitParams {
             if !(fin(*v) && *v > 0.0) {
                 return bad(&format!("max_speed[{i}]"), *v);
             }
+        }
+        let l = self.combined_speed_limit;
+        if !(fin(l) && l > 0.0 && l <= 3.0) {
+            return Err((
+                "combined_speed_limit".to_string(),
+                format!(
+                    "{l} is out of range: the largest |v_x| + |v_y| + |v_θ| (normalised) \
+                     must be in (0, 3] (3: no limit)"
+                ),
+            ));
         }
         for (n, v) in [
             ("shift_phase", self.shift_phase),
@@ -411,6 +450,22 @@ pub struct GaitEngine {
     place: [Option<Placement>; 2],
     /// Shortfall of the last targeted stop step towards its target, m (x, y).
     shortfall: [f64; 2],
+}
+
+/// The normalised speed target `target` (v_x, v_y, v_θ, each in [-1, 1], 1 =
+/// [`GaitParams::max_speed`]) limited in its combined size: if
+/// |v_x| + |v_y| + |v_θ| exceeds `limit` (dimensionless, see
+/// [`GaitParams::combined_speed_limit`]), all three components are scaled by the
+/// same factor `limit / (|v_x| + |v_y| + |v_θ|)`, which keeps the direction of
+/// walking and the path's curvature; otherwise `target` is returned unchanged.
+pub fn limit_combined_speed(target: [f64; 3], limit: f64) -> [f64; 3] {
+    let sum = target[0].abs() + target[1].abs() + target[2].abs();
+    if sum > limit {
+        let k = limit / sum;
+        target.map(|v| v * k)
+    } else {
+        target
+    }
 }
 
 fn wrap(a: f64) -> f64 {
@@ -556,7 +611,7 @@ impl GaitEngine {
     /// Advances the gait by `dt` seconds under `cmd` and returns the posture.
     pub fn step(&mut self, cmd: &MotionCommand, dt: f64) -> GaitOutput {
         let cmd = cmd.sanitized();
-        let target = cmd.scaled_target();
+        let target = limit_combined_speed(cmd.scaled_target(), self.p.combined_speed_limit);
         let sigma = self.p.sigma();
         match self.mode {
             Mode::Walking => {
@@ -954,6 +1009,134 @@ mod tests {
         let mut g = GaitEngine::new(p);
         g.step(&MotionCommand::walk([1.0, 0.0, 0.0]), 0.1);
         assert!((g.reading().speed[0] - 0.05).abs() < 1e-12);
+    }
+
+    #[test]
+    fn combined_speed_limit_scales_only_targets_beyond_it() {
+        let lim = GaitParams::default().combined_speed_limit;
+        assert_eq!(lim, 1.6);
+        // Inside (or on) the limit: unchanged, bit for bit. Every support-grid speed
+        // but the four corners (0.5, ±0.25, ±1), and the single-axis maxima.
+        for vx in [-0.3, 0.0, 0.25, 0.5] {
+            for vy in [-0.25, 0.0, 0.25] {
+                for vt in [-1.0, -0.5, 0.0, 0.5, 1.0] {
+                    let v = [vx, vy, vt];
+                    let out = limit_combined_speed(v, lim);
+                    if vx == 0.5 && vy != 0.0 && vt.abs() == 1.0 {
+                        continue;
+                    }
+                    assert_eq!(out.map(f64::to_bits), v.map(f64::to_bits), "{v:?}");
+                }
+            }
+        }
+        for v in [
+            [1.0, 0.0, 0.0],
+            [0.0, -1.0, 0.0],
+            [0.0, 0.0, 1.0],
+            [0.6, 0.0, 0.9],
+        ] {
+            assert_eq!(limit_combined_speed(v, lim), v);
+        }
+        // Beyond it: scaled uniformly onto the limit (direction kept), signs kept.
+        for v in [
+            [0.5, 0.25, 1.0],
+            [0.5, -0.25, -1.0],
+            [0.5, 0.25, -1.0],
+            [-0.5, -0.25, 1.0],
+            [1.0, 1.0, 1.0],
+        ] {
+            let out = limit_combined_speed(v, lim);
+            let sum: f64 = out.iter().map(|c| c.abs()).sum();
+            assert!((sum - lim).abs() < 1e-12, "{v:?} -> {out:?}");
+            let k = lim / v.iter().map(|c| c.abs()).sum::<f64>();
+            for i in 0..3 {
+                assert!((out[i] - k * v[i]).abs() < 1e-15, "{v:?} -> {out:?}");
+            }
+        }
+        let c = limit_combined_speed([0.5, 0.25, 1.0], lim);
+        assert!((c[0] - 0.5 * 1.6 / 1.75).abs() < 1e-15);
+        // 3 never limits.
+        assert_eq!(
+            limit_combined_speed([1.0, -1.0, 1.0], 3.0),
+            [1.0, -1.0, 1.0]
+        );
+    }
+
+    #[test]
+    fn gait_walks_and_reports_the_limited_speed() {
+        let p = GaitParams {
+            start_ramp_s: 0.0,
+            ..GaitParams::default()
+        };
+        let lim = p.combined_speed_limit;
+        let mut g = GaitEngine::new(p);
+        let corner = MotionCommand::walk([0.5, -0.25, -1.0]);
+        for _ in 0..1000 {
+            g.step(&corner, 0.012);
+        }
+        let k = lim / 1.75;
+        let r = g.reading().speed;
+        for (i, want) in [0.5 * k, -0.25 * k, -k].into_iter().enumerate() {
+            assert!((r[i] - want).abs() < 1e-12, "{r:?}");
+        }
+        // The same posture as commanding the limited speed directly.
+        let mut h = GaitEngine::new(p);
+        let scaled = MotionCommand::walk(limit_combined_speed([0.5, -0.25, -1.0], lim));
+        for _ in 0..1000 {
+            h.step(&scaled, 0.012);
+        }
+        assert_eq!(g.posture(), h.posture());
+        // A reflex's speed scale applies first: half the corner is inside the limit.
+        let mut s = GaitEngine::new(p);
+        let slow = MotionCommand {
+            speed_scale: 0.5,
+            ..corner
+        };
+        for _ in 0..1000 {
+            s.step(&slow, 0.012);
+        }
+        let r = s.reading().speed;
+        for (i, want) in [0.25, -0.125, -0.5].into_iter().enumerate() {
+            assert!((r[i] - want).abs() < 1e-12, "{r:?}");
+        }
+        // Inside the limit the gait is the unlimited one, bit for bit.
+        let unlimited = GaitParams {
+            combined_speed_limit: 3.0,
+            ..p
+        };
+        for v in [
+            [0.5, 0.0, 0.0],
+            [0.25, 0.0, 0.0],
+            [0.5, 0.0, 1.0],
+            [-0.3, 0.25, -1.0],
+        ] {
+            let (mut a, mut b) = (GaitEngine::new(p), GaitEngine::new(unlimited));
+            let cmd = MotionCommand::walk(v);
+            for _ in 0..500 {
+                assert_eq!(a.step(&cmd, 0.012), b.step(&cmd, 0.012), "{v:?}");
+            }
+            assert_eq!(a.reading(), b.reading());
+        }
+    }
+
+    #[test]
+    fn bad_combined_speed_limit_is_rejected() {
+        for l in [0.0, -1.0, 3.5, f64::NAN, f64::INFINITY] {
+            let p = GaitParams {
+                combined_speed_limit: l,
+                ..GaitParams::default()
+            };
+            let (field, msg) = p.check().expect_err("bad limit accepted");
+            assert_eq!(field, "combined_speed_limit");
+            assert!(msg.contains("(0, 3]"), "{msg}");
+        }
+        for l in [0.5, 1.6, 3.0] {
+            let p = GaitParams {
+                combined_speed_limit: l,
+                ..GaitParams::default()
+            };
+            assert_eq!(p.check(), Ok(()));
+        }
     }
 
     #[test]

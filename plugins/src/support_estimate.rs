@@ -22,7 +22,9 @@ use serde::{Deserialize, Serialize};
 use upright_core::config::check;
 use upright_core::{FieldError, FootForceReading, SoleGeometry};
 
-use crate::support_polygon::{MAX_POINTS, SupportPolygon, sole_lowest_z, sole_part_below};
+use crate::support_polygon::{
+    MAX_POINTS, SupportPolygon, corners_lowest_z, corners_part_below, sole_corners,
+};
 
 /// How the support polygon is estimated (part of the `zmp` and `capture_point`
 /// configs, as `support: (...)`).
@@ -213,10 +215,8 @@ pub fn estimate_support_uncached(
     if !(finite(&soles[0]) && finite(&soles[1])) {
         return None;
     }
-    let low = [
-        sole_lowest_z(&soles[0], l, w),
-        sole_lowest_z(&soles[1], l, w),
-    ];
+    let corners = [sole_corners(&soles[0], l, w), sole_corners(&soles[1], l, w)];
+    let low = [corners_lowest_z(&corners[0]), corners_lowest_z(&corners[1])];
     if !low.iter().all(|z| z.is_finite()) {
         return None;
     }
@@ -263,14 +263,7 @@ pub fn estimate_support_uncached(
             } else {
                 est.ground_z
             };
-            sole_part_below(
-                &soles[i],
-                l,
-                w,
-                base + cfg.ground_tolerance,
-                &mut pts,
-                &mut n,
-            );
+            corners_part_below(&corners[i], base + cfg.ground_tolerance, &mut pts, &mut n);
         }
     }
     est.polygon = SupportPolygon::hull(&pts[..n]);

@@ -221,7 +221,17 @@ pub fn sole_part_below(
     out: &mut [[f64; 2]],
     n: &mut usize,
 ) {
-    let corners = sole_corners(sole, length, width);
+    corners_part_below(&sole_corners(sole, length, width), max_z, out, n);
+}
+
+/// [`sole_part_below`] from the sole's corners ([`sole_corners`]), for a caller that
+/// has them already.
+pub fn corners_part_below(
+    corners: &[Point3<f64>; 4],
+    max_z: f64,
+    out: &mut [[f64; 2]],
+    n: &mut usize,
+) {
     let mut push = |p: [f64; 2], n: &mut usize| {
         if *n < out.len() {
             out[*n] = p;
@@ -252,10 +262,12 @@ pub fn sole_corners(sole: &Isometry3<f64>, length: f64, width: f64) -> [Point3<f
 
 /// Height of the lowest corner of a rectangular sole, m.
 pub fn sole_lowest_z(sole: &Isometry3<f64>, length: f64, width: f64) -> f64 {
-    sole_corners(sole, length, width)
-        .iter()
-        .map(|c| c.z)
-        .fold(f64::INFINITY, f64::min)
+    corners_lowest_z(&sole_corners(sole, length, width))
+}
+
+/// Height of the lowest of `corners`, m.
+pub fn corners_lowest_z(corners: &[Point3<f64>; 4]) -> f64 {
+    corners.iter().map(|c| c.z).fold(f64::INFINITY, f64::min)
 }
 
 #[cfg(test)]

@@ -163,25 +163,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if summary.fell || !summary.valid {
         failures.push("the robot fell or the run became invalid".to_string());
     }
-    if let (Some(a), Some(b)) = (first, last) {
-        if b > 2.0 * a + 0.5f64.to_radians() {
-            failures.push(format!(
-                "fusion error grew from {:.2}° to {:.2}° RMS",
-                a.to_degrees(),
-                b.to_degrees()
-            ));
-        }
+    if let (Some(a), Some(b)) = (first, last)
+        && b > 2.0 * a + 0.5f64.to_radians()
+    {
+        failures.push(format!(
+            "fusion error grew from {:.2}° to {:.2}° RMS",
+            a.to_degrees(),
+            b.to_degrees()
+        ));
     }
     // The bias estimate must follow the drifting true bias: its error may not grow.
     let bias_rms = |w: &Window| (w.sq_bias_err / w.ticks as f64).sqrt();
-    if let (Some(a), Some(b)) = (windows.first().map(bias_rms), windows.last().map(bias_rms)) {
-        if b > 2.0 * a + 0.5f64.to_radians() {
-            failures.push(format!(
-                "gyro-bias estimate error grew from {:.2} to {:.2} °/s RMS",
-                a.to_degrees(),
-                b.to_degrees()
-            ));
-        }
+    if let (Some(a), Some(b)) = (windows.first().map(bias_rms), windows.last().map(bias_rms))
+        && b > 2.0 * a + 0.5f64.to_radians()
+    {
+        failures.push(format!(
+            "gyro-bias estimate error grew from {:.2} to {:.2} °/s RMS",
+            a.to_degrees(),
+            b.to_degrees()
+        ));
     }
     if failures.is_empty() {
         println!("soak passed");

@@ -182,13 +182,13 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
         .out
         .clone()
         .unwrap_or_else(|| Path::new("out").join(&s.name).join("attitude_model.ron"));
-    if let Some(dir) = path.parent() {
-        if !dir.as_os_str().is_empty() {
-            std::fs::create_dir_all(dir).map_err(|e| AppError::Io {
-                path: dir.to_path_buf(),
-                source: e,
-            })?;
-        }
+    if let Some(dir) = path.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        std::fs::create_dir_all(dir).map_err(|e| AppError::Io {
+            path: dir.to_path_buf(),
+            source: e,
+        })?;
     }
     model
         .save_atomic(&path)

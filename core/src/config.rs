@@ -246,7 +246,7 @@ mod tests {
             text: "(a: 1.0, b: -2.0)".into(),
             origin: Location { line: 5, col: 17 },
         };
-        let e = parse_config::<Cfg>(&src).unwrap_err();
+        let e = parse_config::<Cfg>(&src).expect_err("must be an error");
         match e {
             ConfigError::Field(f) => {
                 assert_eq!(f.field, "b");

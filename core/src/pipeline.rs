@@ -250,10 +250,10 @@ impl Pipeline {
         for (i, s) in self.indicators.iter_mut().enumerate() {
             self.scratch.clear();
             self.scratch.resize(s.range.len() - 2, 0.0);
-            if let Some((t, poly)) = truth {
-                if s.plugin.is_oracle() {
-                    s.plugin.observe_truth(t, poly);
-                }
+            if let Some((t, poly)) = truth
+                && s.plugin.is_oracle()
+            {
+                s.plugin.observe_truth(t, poly);
             }
             let tau = s.plugin.update(obs, &mut self.scratch);
             let fault = !tau.is_finite();

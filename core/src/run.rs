@@ -344,11 +344,11 @@ impl Run {
         }
         self.prev_phase = phase;
 
-        if let Some(fall) = self.judge.fall_time() {
-            if t >= fall + self.judge.config().stop_after_fall {
-                self.end = RunEnd::Fell;
-                return false;
-            }
+        if let Some(fall) = self.judge.fall_time()
+            && t >= fall + self.judge.config().stop_after_fall
+        {
+            self.end = RunEnd::Fell;
+            return false;
         }
         if self.check_stable(t, truth.tilt) {
             self.end = RunEnd::Stable;

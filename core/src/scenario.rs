@@ -441,21 +441,21 @@ impl Scenario {
                 ));
             }
         }
-        if let Some(f) = &self.forced_reflex {
-            if !self.reflexes.iter().any(|r| r.id == f.reflex) {
-                return Err((
-                    whole.locate_field("reflex"),
-                    format!(
-                        "forced_reflex.reflex = {:?}: no reflex with that id; reflexes: [{}]",
-                        f.reflex,
-                        self.reflexes
-                            .iter()
-                            .map(|r| r.id.as_str())
-                            .collect::<Vec<_>>()
-                            .join(", ")
-                    ),
-                ));
-            }
+        if let Some(f) = &self.forced_reflex
+            && !self.reflexes.iter().any(|r| r.id == f.reflex)
+        {
+            return Err((
+                whole.locate_field("reflex"),
+                format!(
+                    "forced_reflex.reflex = {:?}: no reflex with that id; reflexes: [{}]",
+                    f.reflex,
+                    self.reflexes
+                        .iter()
+                        .map(|r| r.id.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            ));
         }
         Ok(())
     }
@@ -748,7 +748,7 @@ mod tests {
     #[test]
     fn syntax_error_has_line_and_column() {
         let bad = GOOD.replace("duration: 5.0,", "duration: 5.0,,");
-        let e = parse(&bad).unwrap_err();
+        let e = parse(&bad).expect_err("must be an error");
         assert_eq!(e.location.line, 11, "{e}");
         assert!(e.to_string().starts_with("test.ron:11:"), "{e}");
     }
@@ -756,23 +756,25 @@ mod tests {
     #[test]
     fn unknown_top_level_field_is_named() {
         let bad = GOOD.replace("duration: 5.0,", "duration: 5.0,\n    durration: 2.0,");
-        let e = parse(&bad).unwrap_err();
+        let e = parse(&bad).expect_err("must be an error");
         assert!(e.message.contains("durration"), "{e}");
         assert_eq!(e.location.line, 12, "{e}");
     }
 
     #[test]
     fn out_of_range_values_are_located() {
-        let e = parse(&GOOD.replace("duration: 5.0", "duration: -5.0")).unwrap_err();
+        let e =
+            parse(&GOOD.replace("duration: 5.0", "duration: -5.0")).expect_err("must be an error");
         assert!(
             e.message.contains("duration") && e.message.contains("-5.0"),
             "{e}"
         );
         assert_eq!(e.location.line, 11);
-        let e = parse(&GOOD.replace("(0.5, 0.0, -1.0)", "(1.5, 0.0, -1.0)")).unwrap_err();
+        let e = parse(&GOOD.replace("(0.5, 0.0, -1.0)", "(1.5, 0.0, -1.0)"))
+            .expect_err("must be an error");
         assert!(e.message.contains("outside [-1, 1]"), "{e}");
         let e = parse(&GOOD.replace("duration: 5.0,", "duration: 5.0, physics_dt: 0.005,"))
-            .unwrap_err();
+            .expect_err("must be an error");
         assert!(
             e.message.contains("physics_dt") && e.message.contains("divide"),
             "{e}"
@@ -785,14 +787,14 @@ mod tests {
             "indicators: [",
             "indicators: [\n        (id: \"a\", type: \"other\"),",
         );
-        let e = parse(&bad).unwrap_err();
+        let e = parse(&bad).expect_err("must be an error");
         assert!(e.message.contains("already used"), "{e}");
     }
 
     #[test]
     fn push_needs_a_time() {
         let bad = GOOD.replace("Push(at: 1.0,", "Push(");
-        let e = parse(&bad).unwrap_err();
+        let e = parse(&bad).expect_err("must be an error");
         assert!(e.message.contains("either `at"), "{e}");
     }
 }

@@ -71,7 +71,7 @@ mod tests {
         let r = l.push_plugin("b", &["x".into()]);
         assert_eq!(r, 2..3);
         assert_eq!(l.resolve("me", "b.x").map(|s| s.0), Ok(2));
-        let e = l.resolve("me", "c.x").unwrap_err();
+        let e = l.resolve("me", "c.x").expect_err("must be an error");
         assert!(e.message.contains("a.x, a.y, b.x"), "{e}");
     }
 }

@@ -224,12 +224,11 @@ impl RunJudge {
                 s.alarms += u64::from(alarm);
             }
             if alarm {
-                if disturbed {
-                    if let (Some(d), Some(p)) = (s.delays.last_mut(), last_push) {
-                        if d.is_none() {
-                            *d = Some(t - p);
-                        }
-                    }
+                if disturbed
+                    && let (Some(d), Some(p)) = (s.delays.last_mut(), last_push)
+                    && d.is_none()
+                {
+                    *d = Some(t - p);
                 }
                 let in_watch = last_push.is_some() || t >= self.cfg.settle_time;
                 if watching && in_watch && s.first_alarm_in_watch.is_none() {

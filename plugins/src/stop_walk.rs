@@ -218,17 +218,17 @@ impl Reflex for StopWalk {
             self.margin = Some(ctx.signal(signal)?);
         }
         self.cp = None;
-        if let Some(p) = &self.cfg.placement {
-            if ctx.indicator_ids.iter().any(|i| *i == p.indicator) {
-                let names = [
-                    "cp_x", "cp_y", "sole_l_x", "sole_l_y", "sole_r_x", "sole_r_y",
-                ];
-                let mut ids = [SignalId(0); 6];
-                for (id, n) in ids.iter_mut().zip(names) {
-                    *id = ctx.signal(&format!("{}.{n}", p.indicator))?;
-                }
-                self.cp = Some(ids);
+        if let Some(p) = &self.cfg.placement
+            && ctx.indicator_ids.contains(&p.indicator)
+        {
+            let names = [
+                "cp_x", "cp_y", "sole_l_x", "sole_l_y", "sole_r_x", "sole_r_y",
+            ];
+            let mut ids = [SignalId(0); 6];
+            for (id, n) in ids.iter_mut().zip(names) {
+                *id = ctx.signal(&format!("{}.{n}", p.indicator))?;
             }
+            self.cp = Some(ids);
         }
         Ok(())
     }

@@ -62,15 +62,15 @@ fn main() {
         let (mut m, mut at) = (0.0f64, 0.0);
         let t0 = r.time();
         for k in 0..(4.0 / 0.012) as usize {
-            if let Some((point, impulse, delay)) = &push {
-                if k == (delay / 0.012).round() as usize {
-                    r.apply(&Disturbance::Push(Push {
-                        point: point.clone(),
-                        impulse: *impulse,
-                        duration: 0.01,
-                    }))
-                    .expect("push");
-                }
+            if let Some((point, impulse, delay)) = &push
+                && k == (delay / 0.012).round() as usize
+            {
+                r.apply(&Disturbance::Push(Push {
+                    point: point.clone(),
+                    impulse: *impulse,
+                    duration: 0.01,
+                }))
+                .expect("push");
             }
             if r.step(cmd).is_err() {
                 return (f64::INFINITY, r.time() - t0);

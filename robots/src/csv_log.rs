@@ -562,7 +562,7 @@ mod tests {
 
     #[test]
     fn missing_columns_are_named() {
-        let e = parse("t,accel_x\n0,0\n").unwrap_err();
+        let e = parse("t,accel_x\n0,0\n").expect_err("must be an error");
         let msg = e.to_string();
         assert!(
             msg.contains("gyro_roll") && msg.contains("gait_phase"),
@@ -576,7 +576,7 @@ mod tests {
         let e = parse(&format!(
             "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,abc,0,0,0,0,0,0\n"
         ))
-        .unwrap_err();
+        .expect_err("must be an error");
         assert_eq!(
             e,
             CsvLogError::Cell {
@@ -589,12 +589,12 @@ mod tests {
         let e = parse(&format!(
             "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,NaN,0,0,0,0,0\n"
         ))
-        .unwrap_err();
+        .expect_err("must be an error");
         assert!(e.to_string().contains("row 3, column `gyro_roll`"), "{e}");
         let e = parse(&format!(
             "{HEADER}\n0,0,0,0,0,0,0,0,0\n0.1,0,0,inf,0,0,0,0,0\n"
         ))
-        .unwrap_err();
+        .expect_err("must be an error");
         assert!(e.to_string().contains("not finite"), "{e}");
     }
 
@@ -603,7 +603,7 @@ mod tests {
         let e = parse(&format!(
             "{HEADER}\n1,0,0,0,0,0,0,0,0\n0.5,0,0,0,0,0,0,0,0\n"
         ))
-        .unwrap_err();
+        .expect_err("must be an error");
         assert!(
             e.to_string().contains("row 3, column `t`") && e.to_string().contains("0.5"),
             "{e}"

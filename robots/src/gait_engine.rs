@@ -651,10 +651,11 @@ impl GaitEngine {
             let sw = self.leg_phase(side).abs() < sigma;
             if self.in_swing[side] && !sw {
                 self.offsets[side] = LegInterface::default();
-                if let Some((leg, _)) = self.extra {
-                    if leg == side && !matches!(self.mode, Mode::Stopping { .. }) {
-                        self.extra = None;
-                    }
+                if let Some((leg, _)) = self.extra
+                    && leg == side
+                    && !matches!(self.mode, Mode::Stopping { .. })
+                {
+                    self.extra = None;
                 }
                 if !matches!(self.mode, Mode::Stopping { .. }) {
                     self.place[side] = None;
@@ -784,10 +785,12 @@ impl GaitEngine {
     /// `StopParams::latch_target`).
     fn latch_if_swinging(&mut self, leg: usize) {
         let swinging = self.leg_phase(leg).abs() < self.p.sigma();
-        if let Some(p) = &mut self.place[leg] {
-            if self.p.stop.latch_target && swinging && !p.landed {
-                p.latched = true;
-            }
+        if let Some(p) = &mut self.place[leg]
+            && self.p.stop.latch_target
+            && swinging
+            && !p.landed
+        {
+            p.latched = true;
         }
     }
 
@@ -850,16 +853,17 @@ impl GaitEngine {
                     corr[k] = p.from[k] + w * (p.goal[k] - p.from[k]);
                 }
             }
-            if let Some((leg, s0)) = self.extra {
-                if leg == side && (progress >= 0.0 || !stepping) {
-                    let f = stop.last_step_factor;
-                    let w = if s0 < 1.0 {
-                        ((s - s0) / (1.0 - s0)).max(0.0)
-                    } else {
-                        1.0
-                    };
-                    s += (f - 1.0) * w;
-                }
+            if let Some((leg, s0)) = self.extra
+                && leg == side
+                && (progress >= 0.0 || !stepping)
+            {
+                let f = stop.last_step_factor;
+                let w = if s0 < 1.0 {
+                    ((s - s0) / (1.0 - s0)).max(0.0)
+                } else {
+                    1.0
+                };
+                s += (f - 1.0) * w;
             }
             let (lift, load) = if stepping { (lift, load) } else { (0.0, load) };
             let ay = self.p.step_y * v[1];

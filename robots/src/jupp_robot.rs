@@ -726,20 +726,20 @@ impl JuppRobot {
             }
         }
         let mut end_push = false;
-        if let Some(p) = &mut self.push {
-            if let Some(b) = self.world.bodies.get_mut(sh.link_bodies[p.link]) {
-                if p.steps_left > 0 {
-                    if !p.started {
-                        let wp = iso(b.position()) * p.point;
-                        b.add_force_at_point(rv(&p.force), rv(&wp.coords), true);
-                        p.started = true;
-                    }
-                    p.steps_left -= 1;
-                } else {
-                    b.reset_forces(true);
-                    b.reset_torques(true);
-                    end_push = true;
+        if let Some(p) = &mut self.push
+            && let Some(b) = self.world.bodies.get_mut(sh.link_bodies[p.link])
+        {
+            if p.steps_left > 0 {
+                if !p.started {
+                    let wp = iso(b.position()) * p.point;
+                    b.add_force_at_point(rv(&p.force), rv(&wp.coords), true);
+                    p.started = true;
                 }
+                p.steps_left -= 1;
+            } else {
+                b.reset_forces(true);
+                b.reset_torques(true);
+                end_push = true;
             }
         }
         if end_push {
@@ -1018,11 +1018,11 @@ impl Robot for JuppRobot {
                     pose.rotation * dir
                 };
                 // A push still running is replaced; its force is removed first.
-                if let Some(old) = self.push.take() {
-                    if let Some(b) = self.world.bodies.get_mut(self.sh.link_bodies[old.link]) {
-                        b.reset_forces(true);
-                        b.reset_torques(true);
-                    }
+                if let Some(old) = self.push.take()
+                    && let Some(b) = self.world.bodies.get_mut(self.sh.link_bodies[old.link])
+                {
+                    b.reset_forces(true);
+                    b.reset_torques(true);
                 }
                 self.push = Some(ActivePush::new(
                     link,

@@ -280,10 +280,10 @@ pub fn run_experiment(
             });
         });
         for r in rx {
-            if write_error.is_none() {
-                if let Err(e) = journal.append(&r) {
-                    write_error = Some(e);
-                }
+            if write_error.is_none()
+                && let Err(e) = journal.append(&r)
+            {
+                write_error = Some(e);
             }
             done.insert(r.trial, r);
             tbar.inc(1);

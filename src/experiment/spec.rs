@@ -642,10 +642,10 @@ impl Validate for ExperimentSpec {
         if let Some(s) = self.stable_end {
             check::positive("stable_end", s)?;
         }
-        if let Some(b) = &self.baseline {
-            if !self.conditions.iter().any(|c| &c.name == b) {
-                return Err(FieldError::new("baseline", b, "no condition has this name"));
-            }
+        if let Some(b) = &self.baseline
+            && !self.conditions.iter().any(|c| &c.name == b)
+        {
+            return Err(FieldError::new("baseline", b, "no condition has this name"));
         }
         for s in &self.sweeps {
             for (field, values) in &s.vary {

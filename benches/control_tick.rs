@@ -223,7 +223,7 @@ fn benches(c: &mut Criterion) {
     }
     {
         let model =
-            Arc::new(upright_plugins::default_model("jupp-v1").expect("the shipped Jupp model"));
+            Arc::new(upright_plugins::default_model("jupp-v2").expect("the shipped Jupp model"));
         let mut sm = model.speed_model();
         let mut k = 0usize;
         let speeds = [

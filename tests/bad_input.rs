@@ -115,11 +115,11 @@ fn broken_model_files_are_refused_with_place_and_reason() {
     assert!(line.contains('2') && line.contains("version"), "{line}");
 
     // Another robot's model.
-    let other = good.replacen("model_key: \"synthetic-v1\"", "model_key: \"jupp-v1\"", 1);
+    let other = good.replacen("model_key: \"synthetic-v1\"", "model_key: \"jupp-v2\"", 1);
     assert_ne!(other, good, "the learned model names its robot");
     let (line, clean) = model_error(&other);
     assert!(
-        line.contains("jupp-v1") && line.contains("synthetic-v1"),
+        line.contains("jupp-v2") && line.contains("synthetic-v1"),
         "{line}"
     );
     assert!(clean);

@@ -265,7 +265,7 @@ fn learned_model_detects_a_tipping_push_with_few_false_alarms() {
 fn a_model_for_another_robot_is_refused_at_init() {
     let robot = SyntheticRobot::new(SyntheticConfig::default(), DT);
     let mut model = crate::attitude_model::tests::affine_model(SpeedGrid::default());
-    model.model_key = "jupp-v1".into();
+    model.model_key = "jupp-v2".into();
     let dir = tempfile::tempdir().expect("tempdir");
     model
         .save_atomic(&dir.path().join("jupp.ron"))
@@ -293,7 +293,7 @@ fn a_model_for_another_robot_is_refused_at_init() {
     .expect("refused");
     let msg = e.to_string();
     assert!(
-        msg.contains("`jupp-v1`") && msg.contains("`synthetic-v1`"),
+        msg.contains("`jupp-v2`") && msg.contains("`synthetic-v1`"),
         "{msg}"
     );
     // No model configured and none ships for the double: a clear error.

@@ -5,7 +5,7 @@
 //! (
 //!     format: "upright-attitude-model",   // identifies the kind of file
 //!     format_version: 1,                  // refused if not this build's version
-//!     model_key: "jupp-v1",               // RobotInfo::model_key it was learned on
+//!     model_key: "jupp-v2",               // RobotInfo::model_key it was learned on
 //!     sensors: ["roll", "roll_rate", "pitch", "pitch_rate"],  // informative
 //!     grid: (v_x: [-0.3, 0.0, 0.25, 0.5], v_y: [...], v_theta: [...]),
 //!     orders: (roll: (mean: 4, std: 6), roll_rate: (...), pitch: (...), pitch_rate: (...)),
@@ -52,14 +52,14 @@ pub const FORMAT_VERSION: u32 = 1;
 
 /// The attitude model shipped with the project for a robot, as RON text, if any.
 ///
-/// Jupp's (`"jupp-v1"`) is `robots/data/jupp_attitude_model.ron`, exactly what
+/// Jupp's (`"jupp-v2"`) is `robots/data/jupp_attitude_model.ron`, exactly what
 /// `upright learn` writes with the built-in learning scenario
 /// (`scenarios/learn_jupp.ron`, seed 1); `tests/shipped_model.rs` checks that. To
 /// ship a model for another robot, add a line for its `model_key`.
 /// The `attitude` indicator uses it when its config names no model file.
 pub fn default_model_text(model_key: &str) -> Option<&'static str> {
     match model_key {
-        "jupp-v1" => Some(include_str!("../../robots/data/jupp_attitude_model.ron")),
+        "jupp-v2" => Some(include_str!("../../robots/data/jupp_attitude_model.ron")),
         _ => None,
     }
 }
@@ -286,11 +286,11 @@ mod tests {
         let model = affine_model(SpeedGrid::default());
         let text = model.to_ron_string().expect("text");
         let p = Path::new("x.ron");
-        let e = AttitudeModel::from_ron_str(&text, p, Some("jupp-v1"))
+        let e = AttitudeModel::from_ron_str(&text, p, Some("jupp-v2"))
             .expect_err("must fail")
             .to_string();
         assert!(
-            e.contains("`test`") && e.contains("`jupp-v1`") && e.contains("x.ron"),
+            e.contains("`test`") && e.contains("`jupp-v2`") && e.contains("x.ron"),
             "{e}"
         );
         let v2 = text.replace("format_version: 1,", "format_version: 2,");
@@ -378,7 +378,7 @@ mod tests {
 
     #[test]
     fn the_jupp_model_ships_and_other_robots_have_none() {
-        let m = default_model("jupp-v1").expect("the shipped Jupp model loads");
+        let m = default_model("jupp-v2").expect("the shipped Jupp model loads");
         assert_eq!(m.grid.len(), 60);
         assert!(default_model_text("synthetic-v1").is_none());
         let e = default_model("synthetic-v1")

@@ -62,7 +62,7 @@ pub struct CsvLogConfig {
     /// Units of `gyro_*` (default rad/s).
     pub gyro_units: GyroUnits,
     /// Name of the robot the log comes from; learned models are checked against
-    /// `model_key` (default "jupp-v1", i.e. a log of the Jupp robot's gait).
+    /// `model_key` (default "jupp-v2", i.e. a log of the Jupp robot's gait).
     pub model_key: String,
     /// Nominal gait frequency of the logged robot, Hz (default 1.75).
     pub gait_frequency: f64,
@@ -74,7 +74,7 @@ impl Default for CsvLogConfig {
             path: PathBuf::new(),
             accel_units: AccelUnits::MetersPerSecondSquared,
             gyro_units: GyroUnits::RadiansPerSecond,
-            model_key: "jupp-v1".into(),
+            model_key: "jupp-v2".into(),
             gait_frequency: 1.75,
         }
     }

@@ -105,7 +105,7 @@ pub struct PushPointSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JuppDescription {
-    /// Identifies body and gait for learned attitude models (e.g. `"jupp-v1"`).
+    /// Identifies body and gait for learned attitude models (e.g. `"jupp-v2"`).
     pub model_key: String,
     /// Actuated joints, in the order of the readings.
     pub joints: Vec<JointSpec>,

@@ -27,7 +27,7 @@ fn jupp_is_registered_and_builds_with_defaults() {
     };
     let info = r.info();
     assert_eq!(info.name, "jupp");
-    assert_eq!(info.model_key, "jupp-v1");
+    assert_eq!(info.model_key, "jupp-v2");
     assert!(info.has_foot_forces && info.kinematics.is_some());
     assert_eq!(info.push_points.len(), 6);
     assert!(r.readings().feet.is_some());
@@ -94,7 +94,7 @@ fn files_load_relative_to_the_base_dir_and_gait_override_changes_the_key() {
     };
     assert!(r.readings().feet.is_none());
     assert!(
-        r.info().model_key.starts_with("jupp-v1-gait"),
+        r.info().model_key.starts_with("jupp-v2-gait"),
         "{}",
         r.info().model_key
     );
@@ -117,8 +117,8 @@ fn stop_parameters_keep_the_model_key_walking_parameters_change_it() {
     };
     assert_eq!(
         key("(gait: (stop: (crouch_trunk_pitch: 0.0, max_steps: 1)))"),
-        "jupp-v1"
+        "jupp-v2"
     );
-    assert_ne!(key("(gait: (step_x: 0.2))"), "jupp-v1");
+    assert_ne!(key("(gait: (step_x: 0.2))"), "jupp-v2");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -265,7 +265,7 @@ impl KinematicTree {
     /// recomputing only the links whose joint angle (bit for bit) or an ancestor's
     /// changed since the pass `memo` holds (`reuse`; false recomputes every link).
     /// The numbers are those of a full pass: a link's pose is a pure function of its
-    /// ancestors' angles.
+    /// own and its ancestors' angles.
     fn update_memo(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
         let n = self.links.len();
         let reuse = reuse && memo.poses.len() == n;
@@ -348,7 +348,7 @@ pub fn rotated_about_half(
 ///
 /// Each thread remembers its last pass (link poses and mass moments, with the joint
 /// angles they were computed for) and recomputes only the links whose angle or an
-/// ancestor's angle changed: in walking the arms, head and hip yaws often read the
+/// ancestor's angle changed: in walking the arms, trunk pitch and hip yaws often read the
 /// same encoder count as one control tick earlier. The numbers are bit for bit those
 /// of a full pass ([`KinematicTree::link_poses`], [`KinematicTree::com_from_poses`]).
 #[derive(Clone, Debug)]

@@ -269,14 +269,11 @@ impl KinematicTree {
     fn update_memo(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
         let n = self.links.len();
         let reuse = reuse && memo.poses.len() == n;
-        if !reuse {
-            memo.poses.clear();
+        if memo.poses.len() != n {
+            // Every entry is written below (nothing is kept without `reuse`).
             memo.poses.resize(n, Isometry3::identity());
-            memo.moments.clear();
             memo.moments.resize(n, Vector3::zeros());
-            memo.angles.clear();
             memo.angles.resize(n, 0);
-            memo.kept.clear();
             memo.kept.resize(n, false);
         }
         for (i, l) in self.links.iter().enumerate() {
@@ -299,9 +296,19 @@ impl KinematicTree {
 
     /// Whole-body centre of mass in the trunk frame from link poses.
     pub fn com_from_poses(&self, poses: &[Isometry3<f64>]) -> Vector3<f64> {
+        self.com_from_moments(
+            self.links
+                .iter()
+                .zip(poses)
+                .map(|(l, p)| Self::mass_moment(l, p)),
+        )
+    }
+
+    /// Whole-body centre of mass from the links' mass moments, summed in link order.
+    fn com_from_moments(&self, moments: impl Iterator<Item = Vector3<f64>>) -> Vector3<f64> {
         let mut s = Vector3::zeros();
-        for (l, p) in self.links.iter().zip(poses) {
-            s += Self::mass_moment(l, p);
+        for m in moments {
+            s += m;
         }
         s / self.total_mass
     }
@@ -375,7 +382,7 @@ impl JuppKinematics {
 }
 
 /// One forward-kinematics pass, per link (see [`JuppKinematics`]).
-#[derive(Debug, Default)]
+#[derive(Debug)]
 struct PassMemo {
     /// The [`JuppKinematics`] id of the pass (0: none yet).
     owner: u64,
@@ -393,7 +400,18 @@ thread_local! {
     /// Per-thread memory of the last pass, so forward kinematics allocates only on a
     /// thread's first call and recomputes only what changed (the kinematics is shared
     /// between threads by `Arc`).
-    static PASS: std::cell::RefCell<PassMemo> = std::cell::RefCell::new(PassMemo::default());
+    static PASS: std::cell::RefCell<PassMemo> = const { std::cell::RefCell::new(PassMemo::EMPTY) };
+}
+
+impl PassMemo {
+    /// No pass yet.
+    const EMPTY: Self = Self {
+        owner: 0,
+        angles: Vec::new(),
+        poses: Vec::new(),
+        moments: Vec::new(),
+        kept: Vec::new(),
+    };
 }
 
 impl JuppKinematics {
@@ -407,7 +425,7 @@ impl JuppKinematics {
             }
             // Re-entrant call (cannot happen today): a fresh pass.
             Err(_) => {
-                let mut memo = PassMemo::default();
+                let mut memo = PassMemo::EMPTY;
                 self.tree.update_memo(q, &mut memo, false);
                 f(&memo)
             }
@@ -426,12 +444,7 @@ impl Kinematics for JuppKinematics {
 
     fn body_in_trunk(&self, q: &[f64]) -> upright_core::BodyKinematics {
         self.with_pass(q, |memo| {
-            // Summed in link order, as `com_from_poses` does.
-            let mut s = Vector3::zeros();
-            for m in &memo.moments {
-                s += m;
-            }
-            let c = s / self.tree.total_mass;
+            let c = self.tree.com_from_moments(memo.moments.iter().copied());
             upright_core::BodyKinematics {
                 com: [c.x, c.y, c.z],
                 soles: self

@@ -22,36 +22,68 @@ struct Period {
     vy_max: f64,
 }
 
+/// Parses argument `i` (named `what`) as a number, `default` when absent; exits with
+/// a message naming the argument and the value when it is not a finite number.
+fn number(args: &[String], i: usize, what: &str, default: Option<f64>) -> Option<f64> {
+    let Some(s) = args.get(i) else {
+        return default;
+    };
+    match s.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Some(v),
+        _ => fail(&format!(
+            "argument {} ({what}): {s:?} is not a finite number",
+            i + 1
+        )),
+    }
+}
+
+fn fail(msg: &str) -> ! {
+    eprintln!("corner_probe: {msg}");
+    std::process::exit(2);
+}
+
+/// Parses `"x,y,t;x,y,t"` (normalised speeds) or exits naming the bad entry.
+fn speeds(list: &str) -> Vec<[f64; 3]> {
+    list.split(';')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| {
+            let v: Vec<f64> = p
+                .split(',')
+                .map(|x| match x.trim().parse::<f64>() {
+                    Ok(c) if c.is_finite() => c,
+                    _ => fail(&format!("speed {p:?}: {x:?} is not a finite number")),
+                })
+                .collect();
+            match v[..] {
+                [x, y, t] => [x, y, t],
+                _ => fail(&format!("speed {p:?}: want three components x,y,t")),
+            }
+        })
+        .collect()
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let secs: f64 = args.first().and_then(|s| s.parse().ok()).unwrap_or(60.0);
-    let speeds: Vec<[f64; 3]> = args
+    let secs = number(&args, 0, "SECONDS", Some(60.0)).unwrap_or(60.0);
+    let speeds = args
         .get(1)
-        .map(|s| {
-            s.split(';')
-                .filter(|p| !p.trim().is_empty())
-                .map(|p| {
-                    let v: Vec<f64> = p
-                        .split(',')
-                        .map(|x| x.trim().parse().unwrap_or(0.0))
-                        .collect();
-                    [v[0], v[1], v[2]]
-                })
-                .collect()
-        })
+        .map(|s| speeds(s))
         .unwrap_or_else(|| vec![[0.5, 0.25, 1.0]]);
-    let scale: f64 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(1.0);
-    let limit: Option<f64> = args.get(3).and_then(|s| s.parse().ok());
+    let scale = number(&args, 2, "SCALE", Some(1.0)).unwrap_or(1.0);
+    let limit = number(&args, 3, "LIMIT", None);
     for v in speeds {
         let v = v.map(|c| c * scale);
         let t0 = std::time::Instant::now();
-        let mut r = JuppRobot::default_robot(JuppOptions::default()).expect("robot");
+        let mut r = JuppRobot::default_robot(JuppOptions::default())
+            .unwrap_or_else(|e| fail(&format!("building the robot: {e}")));
         if let Some(l) = limit {
             let p = GaitParams {
                 combined_speed_limit: l,
                 ..*r.gait().params()
             };
-            p.check().expect("gait parameters");
+            if let Err((field, msg)) = p.check() {
+                fail(&format!("LIMIT: gait.{field}: {msg}"));
+            }
             r.set_gait_params(p);
         }
         let ticks = (secs / 0.012).round() as usize;

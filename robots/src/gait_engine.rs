@@ -181,11 +181,12 @@ pub struct GaitParams {
     /// 242 s (sum 1.75), from an irregular lateral rocking (roll peak-to-peak s.d.
     /// 1.9° and 1.5°) that grows over three steps to the fall. At full forward speed
     /// and full turning the leg yaw (±0.2 rad, applied before the leg pitch in the
-    /// leg chain) turns the leg-pitch step (±0.105 rad) partly sideways, shifting both feet towards the turn by up to about 5 mm, as
-    /// much as the whole lateral step at v_y = 0.25; a lateral step the same way adds
-    /// to it. In 120 s runs 13 other grid speeds rocked with s.d. 0.1–0.3°, 0.5–0.65°
-    /// for (0.5, 0, ±1) and (0.25, −0.25, −1), 0.9° and 1.1° for the mirrored
-    /// corners (0.5, ∓0.25, ±1), and walked. The two falling corners scaled by 0.9 and 0.95 (the default limit
+    /// leg chain) turns the leg-pitch step (±0.105 rad) partly sideways, shifting
+    /// both feet towards the turn by up to about 5 mm, as much as the whole lateral
+    /// step at v_y = 0.25; a lateral step the same way adds to it. In 120 s runs 13
+    /// other grid speeds rocked with s.d. 0.1–0.3°, 0.5–0.65° for (0.5, 0, ±1) and
+    /// (0.25, −0.25, −1), 0.9° and 1.1° for the mirrored corners (0.5, ∓0.25, ±1),
+    /// and walked. The two falling corners scaled by 0.9 and 0.95 (the default limit
     /// scales them by 0.914) rock with s.d. 0.6° and 1.3°, at most 6.9° and 8.6° in
     /// 150 s (25° and 15° before the falls without a limit), and with the default
     /// both walk 10 min. Of the support grid (v_x ∈ {−0.3, 0, 0.25, 0.5},

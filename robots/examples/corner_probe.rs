@@ -22,19 +22,21 @@ struct Period {
     vy_max: f64,
 }
 
-/// Parses argument `i` (named `what`) as a number, `default` when absent; exits with
-/// a message naming the argument and the value when it is not a finite number.
-fn number(args: &[String], i: usize, what: &str, default: Option<f64>) -> Option<f64> {
-    let Some(s) = args.get(i) else {
-        return default;
-    };
-    match s.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Some(v),
-        _ => fail(&format!(
+/// `s` as a finite number.
+fn finite(s: &str) -> Option<f64> {
+    s.trim().parse::<f64>().ok().filter(|v| v.is_finite())
+}
+
+/// Argument `i` (named `what`) as a number, `None` when absent; exits with a message
+/// naming the argument and the value when it is not a finite number.
+fn number(args: &[String], i: usize, what: &str) -> Option<f64> {
+    let s = args.get(i)?;
+    Some(finite(s).unwrap_or_else(|| {
+        fail(&format!(
             "argument {} ({what}): {s:?} is not a finite number",
             i + 1
-        )),
-    }
+        ))
+    }))
 }
 
 fn fail(msg: &str) -> ! {
@@ -49,9 +51,10 @@ fn speeds(list: &str) -> Vec<[f64; 3]> {
         .map(|p| {
             let v: Vec<f64> = p
                 .split(',')
-                .map(|x| match x.trim().parse::<f64>() {
-                    Ok(c) if c.is_finite() => c,
-                    _ => fail(&format!("speed {p:?}: {x:?} is not a finite number")),
+                .map(|x| {
+                    finite(x).unwrap_or_else(|| {
+                        fail(&format!("speed {p:?}: {x:?} is not a finite number"))
+                    })
                 })
                 .collect();
             match v[..] {
@@ -64,13 +67,13 @@ fn speeds(list: &str) -> Vec<[f64; 3]> {
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let secs = number(&args, 0, "SECONDS", Some(60.0)).unwrap_or(60.0);
+    let secs = number(&args, 0, "SECONDS").unwrap_or(60.0);
     let speeds = args
         .get(1)
         .map(|s| speeds(s))
         .unwrap_or_else(|| vec![[0.5, 0.25, 1.0]]);
-    let scale = number(&args, 2, "SCALE", Some(1.0)).unwrap_or(1.0);
-    let limit = number(&args, 3, "LIMIT", None);
+    let scale = number(&args, 2, "SCALE").unwrap_or(1.0);
+    let limit = number(&args, 3, "LIMIT");
     for v in speeds {
         let v = v.map(|c| c * scale);
         let t0 = std::time::Instant::now();

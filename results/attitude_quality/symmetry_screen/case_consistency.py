@@ -32,23 +32,8 @@ def dist(A,B,mirr):
         d+=l2([x-y for x,y in zip(ma,mb)])/s2
     return d/4
 gx=sorted(set(s[0] for s in models)); gy=sorted(set(s[1] for s in models)); gt=sorted(set(s[2] for s in models))
-axes=[gx,gy,gt]; bad=0; n=0
-for sp in models:
-    for ax in range(3):
-        g=axes[ax]; i=g.index(sp[ax])
-        if i+1<len(g):
-            nb=list(sp); nb[ax]=g[i+1]; nb=tuple(nb)
-            ds=dist(models[sp],models[nb],False); dm=dist(models[sp],models[nb],True)
-            n+=1
-            if dm<ds:
-                bad+=1; print('mirrored closer:',sp,'->',nb,'same %.2f mirrored %.2f'%(ds,dm))
-print(bad,'of',n,'neighbour pairs are closer mirrored')
-
-# Alignment as in plugins/src/case_alignment.rs (coefficient-space distance here).
-weights={}
-for b in blocks:
-    sp=tuple(float(x) for x in b[:b.index(')')].split(','))
-    weights[sp]=float(re.search(r'weight: ([0-9.e+-]+)', b).group(1))
+axes=[gx,gy,gt]
+# Every pair of grid neighbours once: (A, B, closer mirrored?, clarity of the preference).
 edges=[]
 for sp in models:
     for ax in range(3):
@@ -57,6 +42,14 @@ for sp in models:
             nb=list(sp); nb[ax]=g[i+1]; nb=tuple(nb)
             ds=dist(models[sp],models[nb],False); dm=dist(models[sp],models[nb],True)
             edges.append((sp,nb,dm<ds,abs(ds-dm)/(ds+dm)))
+            if dm<ds: print('mirrored closer:',sp,'->',nb,'same %.2f mirrored %.2f'%(ds,dm))
+print(sum(e[2] for e in edges),'of',len(edges),'neighbour pairs are closer mirrored')
+
+# Alignment as in plugins/src/case_alignment.rs (coefficient-space distance here).
+weights={}
+for b in blocks:
+    sp=tuple(float(x) for x in b[:b.index(')')].split(','))
+    weights[sp]=float(re.search(r'weight: ([0-9.e+-]+)', b).group(1))
 root=max(models,key=lambda s:weights[s]); flip={root:False}
 while True:
     best=None

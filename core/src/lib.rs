@@ -10,6 +10,7 @@
 //! leaning right), pitch about y (positive leaning forward); gait target
 //! `[v_x, v_y, v_θ]` normalised to [-1, 1].
 
+pub mod angle;
 pub mod command;
 pub mod config;
 pub mod config_patch;

@@ -33,10 +33,11 @@ use upright_core::{
 };
 
 use crate::com_estimator::{ComEstimate, ComEstimator, ComEstimatorConfig};
-use crate::ground_frame::{AttitudeSource, GroundFrame};
+use crate::ground_frame::AttitudeSource;
+use crate::ground_support::with_ground_support;
 use crate::instability_filter::{FilterRates, RecursiveFilter};
 use crate::margin_sigmoid::MarginSigmoid;
-use crate::support_estimate::{SupportConfig, SupportEstimate, estimate_support};
+use crate::support_estimate::{SupportConfig, SupportEstimate};
 use crate::support_polygon::SupportPolygon;
 
 /// The capture point of the linear inverted pendulum, m: `x + v · sqrt(z / g)` per
@@ -221,29 +222,30 @@ impl CapturePointIndicator {
         if !q.iter().all(|v| v.is_finite()) {
             return f64::NAN;
         }
-        let frame = GroundFrame::from_observation(obs);
-        self.state.attitude_source = Some(frame.source);
         let body = obs.body.unwrap_or_else(|| kin.body_in_trunk(q));
-        let soles = body.soles.map(|s| frame.pose(&s));
-        self.state.soles = soles.map(|s| [s.translation.x, s.translation.y]);
         let feet = if self.has_feet {
             obs.raw.feet.as_ref()
         } else {
             None
         };
-        let Some(support) = estimate_support(&soles, self.sole, feet, &self.cfg.support) else {
-            return f64::NAN;
-        };
-        let accel = if self.cfg.estimator.use_imu {
-            frame.linear_acceleration(&obs.raw.imu, self.cfg.estimator.gravity)
-        } else {
-            None
-        };
-        let com_trunk = body.com;
-        let Some(com) = self
-            .estimator
-            .update(&frame, com_trunk, &soles, &support, accel)
-        else {
+        let (estimator, state) = (&mut self.estimator, &mut self.state);
+        let (use_imu, gravity) = (self.cfg.estimator.use_imu, self.cfg.estimator.gravity);
+        let found =
+            with_ground_support(obs, &body.soles, self.sole, feet, &self.cfg.support, |g| {
+                let frame = &g.frame;
+                state.attitude_source = Some(frame.source);
+                state.soles = g.soles.map(|s| [s.translation.x, s.translation.y]);
+                let support = g.support.as_ref()?;
+                let accel = if use_imu {
+                    frame.linear_acceleration(&obs.raw.imu, gravity)
+                } else {
+                    None
+                };
+                let com = estimator.update(frame, body.com, &g.soles, support, accel)?;
+                state.support = *support;
+                Some(com)
+            });
+        let Some(com) = found else {
             return f64::NAN;
         };
         let z = match self.cfg.height {
@@ -256,10 +258,9 @@ impl CapturePointIndicator {
             [com.velocity.x, com.velocity.y],
             z,
             self.cfg.estimator.gravity,
-            &support.polygon,
+            &self.state.support.polygon,
         );
         self.state.com = com;
-        self.state.support = support;
         self.state.capture = capture;
         self.state.pendulum_height = z;
         self.state.valid = true;

@@ -42,6 +42,7 @@
 use nalgebra::{Isometry3, Rotation3, Vector3};
 use serde::{Deserialize, Serialize};
 use upright_core::FieldError;
+use upright_core::angle::wrap_angle as wrap;
 use upright_core::config::check;
 
 use crate::ground_frame::{GroundFrame, heading};
@@ -130,10 +131,6 @@ pub struct ComEstimator {
     prev_accel: Option<Vector3<f64>>,
     v_out: Option<Vector3<f64>>,
     estimate: ComEstimate,
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 fn rot_z(a: f64) -> Rotation3<f64> {

@@ -33,7 +33,7 @@
 //! missing or saturated gyro rate breaks the chain (the integral is wrong from there
 //! on); an estimate with `|b_k| > max_bias` is discarded.
 
-use std::f64::consts::{PI, TAU};
+use upright_core::angle::wrap_angle as wrap;
 
 /// Parameters of one axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,10 +85,6 @@ pub struct AxisFilter {
     previous: Option<(f64, f64, f64)>,
     windows_used: u64,
     last_window_bias: f64,
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(TAU) - PI
 }
 
 impl AxisFilter {

@@ -42,6 +42,7 @@ pub mod capture_point_oracle;
 pub mod com_estimator;
 pub mod estimation_error;
 pub mod ground_frame;
+pub mod ground_support;
 pub mod lipm_double;
 pub mod margin_sigmoid;
 pub mod support_estimate;

@@ -119,89 +119,11 @@ impl SupportEstimate {
 
 /// Estimates the support from the soles' poses in H (`[left, right]`), the sole size
 /// and the foot force readings (if the robot has them). Returns `None` if a pose or
-/// reading needed is not finite. Allocation-free.
-///
-/// A pure function of its arguments, remembered for the last arguments seen on each
-/// thread: the ZMP and capture-point indicators ask for the same support in the same
-/// tick, and the second gets the first's result (compared bit for bit, so the answer
-/// is always what [`estimate_support_uncached`] gives).
+/// reading needed is not finite. Allocation-free and a pure function of its
+/// arguments; [`crate::ground_support::with_ground_support`] remembers it, with the
+/// ground frame and the soles in H, for the ZMP and capture-point indicators of one
+/// tick.
 pub fn estimate_support(
-    soles: &[Isometry3<f64>; 2],
-    sole: SoleGeometry,
-    feet: Option<&[FootForceReading; 2]>,
-    cfg: &SupportConfig,
-) -> Option<SupportEstimate> {
-    let key = MemoKey::new(soles, sole, feet, cfg);
-    LAST.with(|cell| {
-        // Compared and written in place: the estimate is ~0.3 kB, and copying the
-        // memo out of and into a `Cell` cost ~1% of the pipeline's instructions.
-        let Ok(mut last) = cell.try_borrow_mut() else {
-            return estimate_support_uncached(soles, sole, feet, cfg);
-        };
-        if last.0.as_ref() != Some(&key) {
-            last.1 = estimate_support_uncached(soles, sole, feet, cfg);
-            last.0 = Some(key);
-        }
-        last.1
-    })
-}
-
-/// The bits of every argument of [`estimate_support`].
-#[derive(Clone, Copy, PartialEq, Eq)]
-struct MemoKey([u64; 26]);
-
-impl MemoKey {
-    fn new(
-        soles: &[Isometry3<f64>; 2],
-        sole: SoleGeometry,
-        feet: Option<&[FootForceReading; 2]>,
-        cfg: &SupportConfig,
-    ) -> Self {
-        // Destructured, so that a new field cannot be forgotten here.
-        let SoleGeometry { length, width } = sole;
-        let SupportConfig {
-            contact_force,
-            contact_fraction,
-            ground_tolerance,
-            use_foot_sensors,
-        } = *cfg;
-        let mut k = [0u64; 26];
-        let mut i = 0;
-        let mut put = |v: f64| {
-            k[i] = v.to_bits();
-            i += 1;
-        };
-        for s in soles {
-            s.translation.vector.iter().for_each(|&v| put(v));
-            s.rotation.coords.iter().for_each(|&v| put(v));
-        }
-        put(length);
-        put(width);
-        for f in feet.map_or([FootForceReading::default(); 2], |f| *f) {
-            let FootForceReading {
-                normal_force,
-                cop_x,
-                cop_y,
-            } = f;
-            put(normal_force);
-            put(cop_x);
-            put(cop_y);
-        }
-        put(contact_force);
-        put(contact_fraction);
-        put(ground_tolerance);
-        k[25] = u64::from(feet.is_some()) | (u64::from(use_foot_sensors) << 1);
-        Self(k)
-    }
-}
-
-thread_local! {
-    static LAST: std::cell::RefCell<(Option<MemoKey>, Option<SupportEstimate>)> =
-        const { std::cell::RefCell::new((None, None)) };
-}
-
-/// [`estimate_support`] without the memory of the last call.
-pub fn estimate_support_uncached(
     soles: &[Isometry3<f64>; 2],
     sole: SoleGeometry,
     feet: Option<&[FootForceReading; 2]>,
@@ -413,56 +335,5 @@ mod tests {
             c.validate_with_prefix("").expect_err("zero").field,
             "ground_tolerance"
         );
-    }
-
-    /// The remembered answer is always the uncached one, whatever the order of calls
-    /// (configs, force readings and poses changing between them).
-    #[test]
-    fn memo_gives_the_uncached_answer() {
-        let feet_a = [
-            FootForceReading {
-                normal_force: 12.0,
-                cop_x: 0.01,
-                cop_y: 0.0,
-            },
-            FootForceReading {
-                normal_force: 0.5,
-                ..FootForceReading::default()
-            },
-        ];
-        let feet_b = [feet_a[1], feet_a[0]];
-        let cfg_a = SupportConfig::default();
-        let cfg_b = SupportConfig {
-            use_foot_sensors: false,
-            ..SupportConfig::default()
-        };
-        let cfg_c = SupportConfig {
-            ground_tolerance: 0.02,
-            ..SupportConfig::default()
-        };
-        let mut calls = 0;
-        for step in 0..40 {
-            let z = -0.3 + 0.001 * f64::from(step % 7);
-            let soles = [
-                sole_at(0.0, 0.05, -0.3, 0.0),
-                sole_at(
-                    0.02 * f64::from(step % 3),
-                    -0.05,
-                    z,
-                    0.05 * f64::from(step % 5),
-                ),
-            ];
-            for cfg in [&cfg_a, &cfg_b, &cfg_a, &cfg_c] {
-                for feet in [Some(&feet_a), Some(&feet_b), None, Some(&feet_a)] {
-                    for _ in 0..2 {
-                        let memo = estimate_support(&soles, SOLE, feet, cfg);
-                        let fresh = estimate_support_uncached(&soles, SOLE, feet, cfg);
-                        assert_eq!(memo, fresh, "step {step} cfg {cfg:?} feet {feet:?}");
-                        calls += 1;
-                    }
-                }
-            }
-        }
-        assert_eq!(calls, 40 * 4 * 4 * 2);
     }
 }

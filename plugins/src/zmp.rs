@@ -29,10 +29,10 @@ use upright_core::{
     Observation, PluginError, PluginFactory, PluginRegistration, SoleGeometry,
 };
 
-use crate::ground_frame::GroundFrame;
+use crate::ground_support::with_ground_support;
 use crate::instability_filter::{FilterRates, RecursiveFilter};
 use crate::margin_sigmoid::MarginSigmoid;
-use crate::support_estimate::{SupportConfig, SupportEstimate, estimate_support};
+use crate::support_estimate::{SupportConfig, SupportEstimate};
 
 /// Config of `zmp`. The sigmoid defaults are ours (the paper swept them and gives no
 /// values): τ' = ½ when the CoP is 1 mm inside the border, 0.56 on it, 0.10 at 1 cm.
@@ -210,21 +210,30 @@ impl ZmpIndicator {
         if !q.iter().all(|v| v.is_finite()) {
             return f64::NAN;
         }
-        let frame = GroundFrame::from_observation(obs);
         let soles_trunk = obs.body.map_or_else(|| kin.soles_in_trunk(q), |b| b.soles);
-        let soles = soles_trunk.map(|s| frame.pose(&s));
-        let Some(support) = estimate_support(&soles, self.sole, Some(feet), &self.cfg.support)
-        else {
+        let (sole, contact_force) = (self.sole, self.cfg.support.contact_force.max(1e-9));
+        let state = &mut self.state;
+        let found = with_ground_support(
+            obs,
+            &soles_trunk,
+            sole,
+            Some(feet),
+            &self.cfg.support,
+            |g| {
+                let support = g.support.as_ref()?;
+                state.support = *support;
+                let cop = combined_cop(&g.soles, feet, contact_force);
+                state.cop = cop;
+                Some(cop.map(|c| support.polygon.signed_distance(c)))
+            },
+        );
+        let Some(distance) = found else {
             return f64::NAN;
         };
-        self.state.support = support;
-        let cop = combined_cop(&soles, feet, self.cfg.support.contact_force.max(1e-9));
-        self.state.cop = cop;
-        match cop {
-            Some(c) => {
+        match distance {
+            Some(d) => {
                 self.loaded_once = true;
                 self.unloaded_for = 0.0;
-                let d = support.polygon.signed_distance(c);
                 self.state.distance = d;
                 self.sigmoid.eval(d)
             }

@@ -23,8 +23,9 @@
 //! between the two surrounding samples (the gait phase is interpolated across its
 //! wrap). A log sampled at the control rate is replayed sample for sample.
 
-use std::f64::consts::{PI, TAU};
+use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
+use upright_core::angle::wrap_angle as wrap_phase;
 
 use serde::{Deserialize, Serialize};
 use upright_core::config::{ConfigError, Validate};
@@ -351,10 +352,6 @@ impl CsvLog {
         }
         Ok(Self { samples, has_feet })
     }
-}
-
-fn wrap_phase(p: f64) -> f64 {
-    (p + PI).rem_euclid(TAU) - PI
 }
 
 fn lerp(a: f64, b: f64, u: f64) -> f64 {

@@ -29,6 +29,7 @@
 //! its first swing.
 
 use std::f64::consts::{PI, TAU};
+use upright_core::angle::wrap_angle as wrap;
 
 use serde::{Deserialize, Serialize};
 use upright_core::{GaitReading, MotionCommand, StepTarget};
@@ -467,10 +468,6 @@ pub fn limit_combined_speed(target: [f64; 3], limit: f64) -> [f64; 3] {
     } else {
         target
     }
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + PI).rem_euclid(TAU) - PI
 }
 
 fn sub(a: &LegInterface, b: &LegInterface) -> LegInterface {

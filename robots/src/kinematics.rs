@@ -3,7 +3,7 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
 use crate::error::RobotsError;
@@ -245,7 +245,7 @@ impl KinematicTree {
             Some(t) => t.half_sin_cos(angle),
             None => (angle / 2.0).sin_cos(),
         };
-        let joint_frame = parent * l.origin;
+        let joint_frame = joint_frame(parent, &l.origin);
         // `joint_frame * Isometry(0, R)` without rotating the zero translation: the
         // same numbers, one vector rotation less.
         Isometry3::from_parts(
@@ -322,6 +322,24 @@ impl KinematicTree {
     /// Index of a link by name.
     pub fn link_index(&self, name: &str) -> Option<usize> {
         self.links.iter().position(|l| l.name == name)
+    }
+}
+
+/// `parent * origin`, the joint's frame at zero angle in the trunk frame, skipping the
+/// quaternion product when `origin` has no rotation (most joints of Jupp's URDF): the
+/// product with the identity gives `parent`'s rotation back (up to the sign of a zero
+/// component), so the numbers are the same.
+#[inline]
+pub fn joint_frame(parent: &Isometry3<f64>, origin: &Isometry3<f64>) -> Isometry3<f64> {
+    if origin.rotation.coords == UnitQuaternion::<f64>::identity().coords {
+        Isometry3::from_parts(
+            Translation3::from(
+                parent.translation.vector + parent.rotation * origin.translation.vector,
+            ),
+            parent.rotation,
+        )
+    } else {
+        parent * origin
     }
 }
 
@@ -491,6 +509,47 @@ mod tests {
                         "axis {axis:?} angle {angle} q {q:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// The joint frame skips the rotation product only for an origin without rotation,
+    /// and gives the generic product's numbers (compared as numbers: the identity
+    /// product may turn a `-0.0` into `0.0`), for random parents and every origin of
+    /// Jupp's tree plus a rotated one.
+    #[test]
+    fn joint_frame_equals_the_generic_product() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let mut uniform = |a: f64, b: f64| Uniform::new(a, b).expect("range").sample(&mut rng);
+        use crate::jupp_description::{JUPP_RON, JUPP_URDF, parse_urdf};
+        let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+        let urdf = parse_urdf(JUPP_URDF, "jupp.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "jupp.urdf").expect("tree");
+        let mut origins: Vec<Isometry3<f64>> = tree.links.iter().map(|l| l.origin).collect();
+        origins.push(Isometry3::new(
+            Vector3::new(0.01, -0.02, 0.03),
+            Vector3::new(0.2, -0.1, 0.3),
+        ));
+        assert!(
+            origins
+                .iter()
+                .any(|o| o.rotation.coords == UnitQuaternion::<f64>::identity().coords),
+            "the fast path is exercised"
+        );
+        for _ in 0..2_000 {
+            let parent = Isometry3::from_parts(
+                Translation3::new(uniform(-0.5, 0.5), uniform(-0.5, 0.5), uniform(-0.5, 0.5)),
+                UnitQuaternion::from_euler_angles(
+                    uniform(-3.2, 3.2),
+                    uniform(-1.6, 1.6),
+                    uniform(-3.2, 3.2),
+                ),
+            );
+            for o in &origins {
+                let fast = joint_frame(&parent, o);
+                let generic = parent * o;
+                assert_eq!(fast.translation.vector, generic.translation.vector, "{o:?}");
+                assert_eq!(fast.rotation.coords, generic.rotation.coords, "{o:?}");
             }
         }
     }

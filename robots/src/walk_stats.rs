@@ -1,6 +1,7 @@
 //! Measurement helpers: walk a robot under a command schedule and summarise what it
 //! did (falls, speeds reached in the body frame, trunk sway per gait period).
 
+use upright_core::angle::wrap_angle as wrap;
 use upright_core::{MotionCommand, Robot, RobotError};
 
 use crate::JuppRobot;
@@ -138,10 +139,6 @@ pub fn walk(
     st.roll_spread = spread(0);
     st.pitch_spread = spread(1);
     Ok(st)
-}
-
-fn wrap(a: f64) -> f64 {
-    (a + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
 }
 
 /// Mean and (sample) standard deviation.

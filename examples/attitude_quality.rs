@@ -19,7 +19,8 @@
 //!   --robot RON          jupp config, e.g. "(noise: false)"
 //!   --fusion RON         attitude_fusion config, e.g. "(yaw_rate_from_gait: false)"
 //!   --indicator FIELDS   more attitude config fields, e.g. "a: 3.5"
-//!   --csv FILE           also write the table as CSV
+//!   --csv FILE           also write the table as CSV (each row as its speed
+//!                        finishes, rewritten in speed order at the end)
 //! ```
 //!
 //! The closing measurement of issue 4 is
@@ -103,6 +104,82 @@ fn deg(x: f64) -> f64 {
     x.to_degrees()
 }
 
+const TABLE_HEADER: &str = "  v_x    v_y    v_th | fell | FA %   mean τ  max τ | RMS roll pitch ° | mean err roll pitch ° | mean δ: φl   φ̇l    φs    φ̇s  | rms δ: φl  φ̇l   φs   φ̇s | yaw rad/s | acc err r p ° | bias r p °/s | mirr %";
+
+const CSV_HEADER: &str = "v_x,v_y,v_theta,fell_at_s,ticks,false_alarm_pct,mean_tau,max_tau,rms_roll_deg,rms_pitch_deg,mean_roll_err_deg,mean_pitch_err_deg,mean_delta_roll,mean_delta_roll_rate,mean_delta_pitch,mean_delta_pitch_rate,rms_delta_roll,rms_delta_roll_rate,rms_delta_pitch,rms_delta_pitch_rate,true_yaw_rate,mean_roll_deg,mean_pitch_deg,mean_accel_roll_err_deg,mean_accel_pitch_err_deg,mean_roll_bias,mean_pitch_bias,mirrored_pct";
+
+/// One line of the printed table.
+fn table_row(v: [f64; 3], r: &Result<SpeedQuality, String>) -> String {
+    let q = match r {
+        Err(e) => return format!("{:+.3} {:+.3} {:+.3} | error: {e}", v[0], v[1], v[2]),
+        Ok(q) => q,
+    };
+    format!(
+        "{:+.3} {:+.3} {:+.3} | {:>4} | {:5.2} {:6.3} {:6.3} | {:5.2} {:5.2}      | {:+5.2} {:+5.2}           | {:+5.2} {:+5.2} {:+5.2} {:+5.2} | {:4.2} {:4.2} {:4.2} {:4.2} | {:+.3}    | {:+5.2} {:+5.2}   | {:+5.2} {:+5.2}  | {:5.1}",
+        v[0],
+        v[1],
+        v[2],
+        q.fell_at.map_or("-".to_string(), |t| format!("{t:.0}")),
+        100.0 * q.false_alarm_rate(),
+        q.mean_tau,
+        q.max_tau,
+        deg(q.rms_error[0]),
+        deg(q.rms_error[1]),
+        deg(q.mean_error[0]),
+        deg(q.mean_error[1]),
+        q.mean_delta[0],
+        q.mean_delta[1],
+        q.mean_delta[2],
+        q.mean_delta[3],
+        q.rms_delta[0],
+        q.rms_delta[1],
+        q.rms_delta[2],
+        q.rms_delta[3],
+        q.true_yaw_rate,
+        deg(q.mean_accel_error[0]),
+        deg(q.mean_accel_error[1]),
+        deg(q.mean_bias[0]),
+        deg(q.mean_bias[1]),
+        100.0 * q.mirrored_share,
+    )
+}
+
+/// One CSV row (columns of [`CSV_HEADER`]).
+fn csv_row(v: [f64; 3], q: &SpeedQuality) -> String {
+    let f = |x: f64| format!("{x}");
+    [
+        f(v[0]),
+        f(v[1]),
+        f(v[2]),
+        q.fell_at.map_or(String::new(), f),
+        q.ticks.to_string(),
+        f(100.0 * q.false_alarm_rate()),
+        f(q.mean_tau),
+        f(q.max_tau),
+        f(deg(q.rms_error[0])),
+        f(deg(q.rms_error[1])),
+        f(deg(q.mean_error[0])),
+        f(deg(q.mean_error[1])),
+        f(q.mean_delta[0]),
+        f(q.mean_delta[1]),
+        f(q.mean_delta[2]),
+        f(q.mean_delta[3]),
+        f(q.rms_delta[0]),
+        f(q.rms_delta[1]),
+        f(q.rms_delta[2]),
+        f(q.rms_delta[3]),
+        f(q.true_yaw_rate),
+        f(deg(q.mean_truth[0])),
+        f(deg(q.mean_truth[1])),
+        f(deg(q.mean_accel_error[0])),
+        f(deg(q.mean_accel_error[1])),
+        f(q.mean_bias[0]),
+        f(q.mean_bias[1]),
+        f(100.0 * q.mirrored_share),
+    ]
+    .join(",")
+}
+
 fn main() {
     let args = Args::parse();
     let speeds = match parse_speeds(&args.speeds) {
@@ -146,7 +223,23 @@ fn main() {
         measure_s,
         args.threads
     );
-    let done = std::sync::atomic::AtomicUsize::new(0);
+    println!("{TABLE_HEADER}");
+    // Each finished speed is printed and appended to the CSV at once (in the order
+    // they finish), so that an interrupted run keeps what it measured; at the end the
+    // CSV is rewritten in speed order.
+    let partial = match &args.csv {
+        Some(path) => match std::fs::File::create(path)
+            .and_then(|mut f| writeln!(f, "{CSV_HEADER}").map(|()| f))
+        {
+            Ok(f) => Some(f),
+            Err(e) => {
+                eprintln!("error: {}: {e}", path.display());
+                std::process::exit(1);
+            }
+        },
+        None => None,
+    };
+    let sink = std::sync::Mutex::new((0usize, partial));
     let results: Vec<Result<SpeedQuality, String>> = pool.install(|| {
         speeds
             .par_iter()
@@ -154,9 +247,20 @@ fn main() {
             .map(|(k, &v)| {
                 let r =
                     measure_speed(v, args.noise_seed + k as u64, &opts).map_err(|e| e.to_string());
-                let n = done.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
+                let mut guard = sink
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                let (done, file) = &mut *guard;
+                *done += 1;
+                println!("{}", table_row(v, &r));
+                if let (Some(f), Ok(q)) = (file.as_mut(), &r) {
+                    let written = writeln!(f, "{}", csv_row(v, q)).and_then(|()| f.flush());
+                    if let Err(e) = written {
+                        eprintln!("warning: CSV row of {v:?} not written: {e}");
+                    }
+                }
                 eprintln!(
-                    "  [{n}/{}] {v:?} done ({:.0} s wall)",
+                    "  [{done}/{}] {v:?} done ({:.0} s wall)",
                     speeds.len(),
                     started.elapsed().as_secs_f64()
                 );
@@ -164,21 +268,13 @@ fn main() {
             })
             .collect()
     });
-    let header = "v_x,v_y,v_theta,fell_at_s,ticks,false_alarm_pct,mean_tau,max_tau,rms_roll_deg,rms_pitch_deg,mean_roll_err_deg,mean_pitch_err_deg,mean_delta_roll,mean_delta_roll_rate,mean_delta_pitch,mean_delta_pitch_rate,rms_delta_roll,rms_delta_roll_rate,rms_delta_pitch,rms_delta_pitch_rate,true_yaw_rate,mean_roll_deg,mean_pitch_deg,mean_accel_roll_err_deg,mean_accel_pitch_err_deg,mean_roll_bias,mean_pitch_bias,mirrored_pct";
-    println!(
-        "  v_x    v_y    v_th | fell | FA %   mean τ  max τ | RMS roll pitch ° | mean err roll pitch ° | mean δ: φl   φ̇l    φs    φ̇s  | rms δ: φl  φ̇l   φs   φ̇s | yaw rad/s | acc err r p ° | bias r p °/s | mirr %"
-    );
-    let mut csv = String::from(header);
-    csv.push('\n');
+    let mut csv = format!("{CSV_HEADER}\n");
     let mut worst: Option<(f64, [f64; 3])> = None;
     let (mut over, mut failed, mut fell) = (0, 0, 0);
     let (mut sum_rms, mut n_rms) = ([0.0f64; 2], 0.0f64);
     for (v, r) in speeds.iter().zip(&results) {
         match r {
-            Err(e) => {
-                failed += 1;
-                println!("{:+.3} {:+.3} {:+.3} | error: {e}", v[0], v[1], v[2]);
-            }
+            Err(_) => failed += 1,
             Ok(q) => {
                 let fa = 100.0 * q.false_alarm_rate();
                 if q.fell_at.is_some() {
@@ -193,66 +289,7 @@ fn main() {
                 sum_rms[0] += deg(q.rms_error[0]);
                 sum_rms[1] += deg(q.rms_error[1]);
                 n_rms += 1.0;
-                println!(
-                    "{:+.3} {:+.3} {:+.3} | {:>4} | {:5.2} {:6.3} {:6.3} | {:5.2} {:5.2}      | {:+5.2} {:+5.2}           | {:+5.2} {:+5.2} {:+5.2} {:+5.2} | {:4.2} {:4.2} {:4.2} {:4.2} | {:+.3}    | {:+5.2} {:+5.2}   | {:+5.2} {:+5.2}  | {:5.1}",
-                    v[0],
-                    v[1],
-                    v[2],
-                    q.fell_at.map_or("-".to_string(), |t| format!("{t:.0}")),
-                    fa,
-                    q.mean_tau,
-                    q.max_tau,
-                    deg(q.rms_error[0]),
-                    deg(q.rms_error[1]),
-                    deg(q.mean_error[0]),
-                    deg(q.mean_error[1]),
-                    q.mean_delta[0],
-                    q.mean_delta[1],
-                    q.mean_delta[2],
-                    q.mean_delta[3],
-                    q.rms_delta[0],
-                    q.rms_delta[1],
-                    q.rms_delta[2],
-                    q.rms_delta[3],
-                    q.true_yaw_rate,
-                    deg(q.mean_accel_error[0]),
-                    deg(q.mean_accel_error[1]),
-                    deg(q.mean_bias[0]),
-                    deg(q.mean_bias[1]),
-                    100.0 * q.mirrored_share,
-                );
-                let f = |x: f64| format!("{x}");
-                let row = [
-                    f(v[0]),
-                    f(v[1]),
-                    f(v[2]),
-                    q.fell_at.map_or(String::new(), f),
-                    q.ticks.to_string(),
-                    f(fa),
-                    f(q.mean_tau),
-                    f(q.max_tau),
-                    f(deg(q.rms_error[0])),
-                    f(deg(q.rms_error[1])),
-                    f(deg(q.mean_error[0])),
-                    f(deg(q.mean_error[1])),
-                    f(q.mean_delta[0]),
-                    f(q.mean_delta[1]),
-                    f(q.mean_delta[2]),
-                    f(q.mean_delta[3]),
-                    f(q.rms_delta[0]),
-                    f(q.rms_delta[1]),
-                    f(q.rms_delta[2]),
-                    f(q.rms_delta[3]),
-                    f(q.true_yaw_rate),
-                    f(deg(q.mean_truth[0])),
-                    f(deg(q.mean_truth[1])),
-                    f(deg(q.mean_accel_error[0])),
-                    f(deg(q.mean_accel_error[1])),
-                    f(q.mean_bias[0]),
-                    f(q.mean_bias[1]),
-                    f(100.0 * q.mirrored_share),
-                ];
-                csv.push_str(&row.join(","));
+                csv.push_str(&csv_row(*v, q));
                 csv.push('\n');
             }
         }
@@ -266,7 +303,9 @@ fn main() {
         started.elapsed().as_secs_f64()
     );
     if let Some(path) = &args.csv {
-        let written = std::fs::File::create(path).and_then(|mut f| f.write_all(csv.as_bytes()));
+        let tmp = path.with_extension("csv.tmp");
+        let written =
+            std::fs::write(&tmp, csv.as_bytes()).and_then(|()| std::fs::rename(&tmp, path));
         if let Err(e) = written {
             eprintln!("error: {}: {e}", path.display());
             std::process::exit(1);

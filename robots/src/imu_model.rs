@@ -39,6 +39,24 @@ pub struct AxisNoise {
     pub resolution: f64,
 }
 
+/// How the reading of a control tick is taken from the band-limited sensor signal.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum ImuSampling {
+    /// The filtered value at the end of the tick (default). With the default
+    /// bandwidths (50 and 40 Hz) above half the control rate (41.7 Hz at 12 ms), what
+    /// the physics does in step with the control tick (the servos get new targets
+    /// every tick) is aliased into the readings' mean: walking in a turn, the
+    /// accelerometer's mean roll is 1.2–1.9° off the true tilt
+    /// (`cargo run -p upright-robots --release --example imu_probe`).
+    #[default]
+    Last,
+    /// The mean of the filtered values over the tick's physics steps, as a driver
+    /// that oversamples and averages: a box filter over the control period, whose
+    /// zeros at the control rate and its harmonics remove what is in step with the
+    /// tick.
+    TickMean,
+}
+
 /// Parameters of the trunk IMU.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -47,6 +65,8 @@ pub struct ImuParams {
     pub accel: AxisNoise,
     /// Gyro axes (roll, pitch; and yaw if enabled), rad/s.
     pub gyro: AxisNoise,
+    /// How a control tick's reading is taken (default [`ImuSampling::Last`]).
+    pub sampling: ImuSampling,
 }
 
 impl Default for ImuParams {
@@ -68,6 +88,7 @@ impl Default for ImuParams {
                 bias_drift: 0.05f64.to_radians(),
                 resolution: 600f64.to_radians() / 1024.0,
             },
+            sampling: ImuSampling::Last,
         }
     }
 }
@@ -110,6 +131,11 @@ pub struct ImuModel {
     accel_bias: [f64; 3],
     gyro_bias: [f64; 3],
     initialised: bool,
+    /// Sums of the filtered values since the last sample and their count, for
+    /// [`ImuSampling::TickMean`].
+    accel_sum: [f64; 3],
+    gyro_sum: [f64; 3],
+    summed: u32,
 }
 
 impl ImuModel {
@@ -125,6 +151,9 @@ impl ImuModel {
             accel_bias: [0.0; 3],
             gyro_bias: [0.0; 3],
             initialised: false,
+            accel_sum: [0.0; 3],
+            gyro_sum: [0.0; 3],
+            summed: 0,
         };
         m.draw_biases();
         m
@@ -162,19 +191,41 @@ impl ImuModel {
             self.accel_f = specific_force;
             self.gyro_f = rate;
             self.initialised = true;
-            return;
+        } else {
+            let ka = 1.0 - (-std::f64::consts::TAU * self.params.accel.bandwidth_hz * dt).exp();
+            let kg = 1.0 - (-std::f64::consts::TAU * self.params.gyro.bandwidth_hz * dt).exp();
+            for i in 0..3 {
+                self.accel_f[i] += ka * (specific_force[i] - self.accel_f[i]);
+                self.gyro_f[i] += kg * (rate[i] - self.gyro_f[i]);
+            }
         }
-        let ka = 1.0 - (-std::f64::consts::TAU * self.params.accel.bandwidth_hz * dt).exp();
-        let kg = 1.0 - (-std::f64::consts::TAU * self.params.gyro.bandwidth_hz * dt).exp();
-        for i in 0..3 {
-            self.accel_f[i] += ka * (specific_force[i] - self.accel_f[i]);
-            self.gyro_f[i] += kg * (rate[i] - self.gyro_f[i]);
+        if self.params.sampling == ImuSampling::TickMean {
+            for i in 0..3 {
+                self.accel_sum[i] += self.accel_f[i];
+                self.gyro_sum[i] += self.gyro_f[i];
+            }
+            self.summed += 1;
         }
+    }
+
+    /// The band-limited true values a sample is taken from (see [`ImuSampling`]);
+    /// resets the tick's sums.
+    fn sampled_values(&mut self) -> ([f64; 3], [f64; 3]) {
+        if self.params.sampling == ImuSampling::Last || self.summed == 0 {
+            return (self.accel_f, self.gyro_f);
+        }
+        let n = f64::from(self.summed);
+        let out = (self.accel_sum.map(|v| v / n), self.gyro_sum.map(|v| v / n));
+        self.accel_sum = [0.0; 3];
+        self.gyro_sum = [0.0; 3];
+        self.summed = 0;
+        out
     }
 
     /// Samples the sensor at the end of a control tick of `dt` seconds (the bias
     /// random walk advances by `dt`). `z_axes` adds the accelerometer z and yaw gyro.
     pub fn sample(&mut self, dt: f64, z_axes: bool) -> ImuReading {
+        let (accel_f, gyro_f) = self.sampled_values();
         let mut a = [0.0; 3];
         let mut g = [0.0; 3];
         for i in 0..3 {
@@ -183,11 +234,11 @@ impl ImuModel {
                 self.accel_bias[i] += self.params.accel.bias_drift * dt.sqrt() * da;
                 self.gyro_bias[i] += self.params.gyro.bias_drift * dt.sqrt() * dg;
                 let (na, ng) = (self.normal(), self.normal());
-                a[i] = self.accel_f[i] + self.accel_bias[i] + self.params.accel.noise * na;
-                g[i] = self.gyro_f[i] + self.gyro_bias[i] + self.params.gyro.noise * ng;
+                a[i] = accel_f[i] + self.accel_bias[i] + self.params.accel.noise * na;
+                g[i] = gyro_f[i] + self.gyro_bias[i] + self.params.gyro.noise * ng;
             } else {
-                a[i] = self.accel_f[i];
-                g[i] = self.gyro_f[i];
+                a[i] = accel_f[i];
+                g[i] = gyro_f[i];
             }
             a[i] = finish(a[i], &self.params.accel, self.noisy);
             g[i] = finish(g[i], &self.params.gyro, self.noisy);
@@ -223,6 +274,45 @@ mod tests {
         let r = m.sample(0.012, true);
         assert_eq!(r.accel_z, Some(9.81));
         assert!((r.gyro_pitch - 300f64.to_radians()).abs() < 1e-12);
+    }
+
+    /// A disturbance in step with the control tick (a 1 m/s² sawtooth over each 12 ms
+    /// tick, mean zero) biases the last-value sample but not the tick mean; a constant
+    /// reads the same either way.
+    #[test]
+    fn tick_mean_removes_what_is_in_step_with_the_tick() {
+        let mean_reading = |sampling: ImuSampling, offset: f64| {
+            let params = ImuParams {
+                sampling,
+                ..ImuParams::default()
+            };
+            let mut m = ImuModel::new(params, false, 1);
+            let (mut sum, mut n) = (0.0, 0.0);
+            for tick in 0..500 {
+                for k in 0..12 {
+                    let saw = (f64::from(k) - 5.5) / 5.5;
+                    m.filter([offset + saw, 0.0, 9.81], [0.0; 3], 0.001);
+                }
+                let r = m.sample(0.012, false);
+                if tick >= 100 {
+                    sum += r.accel_x;
+                    n += 1.0;
+                }
+            }
+            sum / n
+        };
+        let last = mean_reading(ImuSampling::Last, 0.0);
+        let tick_mean = mean_reading(ImuSampling::TickMean, 0.0);
+        assert!(
+            last > 0.3,
+            "last-value sampling aliases the sawtooth: {last}"
+        );
+        assert!(
+            tick_mean.abs() < 0.05,
+            "the tick mean does not: {tick_mean}"
+        );
+        let steady = mean_reading(ImuSampling::TickMean, 2.0) - tick_mean;
+        assert!((steady - 2.0).abs() < 1e-9, "{steady}");
     }
 
     #[test]

@@ -14,11 +14,16 @@
 //! three add up to the true specific force there; the reading also passes the
 //! sensor's low-pass filter, which keeps the mean.
 //!
-//! `cargo run -p upright-robots --release --example imu_probe -- SECONDS "x,y,t;x,y,t"`
+//! `cargo run -p upright-robots --release --example imu_probe -- SECONDS "x,y,t;x,y,t" [SAMPLING]`
+//!
+//! SAMPLING is `last` (default, the embedded description's) or `tick-mean` (see
+//! `ImuSampling`).
 
 use nalgebra::Vector3;
 use upright_core::{MotionCommand, Robot};
-use upright_robots::{JuppOptions, JuppRobot};
+use upright_robots::imu_model::ImuSampling;
+use upright_robots::jupp_description::{JUPP_RON, JUPP_URDF};
+use upright_robots::{JuppDescription, JuppOptions, JuppRobot};
 
 fn fail(msg: &str) -> ! {
     eprintln!("imu_probe: {msg}");
@@ -68,6 +73,14 @@ fn main() {
     let list = args
         .get(1)
         .unwrap_or_else(|| fail("argument 2: speeds \"x,y,t;x,y,t\""));
+    let sampling = match args.get(2).map(String::as_str) {
+        None | Some("last") => ImuSampling::Last,
+        Some("tick-mean") => ImuSampling::TickMean,
+        Some(other) => fail(&format!(
+            "argument 3 (SAMPLING): {other:?} is neither `last` nor `tick-mean`"
+        )),
+    };
+    println!("IMU sampling: {sampling:?}");
     println!(
         "command              | mean specific force y (left) [m/s²]: read = tilt + vertical + horizontal (rebuilt) | same for x (forward)"
     );
@@ -76,7 +89,10 @@ fn main() {
             noise: false,
             ..JuppOptions::default()
         };
-        let mut r = JuppRobot::default_robot(opts)
+        let mut desc = JuppDescription::parse(JUPP_RON, "<embedded jupp.ron>")
+            .unwrap_or_else(|e| fail(&format!("the embedded description: {e}")));
+        desc.imu.sampling = sampling;
+        let mut r = JuppRobot::new(desc, JUPP_URDF, "<embedded jupp.urdf>", opts)
             .unwrap_or_else(|e| fail(&format!("building the robot: {e}")));
         let g = -f64::from(r.world().gravity.z);
         let dt = 0.012;

@@ -21,8 +21,8 @@
 //! different noise realisation of the same robot. A measurement depends only on its
 //! arguments, not on which thread runs it.
 
-use std::f64::consts::{PI, TAU};
 use std::path::{Path, PathBuf};
+use upright_core::angle::wrap_angle;
 
 use upright_core::{Run, Scenario};
 
@@ -290,7 +290,7 @@ pub fn measure_speed(
                 last_yaw = truth.trunk_yaw;
             }
             Some(_) => {
-                let d = (truth.trunk_yaw - last_yaw + PI).rem_euclid(TAU) - PI;
+                let d = wrap_angle(truth.trunk_yaw - last_yaw);
                 yaw_unwrapped += d;
                 last_yaw = truth.trunk_yaw;
             }

@@ -205,7 +205,7 @@ impl Robot for SyntheticRobot {
             if next >= PI {
                 self.period += 1;
             }
-            self.phase = (next + PI).rem_euclid(TAU) - PI;
+            self.phase = crate::angle::wrap_angle(next);
         }
         // Pendulum per plane, integrated in 10 substeps (semi-implicit Euler).
         let w2 = G / self.cfg.length;

@@ -492,7 +492,7 @@ mod tests {
             if next >= PI {
                 period += 1;
             }
-            phase = (next + PI).rem_euclid(TAU) - PI;
+            phase = upright_core::angle::wrap_angle(next);
         }
         // One whole period (1/1.75 s = 48 ticks) of rates only, then the model.
         let k = periodic_from.expect("periodic model applied");

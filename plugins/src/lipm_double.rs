@@ -19,6 +19,7 @@
 
 use std::f64::consts::{PI, TAU};
 use std::sync::Arc;
+use upright_core::angle::wrap_angle;
 
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use upright_core::{
@@ -228,7 +229,7 @@ impl LipmDouble {
             PI / 2.0
         };
         let th = base + PI * s;
-        (th + PI).rem_euclid(TAU) - PI
+        wrap_angle(th)
     }
 
     /// Where the swing foot lands: from the DCM at the end of this step.

@@ -85,18 +85,7 @@ fn parse_speeds(s: &str) -> Result<Vec<[f64; 3]>, String> {
             v.extend(between_speeds());
             Ok(v)
         }
-        list => list
-            .split(';')
-            .filter(|p| !p.trim().is_empty())
-            .map(|p| {
-                let xs: Vec<f64> = p
-                    .split(',')
-                    .map(|x| x.trim().parse::<f64>())
-                    .collect::<Result<_, _>>()
-                    .map_err(|e| format!("speed `{p}`: {e}"))?;
-                <[f64; 3]>::try_from(xs).map_err(|_| format!("speed `{p}`: need 3 numbers"))
-            })
-            .collect(),
+        list => upright_core::command::parse_gait_targets(list),
     }
 }
 

@@ -256,18 +256,11 @@ fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
 }
 
 fn parse_speed(s: &str) -> Result<[f64; 3], String> {
-    let v: Vec<f64> = s
-        .split(',')
-        .map(|x| {
-            x.trim()
-                .parse::<f64>()
-                .map_err(|_| format!("{x:?} is not a number"))
-        })
-        .collect::<Result<_, _>>()?;
-    match v.as_slice() {
-        [a, b, c] if v.iter().all(|x| x.is_finite() && x.abs() <= 1.0) => Ok([*a, *b, *c]),
-        [_, _, _] => Err("each component must lie in [-1, 1]".into()),
-        _ => Err(format!("expected three numbers vx,vy,vθ, got {}", v.len())),
+    let v = upright_core::command::parse_gait_target(s)?;
+    if v.iter().all(|x| x.abs() <= 1.0) {
+        Ok(v)
+    } else {
+        Err("each component must lie in [-1, 1]".into())
     }
 }
 

@@ -11,6 +11,38 @@ use serde::{Deserialize, Serialize};
 /// `(0, 0.5, 0)` is our `[0.5, 0, 0]`.
 pub type GaitTarget = [f64; 3];
 
+/// Parses a gait target written `"v_x,v_y,v_θ"` (three finite numbers, spaces
+/// allowed; no range check). The error says which part is wrong.
+///
+/// # Errors
+/// A part that is not a finite number, or not three parts.
+pub fn parse_gait_target(s: &str) -> Result<GaitTarget, String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| {
+            x.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("{x:?} is not a finite number"))
+        })
+        .collect::<Result<_, _>>()?;
+    <[f64; 3]>::try_from(v.as_slice())
+        .map_err(|_| format!("expected three numbers v_x,v_y,v_θ, got {}", v.len()))
+}
+
+/// Parses a list of gait targets `"x,y,t;x,y,t;…"` (empty entries skipped), naming
+/// the entry at fault.
+///
+/// # Errors
+/// The first entry [`parse_gait_target`] refuses.
+pub fn parse_gait_targets(list: &str) -> Result<Vec<GaitTarget>, String> {
+    list.split(';')
+        .filter(|p| !p.trim().is_empty())
+        .map(|p| parse_gait_target(p).map_err(|e| format!("speed {:?}: {e}", p.trim())))
+        .collect()
+}
+
 /// Where a stop's step should land, as asked by a reflex (e.g. from the capture point).
 ///
 /// A *shift* of the landing point of the stepping foot's sole centre from the place
@@ -119,6 +151,19 @@ fn sanitize_unit(v: f64, fallback: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn gait_targets_parse_with_errors_that_name_the_part() {
+        assert_eq!(parse_gait_target(" 0.5, -0.25 ,1"), Ok([0.5, -0.25, 1.0]));
+        assert_eq!(
+            parse_gait_targets("0,0,0; ;-0.3,0.25,1;"),
+            Ok(vec![[0.0; 3], [-0.3, 0.25, 1.0]])
+        );
+        let e = parse_gait_targets("0,0,0;0.5,x,0").expect_err("bad part");
+        assert!(e.contains("\"0.5,x,0\"") && e.contains("\"x\""), "{e}");
+        assert!(parse_gait_target("1,2").expect_err("two").contains("got 2"));
+        assert!(parse_gait_target("inf,0,0").is_err());
+    }
+
     use super::*;
 
     #[test]

@@ -10,6 +10,7 @@
 //! `GaitParams::combined_speed_limit` (default: the gait's default; 3 walks without
 //! a limit, e.g. `-- 260 "0.5,0.25,1;0.5,-0.25,-1" 1 3` falls after 158 s and 242 s).
 
+use upright_core::command::parse_gait_targets;
 use upright_core::{MotionCommand, Robot};
 use upright_robots::{GaitParams, JuppOptions, JuppRobot};
 
@@ -46,23 +47,7 @@ fn fail(msg: &str) -> ! {
 
 /// Parses `"x,y,t;x,y,t"` (normalised speeds) or exits naming the bad entry.
 fn speeds(list: &str) -> Vec<[f64; 3]> {
-    list.split(';')
-        .filter(|p| !p.trim().is_empty())
-        .map(|p| {
-            let v: Vec<f64> = p
-                .split(',')
-                .map(|x| {
-                    finite(x).unwrap_or_else(|| {
-                        fail(&format!("speed {p:?}: {x:?} is not a finite number"))
-                    })
-                })
-                .collect();
-            match v[..] {
-                [x, y, t] => [x, y, t],
-                _ => fail(&format!("speed {p:?}: want three components x,y,t")),
-            }
-        })
-        .collect()
+    parse_gait_targets(list).unwrap_or_else(|e| fail(&e))
 }
 
 fn main() {

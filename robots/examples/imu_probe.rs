@@ -2,17 +2,16 @@
 //! default Jupp with ideal sensors (`noise: false`) at one or more commands (command 0
 //! for 6 s, then linearly to the speed at 9 s), and from t = 20 s on compares the mean
 //! lateral and forward specific force the IMU reads with the parts of
-//! `f = Rᵀ (a + g ẑ)` rebuilt from the trunk body's true velocity and attitude at each
-//! control tick (`a` the trunk origin's mean acceleration over the tick, `Δv / Δt`,
-//! R the trunk's rotation at the end of the tick):
+//! `f = Rᵀ (a + g ẑ)` rebuilt from the sensor point's true velocity and the IMU's true
+//! rotation at each control tick (`a` the point's mean acceleration over the tick,
+//! `Δv / Δt`, R the rotation at the end of the tick):
 //!
 //! - `tilt`: `g · Rᵀẑ`, what a resting accelerometer would read (the true tilt);
 //! - `vertical`: `a_z · Rᵀẑ`, the vertical acceleration seen through the tilt;
 //! - `horizontal`: `Rᵀ (a_x, a_y, 0)`, the horizontal acceleration.
 //!
-//! The IMU sits at the trunk origin (`imu_position: (0, 0, 0)` in `jupp.ron`), so the
-//! three add up to the true specific force there; the reading also passes the
-//! sensor's low-pass filter, which keeps the mean.
+//! The three add up to the true specific force at the sensor; the reading also passes
+//! the sensor's low-pass filter, which keeps the mean.
 //!
 //! `cargo run -p upright-robots --release --example imu_probe -- SECONDS "x,y,t;x,y,t" [SAMPLING]`
 //!
@@ -20,6 +19,7 @@
 //! `ImuSampling`).
 
 use nalgebra::Vector3;
+use upright_core::command::parse_gait_targets;
 use upright_core::{MotionCommand, Robot};
 use upright_robots::imu_model::ImuSampling;
 use upright_robots::jupp_description::{JUPP_RON, JUPP_URDF};
@@ -37,21 +37,7 @@ fn finite(s: &str) -> Option<f64> {
 
 /// Parses `"x,y,t;x,y,t"` (normalised speeds) or exits naming the bad entry.
 fn speeds(list: &str) -> Vec<[f64; 3]> {
-    list.split(';')
-        .filter(|p| !p.trim().is_empty())
-        .map(|p| {
-            let v: Vec<f64> = p
-                .split(',')
-                .map(|x| {
-                    finite(x).unwrap_or_else(|| {
-                        fail(&format!("speed {p:?}: {x:?} is not a finite number"))
-                    })
-                })
-                .collect();
-            <[f64; 3]>::try_from(v)
-                .unwrap_or_else(|_| fail(&format!("speed {p:?}: need three numbers")))
-        })
-        .collect()
+    parse_gait_targets(list).unwrap_or_else(|e| fail(&e))
 }
 
 /// Means over the measured ticks, m/s² (trunk frame, x forward, y left).
@@ -73,6 +59,7 @@ fn main() {
     let list = args
         .get(1)
         .unwrap_or_else(|| fail("argument 2: speeds \"x,y,t;x,y,t\""));
+    let targets = speeds(list);
     let sampling = match args.get(2).map(String::as_str) {
         None | Some("last") => ImuSampling::Last,
         Some("tick-mean") => ImuSampling::TickMean,
@@ -84,7 +71,7 @@ fn main() {
     println!(
         "command              | mean specific force y (left) [m/s²]: read = tilt + vertical + horizontal (rebuilt) | same for x (forward)"
     );
-    for v in speeds(list) {
+    for v in targets {
         let opts = JuppOptions {
             noise: false,
             ..JuppOptions::default()
@@ -97,22 +84,7 @@ fn main() {
         let g = -f64::from(r.world().gravity.z);
         let dt = 0.012;
         let ticks = (secs / dt).round() as usize;
-        let trunk_velocity = |r: &JuppRobot| -> Option<Vector3<f64>> {
-            let p = r.trunk_pose().translation.vector;
-            r.world().bodies.iter().find_map(|(_, b)| {
-                let bp = b.position().translation;
-                let same = (f64::from(bp.x) - p.x).abs() < 1e-9
-                    && (f64::from(bp.y) - p.y).abs() < 1e-9
-                    && (f64::from(bp.z) - p.z).abs() < 1e-9;
-                same.then(|| {
-                    // The trunk origin's velocity (where the IMU sits), not the
-                    // centre of mass's `linvel`.
-                    let w = b.velocity_at_point(bp);
-                    Vector3::new(f64::from(w.x), f64::from(w.y), f64::from(w.z))
-                })
-            })
-        };
-        let mut prev = trunk_velocity(&r);
+        let mut prev = r.imu_point_velocity();
         let mut m = Means::default();
         let mut fell = None;
         for _ in 0..ticks {
@@ -122,16 +94,13 @@ fn main() {
                 fell = Some(t);
                 break;
             }
-            let vel = trunk_velocity(&r);
-            let (Some(p), Some(c)) = (prev, vel) else {
-                fail("the trunk body was not found in the physics world")
-            };
-            prev = vel;
+            let c = r.imu_point_velocity();
+            let p = std::mem::replace(&mut prev, c);
             if r.readings().t < 20.0 {
                 continue;
             }
             let a = (c - p) / dt;
-            let rt = r.trunk_pose().rotation.inverse();
+            let rt = r.imu_world_rotation().inverse();
             let up = rt * Vector3::z();
             let tilt = g * up;
             let vertical = a.z * up;

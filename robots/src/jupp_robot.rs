@@ -654,7 +654,9 @@ impl JuppRobot {
         self.world.gravity = Vector::new(g[0] as Real, g[1] as Real, g[2] as Real);
     }
 
-    fn imu_point_velocity(&self) -> Vector3<f64> {
+    /// True velocity of the IMU's sensor point, m/s, world frame (ground truth: what
+    /// the simulated accelerometer differentiates every physics step).
+    pub fn imu_point_velocity(&self) -> Vector3<f64> {
         let Some(b) = self.world.bodies.get(self.sh.trunk_body) else {
             return Vector3::zeros();
         };
@@ -662,7 +664,8 @@ impl JuppRobot {
         v3(b.velocity_at_point(rv(&p.coords)))
     }
 
-    fn imu_world_rotation(&self) -> UnitQuaternion<f64> {
+    /// True rotation of the IMU frame into the world frame (ground truth).
+    pub fn imu_world_rotation(&self) -> UnitQuaternion<f64> {
         self.trunk_pose().rotation * self.sh.imu_pose.rotation
     }
 

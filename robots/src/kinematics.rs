@@ -26,6 +26,14 @@ pub struct TreeLink {
     pub mass: f64,
     /// Centre of mass in the link frame, m.
     pub com: Vector3<f64>,
+    /// Whether `origin` has a rotation ([`has_rotation`]); without one the forward
+    /// kinematics skips the rotation product ([`joint_frame`]).
+    pub origin_rotated: bool,
+}
+
+/// Whether `pose` rotates at all (its quaternion is not exactly the identity's).
+pub fn has_rotation(pose: &Isometry3<f64>) -> bool {
+    pose.rotation.coords != UnitQuaternion::<f64>::identity().coords
 }
 
 /// The kinematic tree of the robot, rooted at the trunk.
@@ -165,6 +173,7 @@ impl KinematicTree {
             joint: None,
             mass: m,
             com: c,
+            origin_rotated: false,
         });
         let mut frontier = 0;
         while frontier < links.len() {
@@ -176,14 +185,16 @@ impl KinematicTree {
                 let axis = Unit::try_new(axis, 1e-9).unwrap_or(Vector3::x_axis());
                 let joint = desc.joints.iter().position(|s| s.name == j.name);
                 let (m, c) = inertial(child);
+                let origin = urdf_pose(&j.origin);
                 links.push(TreeLink {
                     name: child.name.clone(),
                     parent: Some(frontier),
-                    origin: urdf_pose(&j.origin),
+                    origin,
                     axis,
                     joint,
                     mass: m,
                     com: c,
+                    origin_rotated: has_rotation(&origin),
                 });
             }
             frontier += 1;
@@ -245,7 +256,7 @@ impl KinematicTree {
             Some(t) => t.half_sin_cos(angle),
             None => (angle / 2.0).sin_cos(),
         };
-        let joint_frame = joint_frame(parent, &l.origin);
+        let joint_frame = joint_frame(parent, &l.origin, l.origin_rotated);
         // `joint_frame * Isometry(0, R)` without rotating the zero translation: the
         // same numbers, one vector rotation less.
         Isometry3::from_parts(
@@ -326,12 +337,17 @@ impl KinematicTree {
 }
 
 /// `parent * origin`, the joint's frame at zero angle in the trunk frame, skipping the
-/// quaternion product when `origin` has no rotation (most joints of Jupp's URDF): the
-/// product with the identity gives `parent`'s rotation back (up to the sign of a zero
-/// component), so the numbers are the same.
+/// quaternion product when `origin` has no rotation (`rotated` false, i.e.
+/// [`has_rotation`]`(origin)` false; most joints of Jupp's URDF): the product with the
+/// identity gives `parent`'s rotation back (up to the sign of a zero component), so
+/// the numbers are the same.
 #[inline]
-pub fn joint_frame(parent: &Isometry3<f64>, origin: &Isometry3<f64>) -> Isometry3<f64> {
-    if origin.rotation.coords == UnitQuaternion::<f64>::identity().coords {
+pub fn joint_frame(
+    parent: &Isometry3<f64>,
+    origin: &Isometry3<f64>,
+    rotated: bool,
+) -> Isometry3<f64> {
+    if !rotated {
         Isometry3::from_parts(
             Translation3::from(
                 parent.translation.vector + parent.rotation * origin.translation.vector,
@@ -530,11 +546,12 @@ mod tests {
             Vector3::new(0.01, -0.02, 0.03),
             Vector3::new(0.2, -0.1, 0.3),
         ));
+        for l in &tree.links {
+            assert_eq!(l.origin_rotated, has_rotation(&l.origin), "{}", l.name);
+        }
         assert!(
-            origins
-                .iter()
-                .any(|o| o.rotation.coords == UnitQuaternion::<f64>::identity().coords),
-            "the fast path is exercised"
+            origins.iter().any(|o| !has_rotation(o)) && origins.iter().any(has_rotation),
+            "both paths are exercised"
         );
         for _ in 0..2_000 {
             let parent = Isometry3::from_parts(
@@ -546,7 +563,7 @@ mod tests {
                 ),
             );
             for o in &origins {
-                let fast = joint_frame(&parent, o);
+                let fast = joint_frame(&parent, o, has_rotation(o));
                 let generic = parent * o;
                 assert_eq!(fast.translation.vector, generic.translation.vector, "{o:?}");
                 assert_eq!(fast.rotation.coords, generic.rotation.coords, "{o:?}");

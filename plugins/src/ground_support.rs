@@ -154,20 +154,8 @@ impl MemoKey {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::{Translation3, UnitQuaternion};
+    use crate::support_estimate::tests::{SOLE, sole_at};
     use upright_core::AttitudeEstimate;
-
-    const SOLE: SoleGeometry = SoleGeometry {
-        length: 0.10,
-        width: 0.06,
-    };
-
-    fn sole_at(x: f64, y: f64, z: f64, pitch: f64) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::new(x, y, z),
-            UnitQuaternion::from_euler_angles(0.0, pitch, 0.0),
-        )
-    }
 
     /// The remembered answer is always the computed one, whatever the order of calls
     /// (attitudes, accelerometer readings, configs, force readings and poses changing

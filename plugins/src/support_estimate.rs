@@ -193,16 +193,18 @@ pub fn estimate_support(
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use nalgebra::{Translation3, UnitQuaternion};
 
-    const SOLE: SoleGeometry = SoleGeometry {
+    /// A 10 × 6 cm sole.
+    pub(crate) const SOLE: SoleGeometry = SoleGeometry {
         length: 0.10,
         width: 0.06,
     };
 
-    fn sole_at(x: f64, y: f64, z: f64, pitch: f64) -> Isometry3<f64> {
+    /// A sole pose at (x, y, z), m, pitched by `pitch`, rad.
+    pub(crate) fn sole_at(x: f64, y: f64, z: f64, pitch: f64) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::new(x, y, z),
             UnitQuaternion::from_euler_angles(0.0, pitch, 0.0),

@@ -345,6 +345,19 @@ fn cmd_learn(
     for (reason, n) in r.skipped.iter().filter(|(_, n)| *n > 0) {
         println!("  skipped {n} period(s): {reason}");
     }
+    let meta = &o.model.learning;
+    if r.unsteady_periods > 0 {
+        println!(
+            "  not learned {} clean period(s): speed not held for {} periods (tolerance {})",
+            r.unsteady_periods, meta.steady_periods, meta.steady_tolerance
+        );
+    }
+    if meta.cases_aligned {
+        println!(
+            "  case alignment mirrored {} support model(s) into the common case",
+            meta.realigned_models
+        );
+    }
     let low: Vec<_> = r.insufficient().collect();
     if !low.is_empty() {
         println!(

@@ -14,7 +14,7 @@ use upright_core::{
 
 use crate::attitude_fusion::{AttitudeFusion, AttitudeFusionConfig, AttitudeFusionSensor};
 use crate::attitude_indicator::{AttitudeIndicatorConfig, AttitudeIndicatorFactory};
-use crate::attitude_learner::{AttitudeLearner, LearnerConfig};
+use crate::attitude_learner::{AttitudeLearner, LearnerConfig, SteadyLimits};
 use crate::attitude_model::AttitudeModel;
 use crate::speed_grid::SpeedGrid;
 
@@ -61,6 +61,11 @@ fn learn() -> (AttitudeModel, crate::attitude_learner::LearnReport) {
         grid: grid(),
         min_weight: 20.0,
         seed: Some(1),
+        // This sequence never holds a speed: learn every clean period, the paper's way.
+        steady: SteadyLimits {
+            periods: 0,
+            tolerance: 0.0,
+        },
         ..LearnerConfig::default()
     };
     let mut learner = AttitudeLearner::new(&robot.info().model_key, cfg, DT).expect("learner");

@@ -32,13 +32,14 @@ use upright_core::{AttitudeEstimate, FieldError, Observation, RawReadings, Valid
 
 use crate::attitude_error::AttitudeError;
 use crate::attitude_model::{
-    AttitudeModel, LearningMetadata, MAX_ORDER, ModelStatus, PerSensor, SENSOR_COUNT, SENSOR_NAMES,
-    SensorSeries, SeriesOrders, SupportModel, paper_orders,
+    AttitudeModel, LearningMetadata, MAX_ORDER, ModelStatus, PerSensor, Plane, SENSOR_COUNT,
+    SENSOR_NAMES, SensorSeries, SeriesOrders, SupportModel, paper_orders,
 };
+use crate::case_alignment::{BinnedModel, align_cases};
 use crate::fourier_series;
 use crate::gait_period::{PeriodLimits, PeriodTracker, SkipReason};
 use crate::speed_grid::SpeedGrid;
-use crate::symmetry::{SymmetryFilter, case_evidence, mirror_all};
+use crate::symmetry::{SymmetryFilter, case_evidence, mirror_all, mirror_into};
 
 /// Configuration of the learner (also the `learning` section a scenario for
 /// `upright learn` may carry).
@@ -61,6 +62,11 @@ pub struct LearnerConfig {
     pub min_weight: f64,
     /// What counts as a clean period.
     pub period: PeriodLimits,
+    /// What counts as a period of sustained walking (the speed held for a while).
+    pub steady: SteadyLimits,
+    /// Put the support models into one mirror case after learning (see
+    /// [`crate::case_alignment`]; default false, the paper's learning).
+    pub align_cases: bool,
     /// Seed of the learning run, only recorded in the model file.
     pub seed: Option<u64>,
     /// Free text recorded in the model file.
@@ -77,6 +83,8 @@ impl Default for LearnerConfig {
             symmetry_gamma: 0.25,
             min_weight: 10.0,
             period: PeriodLimits::default(),
+            steady: SteadyLimits::default(),
+            align_cases: false,
             seed: None,
             note: String::new(),
         }
@@ -122,7 +130,103 @@ impl Validate for LearnerConfig {
         }
         check::in_range("symmetry_gamma", self.symmetry_gamma, 0.0, 0.999)?;
         check::non_negative("min_weight", self.min_weight)?;
+        self.steady.validate("steady.")?;
         self.period.validate("period.")
+    }
+}
+
+/// When a clean period counts as sustained walking at its speed, and is learned.
+///
+/// The walk right after a change of speed is not the walk at that speed held: the
+/// trunk takes a few steps to settle. A period is learned only if each of the
+/// `periods` clean periods just before it (consecutive, none skipped) had an average
+/// gait speed within `tolerance` of its own in every component. During the test
+/// sequence's ramps the speed changes by more than that per period, so only the holds
+/// are learned, each at its support speed; the models between support speeds are
+/// the tri-linear interpolation of those, as in detection. `periods: 0` learns every
+/// clean period (the ramps too).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SteadyLimits {
+    /// Clean periods before this one that must have had the same speed (default 0:
+    /// every clean period is learned, the paper's way; 12 = 6.9 s at Jupp's 1.75 Hz
+    /// lets the attitude fusion's gyro-bias calibration settle, which takes 5–10 s
+    /// after a change of speed, `examples/fusion_settle.rs`; at most
+    /// [`SteadyLimits::MAX_PERIODS`]).
+    pub periods: usize,
+    /// Largest difference of average speed per component, normalised (default 0.01).
+    pub tolerance: f64,
+}
+
+impl Default for SteadyLimits {
+    fn default() -> Self {
+        Self {
+            periods: 0,
+            tolerance: 0.01,
+        }
+    }
+}
+
+impl SteadyLimits {
+    /// Most `periods` accepted (sizes the learner's history).
+    pub const MAX_PERIODS: usize = 64;
+
+    /// Range checks; `prefix` is prepended to field names (e.g. `"steady."`).
+    ///
+    /// # Errors
+    /// The first bad field.
+    pub fn validate(&self, prefix: &str) -> Result<(), FieldError> {
+        if self.periods > Self::MAX_PERIODS {
+            return Err(FieldError::new(
+                format!("{prefix}periods"),
+                self.periods,
+                format!("must be at most {}", Self::MAX_PERIODS),
+            ));
+        }
+        check::non_negative(&format!("{prefix}tolerance"), self.tolerance)
+    }
+}
+
+/// The last clean periods' average speeds, oldest first (fixed capacity).
+#[derive(Clone, Debug)]
+struct SpeedHistory {
+    speeds: [[f64; 3]; SteadyLimits::MAX_PERIODS],
+    len: usize,
+}
+
+impl Default for SpeedHistory {
+    fn default() -> Self {
+        Self {
+            speeds: [[0.0; 3]; SteadyLimits::MAX_PERIODS],
+            len: 0,
+        }
+    }
+}
+
+impl SpeedHistory {
+    /// Whether the last `n` speeds are known and each within `tol` of `v`.
+    fn steady(&self, n: usize, tol: f64, v: [f64; 3]) -> bool {
+        self.len >= n
+            && self.speeds[self.len - n..self.len]
+                .iter()
+                .all(|s| (0..3).all(|k| (s[k] - v[k]).abs() <= tol))
+    }
+
+    /// Appends `v`, keeping the last `n`.
+    fn push(&mut self, n: usize, v: [f64; 3]) {
+        if n == 0 {
+            return;
+        }
+        if self.len == n {
+            self.speeds.copy_within(1..n, 0);
+            self.len -= 1;
+        }
+        self.speeds[self.len] = v;
+        self.len += 1;
+    }
+
+    fn clear(&mut self) {
+        self.len = 0;
     }
 }
 
@@ -168,6 +272,42 @@ impl Accumulator {
         }
     }
 
+    /// Maps the sums to the other mirror case (eqns 5–6): a shift by half a period,
+    /// and for the lateral sensors' `Σp·s` a change of sign (`Σp·s²` keeps it).
+    fn mirror(&mut self, scratch: &mut [f64]) {
+        for i in 0..SENSOR_COUNT {
+            let n = self.sum_ps[i].len();
+            mirror_into(&self.sum_ps[i], Plane::of_sensor(i), scratch);
+            self.sum_ps[i].copy_from_slice(&scratch[..n]);
+            mirror_into(&self.sum_ps2[i], Plane::Sagittal, scratch);
+            self.sum_ps2[i].copy_from_slice(&scratch[..n]);
+        }
+    }
+
+    /// The model in bins for [`align_cases`]: μ per bin and the variance averaged
+    /// over the bins; `None` without data.
+    fn binned(&self) -> Option<BinnedModel> {
+        if !(self.sum_p > 0.0) {
+            return None;
+        }
+        let mean: [Vec<f64>; SENSOR_COUNT] =
+            std::array::from_fn(|i| self.sum_ps[i].iter().map(|s| s / self.sum_p).collect());
+        let variance = std::array::from_fn(|i| {
+            let n = mean[i].len().max(1) as f64;
+            mean[i]
+                .iter()
+                .zip(&self.sum_ps2[i])
+                .map(|(m, s2)| (s2 / self.sum_p - m * m).max(0.0))
+                .sum::<f64>()
+                / n
+        });
+        Some(BinnedModel {
+            mean,
+            variance,
+            weight: self.sum_p,
+        })
+    }
+
     /// μ per bin of sensor `i` (eqn 1), into `out`.
     fn mean_into(&self, i: usize, out: &mut [f64]) {
         for (o, s) in out.iter_mut().zip(&self.sum_ps[i]) {
@@ -190,6 +330,12 @@ pub enum PeriodOutcome {
     },
     /// A period ended but was not clean.
     Skipped(SkipReason),
+    /// A clean period, not learned: the speed had not been held long enough (see
+    /// [`SteadyLimits`]).
+    Unsteady {
+        /// Its average speed, normalised.
+        speed: [f64; 3],
+    },
 }
 
 /// Data collected for one support model.
@@ -222,6 +368,9 @@ pub struct LearnReport {
     pub periods_used: u64,
     /// Periods accumulated after mirroring (case s2).
     pub mirrored_periods: u64,
+    /// Clean periods not learned because the speed was not held (see
+    /// [`SteadyLimits`]).
+    pub unsteady_periods: u64,
     /// Skipped periods per reason (name, count), every reason listed.
     pub skipped: Vec<(String, u64)>,
     /// The threshold used for `sufficient`.
@@ -251,6 +400,8 @@ pub struct AttitudeLearner {
     periods_seen: u64,
     periods_used: u64,
     mirrored: u64,
+    unsteady: u64,
+    history: SpeedHistory,
     skipped: [u64; SkipReason::ALL.len()],
     data: [Vec<f64>; SENSOR_COUNT],
     mean: [Vec<f64>; SENSOR_COUNT],
@@ -288,6 +439,8 @@ impl AttitudeLearner {
             periods_seen: 0,
             periods_used: 0,
             mirrored: 0,
+            unsteady: 0,
+            history: SpeedHistory::default(),
             skipped: [0; SkipReason::ALL.len()],
             data: std::array::from_fn(|_| vec![0.0; bins]),
             mean: std::array::from_fn(|_| vec![0.0; bins]),
@@ -333,6 +486,7 @@ impl AttitudeLearner {
             None => PeriodOutcome::InProgress,
             Some(Err(reason)) => {
                 self.periods_seen += 1;
+                self.history.clear();
                 if let Some(k) = SkipReason::ALL.iter().position(|r| *r == reason) {
                     self.skipped[k] += 1;
                 }
@@ -340,7 +494,16 @@ impl AttitudeLearner {
             }
             Some(Ok(())) => {
                 self.periods_seen += 1;
-                self.accumulate_finished()
+                let speed = self.tracker.finished().speed;
+                let n = self.cfg.steady.periods;
+                let steady = self.history.steady(n, self.cfg.steady.tolerance, speed);
+                self.history.push(n, speed);
+                if steady {
+                    self.accumulate_finished()
+                } else {
+                    self.unsteady += 1;
+                    PeriodOutcome::Unsteady { speed }
+                }
             }
         }
     }
@@ -420,6 +583,7 @@ impl AttitudeLearner {
             periods_seen: self.periods_seen,
             periods_used: self.periods_used,
             mirrored_periods: self.mirrored,
+            unsteady_periods: self.unsteady,
             skipped: SkipReason::ALL
                 .iter()
                 .zip(self.skipped)
@@ -456,8 +620,21 @@ impl AttitudeLearner {
         let bins = self.cfg.bins;
         let mut mu = vec![0.0; bins];
         let mut sigma = vec![0.0; bins];
+        // Case alignment (see `case_alignment`) on a copy: the learner keeps its sums.
+        let mut acc = self.acc.clone();
+        let mut realigned = 0;
+        if self.cfg.symmetry_elimination && self.cfg.align_cases {
+            let binned: Vec<Option<BinnedModel>> = acc.iter().map(Accumulator::binned).collect();
+            let mut scratch = vec![0.0; bins];
+            for (a, flip) in acc.iter_mut().zip(align_cases(grid, &binned)) {
+                if flip {
+                    a.mirror(&mut scratch);
+                    realigned += 1;
+                }
+            }
+        }
         let mut learned: Vec<Option<PerSensor<SensorSeries>>> = Vec::with_capacity(grid.len());
-        for a in &self.acc {
+        for a in &acc {
             let n = a.n_eff();
             if a.sum_p <= 0.0 || n <= 1.0 + 1e-9 {
                 learned.push(None);
@@ -488,7 +665,7 @@ impl AttitudeLearner {
         }
         let models = (0..grid.len())
             .map(|j| {
-                let a = &self.acc[j];
+                let a = &acc[j];
                 let (status, sensors) = match &learned[j] {
                     Some(s) => (
                         if a.sum_p >= self.cfg.min_weight {
@@ -527,6 +704,16 @@ impl AttitudeLearner {
                 symmetry_elimination: self.cfg.symmetry_elimination,
                 symmetry_gamma: self.cfg.symmetry_gamma,
                 mirrored_periods: self.mirrored,
+                steady_periods: self.cfg.steady.periods,
+                // Only meaningful (and written) when steadiness is required.
+                steady_tolerance: if self.cfg.steady.periods > 0 {
+                    self.cfg.steady.tolerance
+                } else {
+                    0.0
+                },
+                unsteady_periods: self.unsteady,
+                cases_aligned: self.cfg.symmetry_elimination && self.cfg.align_cases,
+                realigned_models: realigned,
                 min_weight: self.cfg.min_weight,
                 note: self.cfg.note.clone(),
             },
@@ -586,11 +773,16 @@ mod tests {
         }
     }
 
+    /// Every clean period learned (no steadiness required), as the equations have it.
     fn config(grid: SpeedGrid, symmetry: bool) -> LearnerConfig {
         LearnerConfig {
             grid,
             symmetry_elimination: symmetry,
             min_weight: 3.0,
+            steady: SteadyLimits {
+                periods: 0,
+                tolerance: 0.0,
+            },
             ..LearnerConfig::default()
         }
     }
@@ -704,6 +896,114 @@ mod tests {
             (roll[0] - 0.006).abs() < 1e-4 && (roll[2] - 0.04).abs() < 2e-4,
             "{roll:?}"
         );
+    }
+
+    #[test]
+    fn only_periods_of_a_held_speed_are_learned() {
+        let run = |steady: SteadyLimits| {
+            let cfg = LearnerConfig {
+                steady,
+                ..config(small_grid(), false)
+            };
+            let mut l = AttitudeLearner::new("k", cfg, 0.012).expect("learner");
+            let mut rng = Lcg(5);
+            let mut st = (-PI, 0, 0.0);
+            let mut out = drive(&mut l, &mut st, 12, 48, 0.0, 0.0, &mut rng, |_| false);
+            // A ramp: a new speed every period.
+            for k in 1..10 {
+                let v = 0.05 * k as f64;
+                out.extend(drive(&mut l, &mut st, 1, 48, v, 0.0, &mut rng, |_| false));
+            }
+            // Held at 0.5, with speed jitter inside the tolerance.
+            for k in 0..12 {
+                let v = 0.5 + if k % 2 == 0 { 0.004 } else { -0.004 };
+                out.extend(drive(&mut l, &mut st, 1, 48, v, 0.0, &mut rng, |_| false));
+            }
+            (l.report(), out)
+        };
+        let two = SteadyLimits {
+            periods: 2,
+            tolerance: 0.01,
+        };
+        let (rep, out) = run(two);
+        // 32 periods end (the last is still running), the first partial: 11 clean
+        // at 0, 9 ramp, 11 held.
+        assert_eq!(rep.periods_seen, 32);
+        // Two per hold to settle, and the whole ramp.
+        assert_eq!(rep.unsteady_periods, 2 + 9 + 2, "{out:?}");
+        assert_eq!(rep.periods_used, 9 + 9);
+        // Each support model has only its own speed's periods (the jitter below 0.5
+        // moves 0.8% of such a period's weight to model 0).
+        assert!(rep.models[0].weight >= 9.0 && rep.models[0].weight < 9.05);
+        assert!(rep.models[1].weight > 8.95 && rep.models[1].weight <= 9.0);
+        let first_used = out
+            .iter()
+            .position(|o| matches!(o, PeriodOutcome::Used { .. }))
+            .expect("used");
+        assert!(matches!(
+            out[first_used - 1],
+            PeriodOutcome::Unsteady { .. }
+        ));
+        // A tolerance below the jitter learns nothing at 0.5.
+        let (tight, _) = run(SteadyLimits {
+            periods: 2,
+            tolerance: 0.001,
+        });
+        assert_eq!(tight.models[1].periods, 0);
+        // periods 0: every clean period, the ramp spread over both models.
+        let (all, _) = run(SteadyLimits {
+            periods: 0,
+            tolerance: 0.0,
+        });
+        assert_eq!(all.unsteady_periods, 0);
+        assert_eq!(all.periods_used, 31);
+        assert!(all.models[0].periods > 11 && all.models[1].periods > 12);
+    }
+
+    #[test]
+    fn support_models_learned_in_opposite_cases_are_aligned() {
+        // Model 0 learned in case s1, then model 1 from periods all in case s2. Only
+        // steady periods are learned, so the period of the speed change (which has
+        // weight on both models) is not compared with model 0: the symmetry filter
+        // has nothing to compare model 1's first period with, and keeps its case.
+        let run = |align: bool| {
+            let cfg = LearnerConfig {
+                align_cases: align,
+                steady: SteadyLimits {
+                    periods: 2,
+                    tolerance: 0.01,
+                },
+                ..config(small_grid(), true)
+            };
+            let mut l = AttitudeLearner::new("k", cfg, 0.012).expect("learner");
+            let mut rng = Lcg(9);
+            let mut st = (-PI, 0, 0.0);
+            drive(&mut l, &mut st, 40, 48, 0.0, 0.002, &mut rng, |_| false);
+            let first = st.1;
+            drive(&mut l, &mut st, 30, 48, 0.5, 0.002, &mut rng, move |k| {
+                k >= first
+            });
+            l.finish().expect("model")
+        };
+        // Largest error of model 1's roll mean against the signal's own (case s1).
+        let roll_error = |m: &AttitudeModel| {
+            (0..100)
+                .map(|k| {
+                    let th = -PI + k as f64 * TAU / 100.0;
+                    (eval(&m.models[1].sensors.roll.mean, th) - signal(th, 0.5)[0]).abs()
+                })
+                .fold(0.0, f64::max)
+        };
+        let aligned = run(true);
+        assert!(aligned.learning.cases_aligned);
+        assert_eq!(aligned.learning.realigned_models, 1);
+        assert!(roll_error(&aligned) < 0.001, "{}", roll_error(&aligned));
+        let unaligned = run(false);
+        assert_eq!(unaligned.learning.realigned_models, 0);
+        // The mirror differs by 0.01 cos 2Θ + 0.012 (the even harmonics and a_0).
+        assert!(roll_error(&unaligned) > 0.015, "{}", roll_error(&unaligned));
+        // The heavier model 0 (40 periods) is the reference: unchanged.
+        assert_eq!(aligned.models[0], unaligned.models[0]);
     }
 
     #[test]
@@ -849,7 +1149,9 @@ mod tests {
         drive(&mut l, &mut st, 500, 48, 0.3, 0.01, &mut rng, |k| k % 9 < 4);
         assert_eq!(before, after_50);
         assert_eq!(before, l.state_bytes());
-        assert!(l.report().periods_used > 540);
+        // 549 of the 550 periods end (the last is still running), less the first
+        // (partial).
+        assert_eq!(l.report().periods_used, 548);
         // 60 models × 2 × 4 × 64 values ≈ 246 kB, plus a 5 s period buffer.
         eprintln!("learner state: {} bytes", l.state_bytes());
         assert!(l.state_bytes() < 400_000, "{}", l.state_bytes());
@@ -894,5 +1196,13 @@ mod tests {
         cfg.grid.v_theta = vec![1.0, 0.0];
         let e = cfg.validate().expect_err("must fail");
         assert_eq!(e.field, "grid.v_theta");
+        let mut cfg = LearnerConfig::default();
+        cfg.steady.periods = SteadyLimits::MAX_PERIODS + 1;
+        let e = cfg.validate().expect_err("must fail");
+        assert_eq!(e.field, "steady.periods");
+        cfg.steady.periods = 3;
+        cfg.steady.tolerance = f64::NAN;
+        let e = cfg.validate().expect_err("must fail");
+        assert_eq!(e.field, "steady.tolerance");
     }
 }

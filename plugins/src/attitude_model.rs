@@ -189,10 +189,34 @@ pub struct LearningMetadata {
     pub symmetry_gamma: f64,
     /// Number of periods accumulated as mirrored (case s2 mapped to s1).
     pub mirrored_periods: u64,
+    /// Clean periods before a learned one that must have had its speed
+    /// (`LearnerConfig::steady`; 0: every clean period learned). Written only when
+    /// not 0, like the four fields below when not 0 or false, so that a model learned
+    /// without them reads as before.
+    #[serde(skip_serializing_if = "is_default")]
+    pub steady_periods: usize,
+    /// Largest difference of average speed per component for a steady period.
+    #[serde(skip_serializing_if = "is_default")]
+    pub steady_tolerance: f64,
+    /// Clean periods not learned because the speed was not held.
+    #[serde(skip_serializing_if = "is_default")]
+    pub unsteady_periods: u64,
+    /// Whether the support models were put into one mirror case after learning
+    /// (`upright_plugins::case_alignment`).
+    #[serde(skip_serializing_if = "is_default")]
+    pub cases_aligned: bool,
+    /// Support models mirrored by that alignment.
+    #[serde(skip_serializing_if = "is_default")]
+    pub realigned_models: u64,
     /// Minimum weight below which a support model is marked sparse.
     pub min_weight: f64,
     /// Free text (e.g. the command that produced the file).
     pub note: String,
+}
+
+/// Whether `v` is its type's default (serde: leave such optional fields out).
+fn is_default<T: Default + PartialEq>(v: &T) -> bool {
+    *v == T::default()
 }
 
 /// A complete attitude model of one robot.

@@ -11,7 +11,10 @@
 //!     orders: (roll: (mean: 4, std: 6), roll_rate: (...), pitch: (...), pitch_rate: (...)),
 //!     learning: (seed: Some(1), ticks: 50000, duration_s: 600.0, periods_seen: ...,
 //!                periods_used: ..., bins: 64, symmetry_elimination: true,
-//!                symmetry_gamma: 0.25, mirrored_periods: ..., min_weight: 10.0, note: ""),
+//!                symmetry_gamma: 0.25, mirrored_periods: ...,
+//!                // only if used: steady_periods: 12, steady_tolerance: 0.01,
+//!                // unsteady_periods: ..., cases_aligned: true, realigned_models: ...,
+//!                min_weight: 10.0, note: ""),
 //!     models: [   // one per support speed, v_θ fastest: index (i_x·n_y + i_y)·n_θ + i_θ
 //!         (
 //!             speed: (-0.3, -0.25, -1.0),     // [v_x, v_y, v_θ], normalised
@@ -30,7 +33,10 @@
 //! b_k sin kΘ`, Θ the gait phase in rad; tilts in rad, rates in rad/s. Floats are
 //! written in Rust's shortest round-trip form, so a saved model loads bit for bit.
 //!
-//! Version history: 1 — first version.
+//! Version history: 1 — first version; `learning` may also carry `steady_periods`,
+//! `steady_tolerance`, `unsteady_periods`, `cases_aligned` and `realigned_models`
+//! (written only when not 0 or false; absent, as in older files, they mean every
+//! clean period learned and no case alignment).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -279,6 +285,22 @@ mod tests {
             .map(|e| e.expect("entry").file_name())
             .collect();
         assert_eq!(names, vec![std::ffi::OsString::from("m.ron")]);
+        // The optional learning fields are left out at their defaults…
+        let text = std::fs::read_to_string(&path).expect("text");
+        assert!(!text.contains("steady_periods") && !text.contains("cases_aligned"));
+        // …and written and read back when used.
+        model.learning.steady_periods = 12;
+        model.learning.steady_tolerance = 0.01;
+        model.learning.unsteady_periods = 2271;
+        model.learning.cases_aligned = true;
+        model.learning.realigned_models = 17;
+        model
+            .save_atomic(&path)
+            .expect("save with the optional fields");
+        let text = std::fs::read_to_string(&path).expect("text");
+        assert!(text.contains("steady_periods: 12") && text.contains("cases_aligned: true"));
+        let back = AttitudeModel::load(&path, "test").expect("load");
+        assert_eq!(back, model);
     }
 
     #[test]

@@ -15,6 +15,7 @@ pub mod attitude_indicator;
 pub mod attitude_learner;
 pub mod attitude_model;
 pub mod attitude_model_file;
+pub mod case_alignment;
 pub mod complementary_filter;
 pub mod fourier_series;
 pub mod gait_period;
@@ -25,7 +26,9 @@ pub mod symmetry;
 pub use attitude_error::AttitudeError;
 pub use attitude_fusion::{AttitudeFusion, AttitudeFusionConfig, AttitudeFusionSensor};
 pub use attitude_indicator::{AttitudeIndicator, AttitudeIndicatorConfig};
-pub use attitude_learner::{AttitudeLearner, LearnReport, LearnerConfig, PeriodOutcome};
+pub use attitude_learner::{
+    AttitudeLearner, LearnReport, LearnerConfig, PeriodOutcome, SteadyLimits,
+};
 pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};
 pub use speed_grid::SpeedGrid;

@@ -29,6 +29,15 @@
 //!
 //! A tick without a usable attitude (no estimate, NaN/∞, NaN phase) gives no evidence:
 //! τ decays with γ and `input_fault` is set.
+//!
+//! **Tilt offset** *(not in the paper; off by default)*. An accelerometer's bias
+//! wanders (Jupp's simulated one by a random walk of 0.2 mg/√s, 0.57° of tilt after
+//! 40 minutes), so the tilts measured long after learning sit off the model means by
+//! an offset that no gait period explains. With `tilt_offset_gain` k > 0 (k = dt / T)
+//! the detector keeps per tilt `o ← o + k (x − μ(Θ) − o)`, updated only in ticks
+//! where the periodic model applies and the previous τ was below 0.5 (a push is not
+//! learned as an offset), and uses `x − o` in (11a). It follows drift slower than T
+//! and leaves everything faster (a fall takes about a second) to the detection.
 
 use std::sync::Arc;
 
@@ -89,6 +98,8 @@ pub struct DetectorParams {
     pub period: PeriodLimits,
     /// Gait periods after stepping (re)starts in which only the rates are compared.
     pub resume_periods: u32,
+    /// Gain per tick of the tilt-offset tracking, [0, 1] (0: off; `dt / T`).
+    pub tilt_offset_gain: f64,
 }
 
 /// One tick's result.
@@ -115,6 +126,8 @@ pub struct DetectorOutput {
     /// Whether the periodic model was applied (stepping, and the re-initialisation
     /// periods after a start are over).
     pub periodic: bool,
+    /// Tracked tilt offsets `[φ_l, φ_s]`, rad (0 unless the tracking is on).
+    pub tilt_offset: [f64; 2],
 }
 
 /// The detector state. `Clone` copies everything (the model is shared).
@@ -135,6 +148,10 @@ pub struct AttitudeDetector {
     was_walking: Option<bool>,
     /// Periods still to go before the periodic model applies again.
     resume_left: u32,
+    /// Tracked tilt offsets `[φ_l, φ_s]`, rad.
+    tilt_offset: [f64; 2],
+    /// τ of the previous tick (gates the offset tracking).
+    last_tau: f64,
 }
 
 impl AttitudeDetector {
@@ -156,6 +173,8 @@ impl AttitudeDetector {
             resume_left: params.resume_periods,
             p: params,
             was_walking: None,
+            tilt_offset: [0.0; 2],
+            last_tau: 0.0,
         }
     }
 
@@ -245,7 +264,14 @@ impl AttitudeDetector {
                         self.p.sigma_min[i]
                     };
                     // Outside the periodic model only the rates (odd indices) count.
-                    out.delta[i] = if periodic || i % 2 == 1 {
+                    out.delta[i] = if i % 2 == 0 && periodic {
+                        let o = &mut self.tilt_offset[i / 2];
+                        let residual = x[i] - ms[i].mean;
+                        if self.p.tilt_offset_gain > 0.0 && self.last_tau < 0.5 {
+                            *o += self.p.tilt_offset_gain * (residual - *o);
+                        }
+                        (residual - *o) / sigma
+                    } else if i % 2 == 1 {
                         (x[i] - ms[i].mean) / sigma
                     } else {
                         0.0
@@ -262,6 +288,8 @@ impl AttitudeDetector {
             _ => out.input_fault = true,
         }
         out.tau = self.filter.step(out.tau_inst);
+        out.tilt_offset = self.tilt_offset;
+        self.last_tau = out.tau;
         out
     }
 }
@@ -341,6 +369,7 @@ mod tests {
             bins: 64,
             period: PeriodLimits::default(),
             resume_periods: 0,
+            tilt_offset_gain: 0.0,
         }
     }
 
@@ -538,5 +567,82 @@ mod tests {
         };
         let o2 = d.step(&g, Some(&nan));
         assert!(o2.input_fault && (o2.tau - 0.91 * o.tau).abs() < 1e-12);
+    }
+
+    #[test]
+    fn tilt_offset_tracking_follows_a_bias_but_not_a_push() {
+        // The model's own data with a constant tilt offset of 0.01 rad (2.5 σ) in
+        // both planes, as an accelerometer bias would give.
+        let m = model();
+        let run = |gain: f64, seconds: f64| {
+            let p = DetectorParams {
+                tilt_offset_gain: gain,
+                ..params()
+            };
+            let mut d = AttitudeDetector::new(m.clone(), p, 0.012);
+            let n = 48;
+            let step = TAU / n as f64;
+            let (mut phase, mut period) = (-PI, 0);
+            let mut last = DetectorOutput::default();
+            let mut gait = GaitReading::default();
+            for _ in 0..(seconds / 0.012) as usize {
+                gait = GaitReading {
+                    phase,
+                    speed: [0.0; 3],
+                    walking: true,
+                    period,
+                };
+                let mut a = truth(&m, phase, false);
+                a.roll += 0.01;
+                a.pitch += 0.01;
+                last = d.step(&gait, Some(&a));
+                phase += step;
+                if phase >= PI {
+                    phase -= TAU;
+                    period += 1;
+                }
+            }
+            (d, last, gait)
+        };
+        let (_, off, _) = run(0.0, 60.0);
+        assert!((off.delta[0] - 2.5).abs() < 1e-6, "{:?}", off.delta);
+        assert_eq!(off.tilt_offset, [0.0; 2]);
+        // T = 5 s: after 60 s (12 T) the offset is learned and δ is gone.
+        let (mut d, on, mut g) = run(0.012 / 5.0, 60.0);
+        assert!(
+            on.delta[0].abs() < 0.01 && on.delta[2].abs() < 0.01,
+            "{:?}",
+            on.delta
+        );
+        assert!(
+            (on.tilt_offset[0] - 0.01).abs() < 1e-4,
+            "{:?}",
+            on.tilt_offset
+        );
+        assert!(on.tau < 0.5);
+        // A push (roll rate +0.5 rad/s, roll following) is still seen within 5 ticks,
+        // and τ above 0.5 stops the tracking.
+        let mut first = None;
+        let mut offset_then = 0.0;
+        for k in 0..40 {
+            let mut a = truth(&m, g.phase, false);
+            a.roll += 0.01 + 0.5 * 0.012 * k as f64;
+            a.roll_rate += 0.5;
+            a.pitch += 0.01;
+            let o = d.step(&g, Some(&a));
+            if o.tau > 0.5 && first.is_none() {
+                first = Some(k);
+                offset_then = o.tilt_offset[0];
+            }
+            if first.is_some() {
+                assert_eq!(o.tilt_offset[0], offset_then, "tracking while τ > 0.5");
+            }
+            g.phase += TAU / 48.0;
+            if g.phase >= PI {
+                g.phase -= TAU;
+                g.period += 1;
+            }
+        }
+        assert!(first.is_some_and(|k| k <= 5), "{first:?}");
     }
 }

@@ -86,6 +86,13 @@ pub struct AttitudeIndicatorConfig {
     /// detection re-initialises (default 3: the gait ramps in over 1.5 s = 2.6 periods
     /// after a stop; see `attitude_detector`).
     pub resume_periods: u32,
+    /// Time constant of the tilt-offset tracking, s (default 0: off; see
+    /// `attitude_detector`, "Tilt offset"). With T > 0 the detector follows a slow
+    /// offset of the measured tilts from the model means (the accelerometer's bias
+    /// random walk since learning) with a first-order filter of time constant T,
+    /// updated only while walking on the periodic model with τ below 0.5, and compares
+    /// the tilts less that offset.
+    pub tilt_offset_time_constant: f64,
 }
 
 impl Default for AttitudeIndicatorConfig {
@@ -105,6 +112,7 @@ impl Default for AttitudeIndicatorConfig {
             bins: 64,
             period: PeriodLimits::default(),
             resume_periods: 3,
+            tilt_offset_time_constant: 0.0,
         }
     }
 }
@@ -138,6 +146,7 @@ impl Validate for AttitudeIndicatorConfig {
                 "must be even, in [4, 4096]",
             ));
         }
+        check::non_negative("tilt_offset_time_constant", self.tilt_offset_time_constant)?;
         self.period.validate("period.")
     }
 }
@@ -170,6 +179,11 @@ impl AttitudeIndicatorConfig {
             bins: self.bins,
             period: self.period.clone(),
             resume_periods: self.resume_periods,
+            tilt_offset_gain: if self.tilt_offset_time_constant > 0.0 {
+                (dt / self.tilt_offset_time_constant).min(1.0)
+            } else {
+                0.0
+            },
         }
     }
 }

@@ -53,7 +53,7 @@ pub enum ImuSampling {
     /// The mean of the filtered values over the tick's physics steps, as a driver
     /// that oversamples and averages: a box filter over the control period, whose
     /// zeros at the control rate and its harmonics remove what is in step with the
-    /// tick.
+    /// tick (the same probe finds the mean within 0.006 m/s²).
     TickMean,
 }
 

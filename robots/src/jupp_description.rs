@@ -105,7 +105,8 @@ pub struct PushPointSpec {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JuppDescription {
-    /// Identifies body and gait for learned attitude models (e.g. `"jupp-v2"`).
+    /// Identifies body, gait and IMU for learned attitude models (e.g. `"jupp-v2"`):
+    /// change it whenever any of them changes, so that older models are refused.
     pub model_key: String,
     /// Actuated joints, in the order of the readings.
     pub joints: Vec<JointSpec>,

@@ -150,8 +150,6 @@ pub struct AttitudeDetector {
     resume_left: u32,
     /// Tracked tilt offsets `[φ_l, φ_s]`, rad.
     tilt_offset: [f64; 2],
-    /// τ of the previous tick (gates the offset tracking).
-    last_tau: f64,
 }
 
 impl AttitudeDetector {
@@ -174,7 +172,6 @@ impl AttitudeDetector {
             p: params,
             was_walking: None,
             tilt_offset: [0.0; 2],
-            last_tau: 0.0,
         }
     }
 
@@ -267,7 +264,8 @@ impl AttitudeDetector {
                     out.delta[i] = if i % 2 == 0 && periodic {
                         let o = &mut self.tilt_offset[i / 2];
                         let residual = x[i] - ms[i].mean;
-                        if self.p.tilt_offset_gain > 0.0 && self.last_tau < 0.5 {
+                        // `filter.tau()` is still the previous tick's τ here.
+                        if self.p.tilt_offset_gain > 0.0 && self.filter.tau() < 0.5 {
                             *o += self.p.tilt_offset_gain * (residual - *o);
                         }
                         (residual - *o) / sigma
@@ -289,7 +287,6 @@ impl AttitudeDetector {
         }
         out.tau = self.filter.step(out.tau_inst);
         out.tilt_offset = self.tilt_offset;
-        self.last_tau = out.tau;
         out
     }
 }

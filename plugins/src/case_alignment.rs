@@ -20,6 +20,7 @@
 
 use crate::attitude_model::{Plane, SENSOR_COUNT};
 use crate::speed_grid::SpeedGrid;
+use crate::symmetry::{mse, mse_mirrored};
 
 /// What [`align_cases`] needs of one learned support model, in phase bins.
 #[derive(Clone, Debug)]
@@ -121,25 +122,12 @@ pub fn differences(a: &BinnedModel, b: &BinnedModel) -> (f64, f64) {
     let mut same = 0.0;
     let mut mirrored = 0.0;
     for i in 0..SENSOR_COUNT {
-        let (ma, mb) = (&a.mean[i], &b.mean[i]);
-        let bins = ma.len().min(mb.len());
-        if bins == 0 {
-            continue;
-        }
         let scale = 0.5 * (a.variance[i] + b.variance[i]);
-        if !(scale > 0.0) {
+        if a.mean[i].is_empty() || !(scale > 0.0) {
             continue;
         }
-        let sign = Plane::of_sensor(i).mirror_sign();
-        let (mut s, mut m) = (0.0, 0.0);
-        for j in 0..bins {
-            let d = ma[j] - mb[j];
-            let e = sign * ma[(j + bins / 2) % bins] - mb[j];
-            s += d * d;
-            m += e * e;
-        }
-        same += s / (bins as f64 * scale);
-        mirrored += m / (bins as f64 * scale);
+        same += mse(&a.mean[i], &b.mean[i]) / scale;
+        mirrored += mse_mirrored(&a.mean[i], Plane::of_sensor(i), &b.mean[i]) / scale;
     }
     (same, mirrored)
 }

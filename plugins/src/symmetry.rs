@@ -27,13 +27,14 @@ pub fn mirror_all(bins: &mut [Vec<f64>; SENSOR_COUNT], scratch: &mut [f64]) {
     }
 }
 
-fn mse(a: &[f64], b: &[f64]) -> f64 {
+/// Mean square difference of two bin vectors (over the shorter length).
+pub(crate) fn mse(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len()).max(1);
     a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>() / n as f64
 }
 
 /// Mean square error between the mirror of `data` and `mean`, without storing it.
-fn mse_mirrored(data: &[f64], plane: Plane, mean: &[f64]) -> f64 {
+pub(crate) fn mse_mirrored(data: &[f64], plane: Plane, mean: &[f64]) -> f64 {
     let n = data.len();
     let sign = plane.mirror_sign();
     let mut acc = 0.0;

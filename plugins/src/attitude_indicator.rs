@@ -33,7 +33,7 @@ use crate::gait_period::PeriodLimits;
 use crate::instability_filter::{FilterRates, Sigmoid};
 
 /// Extra signals of `attitude` (τ itself is `<id>.tau`).
-pub const SIGNALS: [&str; 13] = [
+pub const SIGNALS: [&str; 15] = [
     "delta_roll",
     "delta_roll_rate",
     "delta_pitch",
@@ -47,6 +47,8 @@ pub const SIGNALS: [&str; 13] = [
     "p_s2",
     "input_fault",
     "standing",
+    "tilt_offset_roll",
+    "tilt_offset_pitch",
 ];
 
 /// Config of `attitude`; defaults are the paper's values.
@@ -86,7 +88,7 @@ pub struct AttitudeIndicatorConfig {
     /// detection re-initialises (default 3: the gait ramps in over 1.5 s = 2.6 periods
     /// after a stop; see `attitude_detector`).
     pub resume_periods: u32,
-    /// Time constant of the tilt-offset tracking, s (default 0: off; see
+    /// Time constant of the tilt-offset tracking, s (default 30; 0 turns it off; see
     /// `attitude_detector`, "Tilt offset"). With T > 0 the detector follows a slow
     /// offset of the measured tilts from the model means (the accelerometer's bias
     /// random walk since learning) with a first-order filter of time constant T,
@@ -112,7 +114,7 @@ impl Default for AttitudeIndicatorConfig {
             bins: 64,
             period: PeriodLimits::default(),
             resume_periods: 3,
-            tilt_offset_time_constant: 0.0,
+            tilt_offset_time_constant: 30.0,
         }
     }
 }
@@ -290,6 +292,8 @@ impl InstabilityIndicator for AttitudeIndicator {
             o.p_s2,
             f64::from(u8::from(o.input_fault)),
             f64::from(u8::from(!o.walking)),
+            o.tilt_offset[0],
+            o.tilt_offset[1],
         ];
         for (slot, v) in out.iter_mut().zip(values) {
             *slot = if v.is_nan() {

@@ -65,7 +65,7 @@ pub struct LearnerConfig {
     /// What counts as a period of sustained walking (the speed held for a while).
     pub steady: SteadyLimits,
     /// Put the support models into one mirror case after learning (see
-    /// [`crate::case_alignment`]; default false, the paper's learning).
+    /// [`crate::case_alignment`]; default true; false is the paper's learning).
     pub align_cases: bool,
     /// Seed of the learning run, only recorded in the model file.
     pub seed: Option<u64>,
@@ -84,7 +84,7 @@ impl Default for LearnerConfig {
             min_weight: 10.0,
             period: PeriodLimits::default(),
             steady: SteadyLimits::default(),
-            align_cases: false,
+            align_cases: true,
             seed: None,
             note: String::new(),
         }

@@ -287,7 +287,7 @@ impl Accumulator {
     /// The model in bins for [`align_cases`]: μ per bin and the variance averaged
     /// over the bins; `None` without data.
     fn binned(&self) -> Option<BinnedModel> {
-        if !(self.sum_p > 0.0) {
+        if self.sum_p.is_nan() || self.sum_p <= 0.0 {
             return None;
         }
         let mean: [Vec<f64>; SENSOR_COUNT] =

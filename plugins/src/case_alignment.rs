@@ -123,7 +123,7 @@ pub fn differences(a: &BinnedModel, b: &BinnedModel) -> (f64, f64) {
     let mut mirrored = 0.0;
     for i in 0..SENSOR_COUNT {
         let scale = 0.5 * (a.variance[i] + b.variance[i]);
-        if a.mean[i].is_empty() || !(scale > 0.0) {
+        if a.mean[i].is_empty() || scale.is_nan() || scale <= 0.0 {
             continue;
         }
         same += mse(&a.mean[i], &b.mean[i]) / scale;

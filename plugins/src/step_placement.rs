@@ -114,8 +114,8 @@ impl CaptureDeviation {
         let c = self.count[b];
         // Plain mean for the first samples, then an exponential running mean.
         let w = (1.0 / f64::from(c + 1)).max(self.rate);
-        for k in 0..2 {
-            self.mean[b][k] += w * (rel[k] - self.mean[b][k]);
+        for (m, r) in self.mean[b].iter_mut().zip(rel) {
+            *m += w * (r - *m);
         }
         self.count[b] = c.saturating_add(1);
     }

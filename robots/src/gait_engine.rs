@@ -902,8 +902,8 @@ impl GaitEngine {
                 } else {
                     0.0
                 };
-                for k in 0..2 {
-                    corr[k] = p.from[k] + w * (p.goal[k] - p.from[k]);
+                for (k, c) in corr.iter_mut().enumerate() {
+                    *c = p.from[k] + w * (p.goal[k] - p.from[k]);
                 }
             }
             if let Some((leg, s0)) = self.extra

@@ -224,7 +224,8 @@ impl JuppDescription {
         }
         for (i, p) in self.push_points.iter().enumerate() {
             let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
-            if !(d.norm() > 1e-9) || !d.iter().all(|v| v.is_finite()) {
+            // A finite vector has a finite (or, overflowing, infinite) norm.
+            if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
                 return Err(RobotsError::field(
                     file,
                     format!("push_points[{i}].direction"),

@@ -802,9 +802,9 @@ impl JuppRobot {
                  (rapier's f32 positions resolve only 0.06 mm there)",
                 p.norm()
             ))
-        } else if !(v.norm() < 50.0) {
+        } else if v.norm().is_nan() || v.norm() >= 50.0 {
             Some(format!("trunk speed {:.1} m/s", v.norm()))
-        } else if !(w.norm() < 500.0) {
+        } else if w.norm().is_nan() || w.norm() >= 500.0 {
             Some(format!("trunk angular speed {:.1} rad/s", w.norm()))
         } else {
             None

@@ -67,10 +67,12 @@ impl std::fmt::Debug for PhysicsWorld3 {
 impl PhysicsWorld3 {
     /// An empty world with gravity along −z and time step `dt` (s).
     pub fn new(dt: f64, solver_iterations: usize, pgs_iterations: usize) -> Self {
-        let mut params = IntegrationParameters::default();
-        params.dt = dt as Real;
-        params.num_solver_iterations = solver_iterations.max(1);
-        params.num_internal_pgs_iterations = pgs_iterations.max(1);
+        let params = IntegrationParameters {
+            dt: dt as Real,
+            num_solver_iterations: solver_iterations.max(1),
+            num_internal_pgs_iterations: pgs_iterations.max(1),
+            ..IntegrationParameters::default()
+        };
         Self {
             gravity: Vector::new(0.0, 0.0, -9.81),
             params,

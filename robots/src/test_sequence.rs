@@ -145,7 +145,7 @@ mod tests {
         let last = k.last().map_or(0.0, |k| k.t);
         assert!((last - 600.0).abs() < 1e-9);
         assert!(k.windows(2).all(|w| w[1].t >= w[0].t));
-        for axis in 0..3 {
+        for (axis, points) in GRID_POINTS.iter().enumerate() {
             let lo = k
                 .iter()
                 .map(|c| c.target[axis])
@@ -154,7 +154,6 @@ mod tests {
                 .iter()
                 .map(|c| c.target[axis])
                 .fold(f64::NEG_INFINITY, f64::max);
-            let points = GRID_POINTS[axis];
             assert_eq!([lo, hi], [points[0], points[points.len() - 1]]);
         }
         // Some key has all three components non-zero.

@@ -231,7 +231,7 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
                 bits(&[com.x, com.y, com.z]),
                 "tick {tick} kinematics {k}"
             );
-            for s in 0..2 {
+            for (s, sole) in soles.iter().enumerate() {
                 let flat = |p: &nalgebra::Isometry3<f64>| {
                     let mut v = p.translation.vector.as_slice().to_vec();
                     v.extend_from_slice(p.rotation.coords.as_slice());
@@ -239,7 +239,7 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
                 };
                 assert_eq!(
                     bits(&flat(&got.soles[s])),
-                    bits(&flat(&soles[s])),
+                    bits(&flat(sole)),
                     "tick {tick} kinematics {k} sole {s}"
                 );
             }

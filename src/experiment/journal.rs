@@ -166,14 +166,16 @@ fn mismatch(path: &Path, h: &JournalHeader, header: &JournalHeader) -> AppError 
     ))
 }
 
+/// What [`read_journal`] finds: the header (if any), the complete trial lines by
+/// trial index, and the byte length of the complete part.
+pub type JournalContents = (Option<JournalHeader>, BTreeMap<usize, TrialResult>, u64);
+
 /// Reads a journal: its header, its complete trial lines, and the byte length of
 /// the complete part.
 ///
 /// # Errors
 /// I/O errors, or a malformed line that is not the last one.
-pub fn read_journal(
-    path: &Path,
-) -> Result<(Option<JournalHeader>, BTreeMap<usize, TrialResult>, u64), AppError> {
+pub fn read_journal(path: &Path) -> Result<JournalContents, AppError> {
     let f = File::open(path).map_err(|e| AppError::Io {
         path: path.to_path_buf(),
         source: e,

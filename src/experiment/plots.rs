@@ -46,7 +46,10 @@ fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
     let Some(per) = summary.get("per_condition").and_then(Value::as_object) else {
         return Ok(());
     };
-    let mut series: Vec<(String, Vec<(f64, f64)>, Vec<(f64, f64)>)> = Vec::new();
+    // Per condition: its name, the fall probability and the relative performance
+    // against the impulse (N·s).
+    type Curve = Vec<(f64, f64)>;
+    let mut series: Vec<(String, Curve, Curve)> = Vec::new();
     let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
     for name in summary["conditions"]
         .as_array()

@@ -212,14 +212,16 @@ pub fn condition_scenario(
     Ok(s)
 }
 
+/// One indicator sweep variant: its plugin entry and the (field, value) pairs set on
+/// the base config.
+pub type SweepVariant = (PluginSpec, Vec<(String, f64)>);
+
 /// Every indicator sweep variant: its plugin entry (id `<base id>-<k>`) and the
 /// parameter values that make it.
 ///
 /// # Errors
 /// If a field cannot be set on the base config text.
-pub fn sweep_variants(
-    spec: &ExperimentSpec,
-) -> Result<Vec<(PluginSpec, Vec<(String, f64)>)>, AppError> {
+pub fn sweep_variants(spec: &ExperimentSpec) -> Result<Vec<SweepVariant>, AppError> {
     let mut out = Vec::new();
     for sw in &spec.sweeps {
         let mut combos: Vec<Vec<(String, f64)>> = vec![vec![]];

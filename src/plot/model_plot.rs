@@ -299,12 +299,15 @@ fn mirror_sample(sensor: usize, theta: f64, v: f64) -> (f64, f64) {
     (th, sign * v)
 }
 
+/// A curve of a phase panel: its points (rad, value), colour and stroke width (px).
+type Line = (Vec<(f64, f64)>, RGBAColor, u32);
+
 fn draw_phase_panel(
     area: &DrawingArea<BitMapBackend<'_>, plotters::coord::Shift>,
     out: &Path,
     caption: &str,
     points: &[(f64, f64)],
-    lines: &[(Vec<(f64, f64)>, RGBAColor, u32)],
+    lines: &[Line],
 ) -> Result<(), AppError> {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for &(_, v) in points.iter().chain(lines.iter().flat_map(|l| l.0.iter())) {

@@ -1,6 +1,6 @@
 """Compares the outcomes of two trial journals of the same shard (trials matched by index).
 
-    python3 compare_shards.py ../falls/shards/falls-2.jsonl.gz shards/falls-2.jsonl.gz
+    python3 compare_shards.py ../falls_0.2.0/shards/falls-2.jsonl.gz shards/falls-2.jsonl.gz
 """
 import json,gzip,sys,collections
 def load(p):

@@ -14,14 +14,13 @@ def load(p):
 a=load(sys.argv[1]); b=load(sys.argv[2])
 common=sorted(set(a)&set(b))
 diff=collections.Counter(); falls=collections.defaultdict(lambda:[0,0])
-nd=0
 for k in common:
     x,y=a[k],b[k]
     key=(x['condition'],x['impulse_ns'])
     falls[key][0]+=x['fell']; falls[key][1]+=y['fell']
     if x['fell']!=y['fell']:
-        nd+=1; diff[x['condition']]+=1
-print("trials", len(common), "outcomes differ", nd, dict(diff))
+        diff[x['condition']]+=1
+print("trials", len(common), "outcomes differ", sum(diff.values()), dict(diff))
 for key in sorted(falls):
     f=falls[key]
     if f[0]!=f[1]: print(key, f[0], '->', f[1])

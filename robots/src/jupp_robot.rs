@@ -794,18 +794,19 @@ impl JuppRobot {
         let p = v3(b.position().translation);
         let v = v3(b.linvel());
         let w = v3(b.angvel());
+        let (distance, speed, spin) = (p.norm(), v.norm(), w.norm());
+        // A NaN speed or spin counts as diverged.
         let reason = if !p.iter().all(|x| x.is_finite()) {
             Some(format!("trunk position is not finite: {p:?}"))
-        } else if p.norm() > 1e3 {
+        } else if distance > 1e3 {
             Some(format!(
-                "trunk {:.1} m from the origin, beyond the simulated range of 1 km \
-                 (rapier's f32 positions resolve only 0.06 mm there)",
-                p.norm()
+                "trunk {distance:.1} m from the origin, beyond the simulated range of 1 km \
+                 (rapier's f32 positions resolve only 0.06 mm there)"
             ))
-        } else if v.norm().is_nan() || v.norm() >= 50.0 {
-            Some(format!("trunk speed {:.1} m/s", v.norm()))
-        } else if w.norm().is_nan() || w.norm() >= 500.0 {
-            Some(format!("trunk angular speed {:.1} rad/s", w.norm()))
+        } else if speed.is_nan() || speed >= 50.0 {
+            Some(format!("trunk speed {speed:.1} m/s"))
+        } else if spin.is_nan() || spin >= 500.0 {
+            Some(format!("trunk angular speed {spin:.1} rad/s"))
         } else {
             None
         };

@@ -3,10 +3,11 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
 use crate::error::RobotsError;
+use crate::fk_pass::{CompiledTree, PassMemo};
 use crate::jupp_description::{JuppDescription, urdf_pose};
 
 /// One link of the tree, in topological order (parents first).
@@ -269,40 +270,7 @@ impl KinematicTree {
     /// its pose `pose`: the terms summed by [`Self::com_from_poses`].
     #[inline]
     fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
-        l.mass * (pose * Point3::from(l.com)).coords
-    }
-
-    /// [`Self::link_poses`] and each link's [`Self::mass_moment`] into `memo`,
-    /// recomputing only the links whose joint angle (bit for bit) or an ancestor's
-    /// changed since the pass `memo` holds (`reuse`; false recomputes every link).
-    /// The numbers are those of a full pass: a link's pose is a pure function of its
-    /// own and its ancestors' angles.
-    fn update_memo(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
-        let n = self.links.len();
-        let reuse = reuse && memo.poses.len() == n;
-        if memo.poses.len() != n {
-            // Every entry is written below (nothing is kept without `reuse`).
-            memo.poses.resize(n, Isometry3::identity());
-            memo.moments.resize(n, Vector3::zeros());
-            memo.angles.resize(n, 0);
-            memo.kept.resize(n, false);
-        }
-        for (i, l) in self.links.iter().enumerate() {
-            let angle = Self::angle(l, q);
-            let kept =
-                reuse && memo.angles[i] == angle.to_bits() && l.parent.is_none_or(|p| memo.kept[p]);
-            memo.kept[i] = kept;
-            if kept {
-                continue;
-            }
-            memo.angles[i] = angle.to_bits();
-            let pose = match l.parent {
-                None => Isometry3::identity(),
-                Some(p) => self.link_pose(l, &memo.poses[p], angle),
-            };
-            memo.poses[i] = pose;
-            memo.moments[i] = Self::mass_moment(l, &pose);
-        }
+        crate::fk_pass::mass_moment(l, pose)
     }
 
     /// Whole-body centre of mass in the trunk frame from link poses.
@@ -369,20 +337,7 @@ pub fn rotated_about_half(
     angle: f64,
     half: (f64, f64),
 ) -> UnitQuaternion<f64> {
-    let a = axis.as_ref();
-    let (s, c) = half;
-    // nalgebra's coordinates are (i, j, k, w).
-    let [x, y, z, w] = [q.coords[0], q.coords[1], q.coords[2], q.coords[3]];
-    let (nx, ny, nz, nw) = if a.x == 1.0 && a.y == 0.0 && a.z == 0.0 {
-        (w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s)
-    } else if a.x == 0.0 && a.y == 1.0 && a.z == 0.0 {
-        (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s)
-    } else if a.x == 0.0 && a.y == 0.0 && a.z == 1.0 {
-        (x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s)
-    } else {
-        return q * UnitQuaternion::from_axis_angle(axis, angle);
-    };
-    UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(nw, nx, ny, nz))
+    crate::fk_pass::JointAxis::of(axis).rotate(q, angle, half)
 }
 
 /// [`Kinematics`] of Jupp from measured joint angles.
@@ -390,11 +345,13 @@ pub fn rotated_about_half(
 /// Each thread remembers its last pass (link poses and mass moments, with the joint
 /// angles they were computed for) and recomputes only the links whose angle or an
 /// ancestor's angle changed: in walking the arms, trunk pitch and hip yaws often read the
-/// same encoder count as one control tick earlier. The numbers are bit for bit those
-/// of a full pass ([`KinematicTree::link_poses`], [`KinematicTree::com_from_poses`]).
+/// same encoder count as one control tick earlier. The pass runs on the tree compiled
+/// at construction ([`CompiledTree`]); the numbers are bit for bit those of a full pass
+/// ([`KinematicTree::link_poses`], [`KinematicTree::com_from_poses`]).
 #[derive(Clone, Debug)]
 pub struct JuppKinematics {
     tree: KinematicTree,
+    compiled: Arc<CompiledTree>,
     /// Identifies `tree` for the per-thread memory (a clone shares it: same tree).
     id: u64,
 }
@@ -404,6 +361,7 @@ impl JuppKinematics {
     pub fn new(tree: KinematicTree) -> Self {
         static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Self {
+            compiled: Arc::new(CompiledTree::new(&tree)),
             tree,
             id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
@@ -415,37 +373,11 @@ impl JuppKinematics {
     }
 }
 
-/// One forward-kinematics pass, per link (see [`JuppKinematics`]).
-#[derive(Debug)]
-struct PassMemo {
-    /// The [`JuppKinematics`] id of the pass (0: none yet).
-    owner: u64,
-    /// Bits of each link's joint angle in the pass.
-    angles: Vec<u64>,
-    /// Link poses in the trunk frame.
-    poses: Vec<Isometry3<f64>>,
-    /// `mass · CoM position` per link, kg·m.
-    moments: Vec<Vector3<f64>>,
-    /// Whether the link was kept from the previous pass (scratch of the pass).
-    kept: Vec<bool>,
-}
-
 thread_local! {
     /// Per-thread memory of the last pass, so forward kinematics allocates only on a
     /// thread's first call and recomputes only what changed (the kinematics is shared
     /// between threads by `Arc`).
     static PASS: std::cell::RefCell<PassMemo> = const { std::cell::RefCell::new(PassMemo::EMPTY) };
-}
-
-impl PassMemo {
-    /// No pass yet.
-    const EMPTY: Self = Self {
-        owner: 0,
-        angles: Vec::new(),
-        poses: Vec::new(),
-        moments: Vec::new(),
-        kept: Vec::new(),
-    };
 }
 
 impl JuppKinematics {
@@ -454,13 +386,13 @@ impl JuppKinematics {
             Ok(mut memo) => {
                 let reuse = memo.owner == self.id;
                 memo.owner = self.id;
-                self.tree.update_memo(q, &mut memo, reuse);
+                self.compiled.update(q, &mut memo, reuse);
                 f(&memo)
             }
             // Re-entrant call (cannot happen today): a fresh pass.
             Err(_) => {
                 let mut memo = PassMemo::EMPTY;
-                self.tree.update_memo(q, &mut memo, false);
+                self.compiled.update(q, &mut memo, false);
                 f(&memo)
             }
         })

@@ -78,6 +78,7 @@
 //!   `PhysicsPipeline` continues bit-identically (`tests/snapshot.rs`).
 
 pub mod error;
+pub mod fk_pass;
 pub mod foot_sensors;
 pub mod gait_engine;
 pub mod ground_truth;

@@ -1,0 +1,200 @@
+//! The forward-kinematics pass that runs every control tick: the [`KinematicTree`]
+//! compiled into a flat list of steps, and the per-thread memory of the last pass.
+//!
+//! [`KinematicTree::link_poses`] and [`KinematicTree::com_from_poses`] are the
+//! reference; [`CompiledTree::update`] gives their numbers bit for bit (the same
+//! operations on the same values in the same order) with less bookkeeping per link:
+//! each step holds what its link needs (parent index, the encoder's half-angle table,
+//! the joint axis classified once instead of compared every pass, the link's
+//! constant parts), and the trunk's constant mass moment is computed once.
+
+use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
+
+use crate::kinematics::{HalfAngleTable, KinematicTree, TreeLink, joint_frame};
+
+/// A revolute joint's axis, classified once from the URDF's unit axis.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum JointAxis {
+    /// Exactly (1, 0, 0).
+    X,
+    /// Exactly (0, 1, 0).
+    Y,
+    /// Exactly (0, 0, 1).
+    Z,
+    /// Any other unit axis.
+    Other(Unit<Vector3<f64>>),
+}
+
+impl JointAxis {
+    /// Classifies `axis` (a coordinate axis only if its components are exactly 0 and 1).
+    pub fn of(axis: &Unit<Vector3<f64>>) -> Self {
+        let a = axis.as_ref();
+        match (a.x, a.y, a.z) {
+            (x, y, z) if x == 1.0 && y == 0.0 && z == 0.0 => Self::X,
+            (x, y, z) if x == 0.0 && y == 1.0 && z == 0.0 => Self::Y,
+            (x, y, z) if x == 0.0 && y == 0.0 && z == 1.0 => Self::Z,
+            _ => Self::Other(*axis),
+        }
+    }
+
+    /// `q * UnitQuaternion::from_axis_angle(axis, angle)` with the same numbers, given
+    /// `half = (angle / 2).sin_cos()`, without the products with zero for a coordinate
+    /// axis.
+    #[inline]
+    pub fn rotate(
+        self,
+        q: UnitQuaternion<f64>,
+        angle: f64,
+        half: (f64, f64),
+    ) -> UnitQuaternion<f64> {
+        let (s, c) = half;
+        // nalgebra's coordinates are (i, j, k, w).
+        let [x, y, z, w] = [q.coords[0], q.coords[1], q.coords[2], q.coords[3]];
+        let (nx, ny, nz, nw) = match self {
+            Self::X => (w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s),
+            Self::Y => (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s),
+            Self::Z => (x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s),
+            Self::Other(axis) => return q * UnitQuaternion::from_axis_angle(&axis, angle),
+        };
+        UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(nw, nx, ny, nz))
+    }
+}
+
+/// One link's part of the pass (a link other than the root).
+#[derive(Clone, Debug)]
+struct Step {
+    /// Parent link index (smaller than the step's own).
+    parent: usize,
+    /// Index of the joint angle in the readings, if actuated.
+    joint: Option<usize>,
+    /// The joint encoder's half-angle table, if it has one.
+    table: Option<HalfAngleTable>,
+    axis: JointAxis,
+    /// Joint frame in the parent frame at zero angle, and whether it rotates.
+    origin: Isometry3<f64>,
+    origin_rotated: bool,
+    /// Link mass, kg, and centre of mass in the link frame, m.
+    mass: f64,
+    com: Point3<f64>,
+}
+
+/// A [`KinematicTree`] compiled for [`CompiledTree::update`].
+#[derive(Clone, Debug)]
+pub struct CompiledTree {
+    /// Steps of links 1.. in the tree's order.
+    steps: Vec<Step>,
+    /// The root's (trunk's) mass moment, kg·m: its pose is the identity.
+    root_moment: Vector3<f64>,
+}
+
+impl CompiledTree {
+    /// Compiles `tree` (index 0 is its root, parents come before children, as
+    /// [`KinematicTree::new`] builds it).
+    pub fn new(tree: &KinematicTree) -> Self {
+        let steps = tree
+            .links
+            .iter()
+            .skip(1)
+            .map(|l| Step {
+                parent: l.parent.unwrap_or(0),
+                joint: l.joint,
+                table: l.joint.and_then(|j| tree.half_angle_table(j)).cloned(),
+                axis: JointAxis::of(&l.axis),
+                origin: l.origin,
+                origin_rotated: l.origin_rotated,
+                mass: l.mass,
+                com: Point3::from(l.com),
+            })
+            .collect();
+        let root = tree.links.first();
+        Self {
+            steps,
+            root_moment: root.map_or(Vector3::zeros(), |l| mass_moment(l, &Isometry3::identity())),
+        }
+    }
+
+    /// Number of links (the root and one per step).
+    pub fn len(&self) -> usize {
+        self.steps.len() + 1
+    }
+
+    /// Whether the tree has only its root (never: a tree has at least the trunk).
+    pub fn is_empty(&self) -> bool {
+        false
+    }
+
+    /// Link poses and mass moments for joint angles `q` into `memo`, recomputing only
+    /// the links whose joint angle (bit for bit) or an ancestor's changed since the
+    /// pass `memo` holds (`reuse`; false recomputes every link). The numbers are those
+    /// of [`KinematicTree::link_poses`] and of its links' mass moments.
+    pub fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
+        let n = self.len();
+        let reuse = reuse && memo.poses.len() == n;
+        if memo.poses.len() != n {
+            memo.poses.resize(n, Isometry3::identity());
+            memo.moments.resize(n, Vector3::zeros());
+            memo.angles.resize(n, 0);
+            memo.kept.resize(n, false);
+        }
+        // The root: identity pose, constant moment, no angle (0 as the reference reads it).
+        memo.poses[0] = Isometry3::identity();
+        memo.moments[0] = self.root_moment;
+        memo.angles[0] = 0.0f64.to_bits();
+        memo.kept[0] = reuse;
+        for (k, s) in self.steps.iter().enumerate() {
+            let i = k + 1;
+            let angle = s.joint.and_then(|j| q.get(j)).copied().unwrap_or(0.0);
+            let kept = reuse && memo.angles[i] == angle.to_bits() && memo.kept[s.parent];
+            memo.kept[i] = kept;
+            if kept {
+                continue;
+            }
+            memo.angles[i] = angle.to_bits();
+            let half = match &s.table {
+                Some(t) => t.half_sin_cos(angle),
+                None => (angle / 2.0).sin_cos(),
+            };
+            let frame = joint_frame(&memo.poses[s.parent], &s.origin, s.origin_rotated);
+            // `frame * Isometry(0, R)` without rotating the zero translation.
+            let pose = Isometry3::from_parts(
+                frame.translation,
+                s.axis.rotate(frame.rotation, angle, half),
+            );
+            memo.poses[i] = pose;
+            memo.moments[i] = s.mass * (pose * s.com).coords;
+        }
+    }
+}
+
+/// `mass · position` of link `l`'s centre of mass in the trunk frame for its pose
+/// `pose`, kg·m (the terms [`KinematicTree::com_from_poses`] sums).
+#[inline]
+pub fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
+    l.mass * (pose * Point3::from(l.com)).coords
+}
+
+/// One forward-kinematics pass, per link.
+#[derive(Debug)]
+pub struct PassMemo {
+    /// The owner's id (see [`crate::JuppKinematics`]; 0: none yet).
+    pub owner: u64,
+    /// Bits of each link's joint angle in the pass.
+    angles: Vec<u64>,
+    /// Link poses in the trunk frame.
+    pub poses: Vec<Isometry3<f64>>,
+    /// `mass · CoM position` per link, kg·m.
+    pub moments: Vec<Vector3<f64>>,
+    /// Whether the link was kept from the previous pass (scratch of the pass).
+    kept: Vec<bool>,
+}
+
+impl PassMemo {
+    /// No pass yet.
+    pub const EMPTY: Self = Self {
+        owner: 0,
+        angles: Vec::new(),
+        poses: Vec::new(),
+        moments: Vec::new(),
+        kept: Vec::new(),
+    };
+}

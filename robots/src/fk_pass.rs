@@ -63,8 +63,9 @@ impl JointAxis {
 /// One link's part of the pass (a link other than the root).
 #[derive(Clone, Debug)]
 struct Step {
-    /// Parent link index (smaller than the step's own).
-    parent: usize,
+    /// Parent link index (smaller than the step's own); `None` for a second root,
+    /// which the reference places at the trunk frame's origin.
+    parent: Option<usize>,
     /// Index of the joint angle in the readings, if actuated.
     joint: Option<usize>,
     /// The joint encoder's half-angle table, if it has one.
@@ -83,6 +84,8 @@ struct Step {
 pub struct CompiledTree {
     /// Steps of links 1.. in the tree's order.
     steps: Vec<Step>,
+    /// Number of links (0 only for a tree without links).
+    links: usize,
     /// The root's (trunk's) mass moment, kg·m: its pose is the identity.
     root_moment: Vector3<f64>,
 }
@@ -96,7 +99,7 @@ impl CompiledTree {
             .iter()
             .skip(1)
             .map(|l| Step {
-                parent: l.parent.unwrap_or(0),
+                parent: l.parent,
                 joint: l.joint,
                 table: l.joint.and_then(|j| tree.half_angle_table(j)).cloned(),
                 axis: JointAxis::of(&l.axis),
@@ -109,25 +112,27 @@ impl CompiledTree {
         let root = tree.links.first();
         Self {
             steps,
+            links: tree.links.len(),
             root_moment: root.map_or(Vector3::zeros(), |l| mass_moment(l, &Isometry3::identity())),
         }
     }
 
     /// Number of links (the root and one per step).
     pub fn len(&self) -> usize {
-        self.steps.len() + 1
+        self.links
     }
 
-    /// Whether the tree has only its root (never: a tree has at least the trunk).
+    /// Whether the tree has no link at all (a tree built by [`KinematicTree::new`]
+    /// has at least the trunk).
     pub fn is_empty(&self) -> bool {
-        false
+        self.links == 0
     }
 
     /// Link poses and mass moments for joint angles `q` into `memo`, recomputing only
     /// the links whose joint angle (bit for bit) or an ancestor's changed since the
     /// pass `memo` holds (`reuse`; false recomputes every link). The numbers are those
     /// of [`KinematicTree::link_poses`] and of its links' mass moments.
-    pub fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
+    pub(crate) fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
         let n = self.len();
         let reuse = reuse && memo.poses.len() == n;
         if memo.poses.len() != n {
@@ -135,6 +140,9 @@ impl CompiledTree {
             memo.moments.resize(n, Vector3::zeros());
             memo.angles.resize(n, 0);
             memo.kept.resize(n, false);
+        }
+        if n == 0 {
+            return;
         }
         // The root: identity pose, constant moment, no angle (0 as the reference reads it).
         memo.poses[0] = Isometry3::identity();
@@ -144,7 +152,8 @@ impl CompiledTree {
         for (k, s) in self.steps.iter().enumerate() {
             let i = k + 1;
             let angle = s.joint.and_then(|j| q.get(j)).copied().unwrap_or(0.0);
-            let kept = reuse && memo.angles[i] == angle.to_bits() && memo.kept[s.parent];
+            let kept =
+                reuse && memo.angles[i] == angle.to_bits() && s.parent.is_none_or(|p| memo.kept[p]);
             memo.kept[i] = kept;
             if kept {
                 continue;
@@ -154,7 +163,13 @@ impl CompiledTree {
                 Some(t) => t.half_sin_cos(angle),
                 None => (angle / 2.0).sin_cos(),
             };
-            let frame = joint_frame(&memo.poses[s.parent], &s.origin, s.origin_rotated);
+            let Some(parent) = s.parent else {
+                let pose = Isometry3::identity();
+                memo.poses[i] = pose;
+                memo.moments[i] = s.mass * (pose * s.com).coords;
+                continue;
+            };
+            let frame = joint_frame(&memo.poses[parent], &s.origin, s.origin_rotated);
             // `frame * Isometry(0, R)` without rotating the zero translation.
             let pose = Isometry3::from_parts(
                 frame.translation,
@@ -175,26 +190,115 @@ pub fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
 
 /// One forward-kinematics pass, per link.
 #[derive(Debug)]
-pub struct PassMemo {
+pub(crate) struct PassMemo {
     /// The owner's id (see [`crate::JuppKinematics`]; 0: none yet).
-    pub owner: u64,
+    pub(crate) owner: u64,
     /// Bits of each link's joint angle in the pass.
     angles: Vec<u64>,
     /// Link poses in the trunk frame.
-    pub poses: Vec<Isometry3<f64>>,
+    pub(crate) poses: Vec<Isometry3<f64>>,
     /// `mass · CoM position` per link, kg·m.
-    pub moments: Vec<Vector3<f64>>,
+    pub(crate) moments: Vec<Vector3<f64>>,
     /// Whether the link was kept from the previous pass (scratch of the pass).
     kept: Vec<bool>,
 }
 
 impl PassMemo {
     /// No pass yet.
-    pub const EMPTY: Self = Self {
+    pub(crate) const EMPTY: Self = Self {
         owner: 0,
         angles: Vec::new(),
         poses: Vec::new(),
         moments: Vec::new(),
         kept: Vec::new(),
     };
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::jupp_description::{JUPP_RON, JUPP_URDF, JuppDescription, parse_urdf};
+    use rand::SeedableRng;
+    use rand_distr::{Distribution, Uniform};
+
+    fn jupp_tree() -> KinematicTree {
+        let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+        let urdf = parse_urdf(JUPP_URDF, "jupp.urdf").expect("urdf");
+        KinematicTree::new(&urdf, &desc, "jupp.urdf").expect("tree")
+    }
+
+    fn bits(p: &Isometry3<f64>) -> Vec<u64> {
+        p.translation
+            .vector
+            .iter()
+            .chain(p.rotation.coords.iter())
+            .map(|v| v.to_bits())
+            .collect()
+    }
+
+    /// A full compiled pass (no reuse) gives the reference's poses and mass moments
+    /// bit for bit: on Jupp's tree, on the tree with a general joint axis and a
+    /// rotated joint origin, and on one with a second root; for random angles
+    /// (which the encoder tables do not hold) and for too short a reading.
+    #[test]
+    fn compiled_pass_equals_the_reference_bit_for_bit() {
+        let jupp = jupp_tree();
+        let mut odd = jupp.clone();
+        odd.links[3].axis = Unit::new_normalize(Vector3::new(0.3, -0.5, 0.8));
+        odd.links[4].origin.rotation = UnitQuaternion::from_euler_angles(0.1, -0.2, 0.3);
+        odd.links[4].origin_rotated = true;
+        let mut rooted = jupp.clone();
+        rooted.links[5].parent = None;
+        assert_eq!(
+            JointAxis::of(&odd.links[3].axis),
+            JointAxis::Other(odd.links[3].axis)
+        );
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let angle = Uniform::new(-2.0, 2.0).expect("range");
+        let mut reference = Vec::new();
+        for tree in [&jupp, &odd, &rooted] {
+            let compiled = CompiledTree::new(tree);
+            assert_eq!(compiled.len(), tree.links.len());
+            let mut memo = PassMemo::EMPTY;
+            for round in 0..200 {
+                let n = if round % 50 == 0 { 3 } else { 19 };
+                let q: Vec<f64> = (0..n).map(|_| angle.sample(&mut rng)).collect();
+                compiled.update(&q, &mut memo, false);
+                tree.link_poses(&q, &mut reference);
+                for (i, (l, p)) in tree.links.iter().zip(&reference).enumerate() {
+                    assert_eq!(bits(&memo.poses[i]), bits(p), "link {i} round {round}");
+                    let m = mass_moment(l, p);
+                    assert_eq!(
+                        memo.moments[i].map(f64::to_bits),
+                        m.map(f64::to_bits),
+                        "moment {i} round {round}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// The coordinate axes are recognised only when exact.
+    #[test]
+    fn axes_are_classified_exactly() {
+        assert_eq!(JointAxis::of(&Vector3::x_axis()), JointAxis::X);
+        assert_eq!(JointAxis::of(&Vector3::y_axis()), JointAxis::Y);
+        assert_eq!(JointAxis::of(&Vector3::z_axis()), JointAxis::Z);
+        let near = Unit::new_unchecked(Vector3::new(1.0, 1e-17, 0.0));
+        assert_eq!(JointAxis::of(&near), JointAxis::Other(near));
+        let minus = -Vector3::x_axis();
+        assert_eq!(JointAxis::of(&minus), JointAxis::Other(minus));
+    }
+
+    /// A tree without links compiles to an empty pass.
+    #[test]
+    fn an_empty_tree_gives_an_empty_pass() {
+        let mut tree = jupp_tree();
+        tree.links.clear();
+        let compiled = CompiledTree::new(&tree);
+        assert!(compiled.is_empty());
+        let mut memo = PassMemo::EMPTY;
+        compiled.update(&[0.0; 19], &mut memo, true);
+        assert!(memo.poses.is_empty() && memo.moments.is_empty());
+    }
 }

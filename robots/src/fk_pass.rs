@@ -159,15 +159,15 @@ impl CompiledTree {
                 continue;
             }
             memo.angles[i] = angle.to_bits();
-            let half = match &s.table {
-                Some(t) => t.half_sin_cos(angle),
-                None => (angle / 2.0).sin_cos(),
-            };
             let Some(parent) = s.parent else {
                 let pose = Isometry3::identity();
                 memo.poses[i] = pose;
                 memo.moments[i] = s.mass * (pose * s.com).coords;
                 continue;
+            };
+            let half = match &s.table {
+                Some(t) => t.half_sin_cos(angle),
+                None => (angle / 2.0).sin_cos(),
             };
             let frame = joint_frame(&memo.poses[parent], &s.origin, s.origin_rotated);
             // `frame * Isometry(0, R)` without rotating the zero translation.

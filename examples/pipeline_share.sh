@@ -34,6 +34,10 @@ count() { # $1: function pattern -> "inclusive calls"
 }
 read -r pipe ticks <<< "$(count 'Pipeline::tick_with_truth \[')"
 read -r rapier steps <<< "$(count 'PhysicsPipeline::step \[')"
+if [[ -z "${ticks:-}" || -z "${steps:-}" || "$ticks" == 0 || "$steps" == 0 ]]; then
+    echo "pipeline_share.sh: Pipeline::tick_with_truth or PhysicsPipeline::step not found in the profile (built without debug info?)" >&2
+    exit 1
+fi
 awk -v p="$pipe" -v t="$ticks" -v r="$rapier" -v s="$steps" -v all="$total" 'BEGIN {
     printf "pipeline: %d instructions per control tick (%d ticks)\n", p / t, t
     printf "rapier:   %d instructions per physics step (%d steps)\n", r / s, s

@@ -2,15 +2,16 @@
 //! compiled into a flat list of steps, and the per-thread memory of the last pass.
 //!
 //! [`KinematicTree::link_poses`] and [`KinematicTree::com_from_poses`] are the
-//! reference; [`CompiledTree::update`] gives their numbers bit for bit (the same
-//! operations on the same values in the same order) with less bookkeeping per link:
-//! each step holds what its link needs (parent index, the encoder's half-angle table,
-//! the joint axis classified once instead of compared every pass, the link's
-//! constant parts), and the trunk's constant mass moment is computed once.
+//! reference. Both compute each link with [`child_pose`] and [`mass_moment`], so the
+//! compiled pass gives their numbers bit for bit with less bookkeeping per link: each
+//! step holds what its link needs (parent index, the encoder's half-angle table, the
+//! joint axis classified once instead of compared every pass, the link's constant
+//! parts), the trunk's constant mass moment is computed once, and a link whose angle
+//! and ancestors' angles did not change since the thread's last pass is kept.
 
 use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 
-use crate::kinematics::{HalfAngleTable, KinematicTree, TreeLink, joint_frame};
+use crate::kinematics::{HalfAngleTable, KinematicTree, joint_frame};
 
 /// A revolute joint's axis, classified once from the URDF's unit axis.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -42,7 +43,7 @@ impl JointAxis {
     /// axis.
     #[inline]
     pub fn rotate(
-        self,
+        &self,
         q: UnitQuaternion<f64>,
         angle: f64,
         half: (f64, f64),
@@ -54,10 +55,48 @@ impl JointAxis {
             Self::X => (w * s + x * c, y * c + z * s, z * c - y * s, w * c - x * s),
             Self::Y => (x * c - z * s, w * s + y * c, z * c + x * s, w * c - y * s),
             Self::Z => (x * c + y * s, y * c - x * s, w * s + z * c, w * c - z * s),
-            Self::Other(axis) => return q * UnitQuaternion::from_axis_angle(&axis, angle),
+            Self::Other(axis) => return q * UnitQuaternion::from_axis_angle(axis, angle),
         };
         UnitQuaternion::new_unchecked(nalgebra::Quaternion::new(nw, nx, ny, nz))
     }
+}
+
+/// The angle of a joint in the readings `q` (0 for a link without a joint, or with a
+/// reading missing from `q`), rad.
+#[inline]
+pub fn joint_angle(joint: Option<usize>, q: &[f64]) -> f64 {
+    joint.and_then(|j| q.get(j)).copied().unwrap_or(0.0)
+}
+
+/// Pose in the trunk frame of a link from its parent's pose: `parent * origin *
+/// R(axis, angle)`, with `origin` the joint frame at zero angle in the parent's frame
+/// (`origin_rotated`: whether it rotates, see [`joint_frame`]) and `sin`/`cos` of half
+/// the angle looked up in the encoder's `table` where it holds the angle.
+#[inline]
+pub fn child_pose(
+    parent: &Isometry3<f64>,
+    origin: &Isometry3<f64>,
+    origin_rotated: bool,
+    axis: &JointAxis,
+    table: Option<&HalfAngleTable>,
+    angle: f64,
+) -> Isometry3<f64> {
+    let half = match table {
+        Some(t) => t.half_sin_cos(angle),
+        None => (angle / 2.0).sin_cos(),
+    };
+    let frame = joint_frame(parent, origin, origin_rotated);
+    // `frame * Isometry(0, R)` without rotating the zero translation: the same
+    // numbers, one vector rotation less.
+    Isometry3::from_parts(frame.translation, axis.rotate(frame.rotation, angle, half))
+}
+
+/// `mass · position` in the trunk frame of a link's centre of mass `com` (link frame,
+/// m) for the link's pose `pose`, kg·m: the terms [`KinematicTree::com_from_poses`]
+/// sums.
+#[inline]
+pub fn mass_moment(mass: f64, com: &Point3<f64>, pose: &Isometry3<f64>) -> Vector3<f64> {
+    mass * (pose * com).coords
 }
 
 /// One link's part of the pass (a link other than the root).
@@ -79,9 +118,11 @@ struct Step {
     com: Point3<f64>,
 }
 
-/// A [`KinematicTree`] compiled for [`CompiledTree::update`].
+/// A [`KinematicTree`] compiled for the per-tick pass ([`CompiledTree::with_pass`]).
 #[derive(Clone, Debug)]
 pub struct CompiledTree {
+    /// Identifies the tree for the per-thread memory (a clone is the same tree).
+    id: u64,
     /// Steps of links 1.. in the tree's order.
     steps: Vec<Step>,
     /// Number of links (0 only for a tree without links).
@@ -109,12 +150,40 @@ impl CompiledTree {
                 com: Point3::from(l.com),
             })
             .collect();
-        let root = tree.links.first();
+        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Self {
+            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             steps,
             links: tree.links.len(),
-            root_moment: root.map_or(Vector3::zeros(), |l| mass_moment(l, &Isometry3::identity())),
+            root_moment: tree.links.first().map_or(Vector3::zeros(), |l| {
+                mass_moment(l.mass, &Point3::from(l.com), &Isometry3::identity())
+            }),
         }
+    }
+
+    /// Calls `f` with the link poses (trunk frame) and mass moments (kg·m) for the
+    /// joint angles `q`, from this thread's memory of its last pass brought up to date
+    /// (only the links whose angle or an ancestor's changed are recomputed when that
+    /// pass was of this tree). Allocates only on a thread's first call.
+    pub fn with_pass<R>(
+        &self,
+        q: &[f64],
+        f: impl FnOnce(&[Isometry3<f64>], &[Vector3<f64>]) -> R,
+    ) -> R {
+        PASS.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut memo) => {
+                let reuse = memo.owner == self.id;
+                memo.owner = self.id;
+                self.update(q, &mut memo, reuse);
+                f(&memo.poses, &memo.moments)
+            }
+            // Re-entrant call (cannot happen today): a fresh pass.
+            Err(_) => {
+                let mut memo = PassMemo::EMPTY;
+                self.update(q, &mut memo, false);
+                f(&memo.poses, &memo.moments)
+            }
+        })
     }
 
     /// Number of links (the root and one per step).
@@ -132,7 +201,7 @@ impl CompiledTree {
     /// the links whose joint angle (bit for bit) or an ancestor's changed since the
     /// pass `memo` holds (`reuse`; false recomputes every link). The numbers are those
     /// of [`KinematicTree::link_poses`] and of its links' mass moments.
-    pub(crate) fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
+    fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
         let n = self.len();
         let reuse = reuse && memo.poses.len() == n;
         if memo.poses.len() != n {
@@ -151,7 +220,7 @@ impl CompiledTree {
         memo.kept[0] = reuse;
         for (k, s) in self.steps.iter().enumerate() {
             let i = k + 1;
-            let angle = s.joint.and_then(|j| q.get(j)).copied().unwrap_or(0.0);
+            let angle = joint_angle(s.joint, q);
             let kept =
                 reuse && memo.angles[i] == angle.to_bits() && s.parent.is_none_or(|p| memo.kept[p]);
             memo.kept[i] = kept;
@@ -159,59 +228,56 @@ impl CompiledTree {
                 continue;
             }
             memo.angles[i] = angle.to_bits();
+            // A second root stands at the trunk frame's origin, as in the reference.
             let Some(parent) = s.parent else {
-                let pose = Isometry3::identity();
-                memo.poses[i] = pose;
-                memo.moments[i] = s.mass * (pose * s.com).coords;
+                memo.poses[i] = Isometry3::identity();
+                memo.moments[i] = mass_moment(s.mass, &s.com, &memo.poses[i]);
                 continue;
             };
-            let half = match &s.table {
-                Some(t) => t.half_sin_cos(angle),
-                None => (angle / 2.0).sin_cos(),
-            };
-            let frame = joint_frame(&memo.poses[parent], &s.origin, s.origin_rotated);
-            // `frame * Isometry(0, R)` without rotating the zero translation.
-            let pose = Isometry3::from_parts(
-                frame.translation,
-                s.axis.rotate(frame.rotation, angle, half),
+            let pose = child_pose(
+                &memo.poses[parent],
+                &s.origin,
+                s.origin_rotated,
+                &s.axis,
+                s.table.as_ref(),
+                angle,
             );
             memo.poses[i] = pose;
-            memo.moments[i] = s.mass * (pose * s.com).coords;
+            memo.moments[i] = mass_moment(s.mass, &s.com, &pose);
         }
     }
 }
 
-/// `mass · position` of link `l`'s centre of mass in the trunk frame for its pose
-/// `pose`, kg·m (the terms [`KinematicTree::com_from_poses`] sums).
-#[inline]
-pub fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
-    l.mass * (pose * Point3::from(l.com)).coords
-}
-
 /// One forward-kinematics pass, per link.
 #[derive(Debug)]
-pub(crate) struct PassMemo {
-    /// The owner's id (see [`crate::JuppKinematics`]; 0: none yet).
-    pub(crate) owner: u64,
+struct PassMemo {
+    /// The [`CompiledTree`] id of the pass (0: none yet).
+    owner: u64,
     /// Bits of each link's joint angle in the pass.
     angles: Vec<u64>,
     /// Link poses in the trunk frame.
-    pub(crate) poses: Vec<Isometry3<f64>>,
+    poses: Vec<Isometry3<f64>>,
     /// `mass · CoM position` per link, kg·m.
-    pub(crate) moments: Vec<Vector3<f64>>,
+    moments: Vec<Vector3<f64>>,
     /// Whether the link was kept from the previous pass (scratch of the pass).
     kept: Vec<bool>,
 }
 
 impl PassMemo {
     /// No pass yet.
-    pub(crate) const EMPTY: Self = Self {
+    const EMPTY: Self = Self {
         owner: 0,
         angles: Vec::new(),
         poses: Vec::new(),
         moments: Vec::new(),
         kept: Vec::new(),
     };
+}
+
+thread_local! {
+    /// Per-thread memory of the last pass (the compiled tree is shared between
+    /// threads by `Arc`).
+    static PASS: std::cell::RefCell<PassMemo> = const { std::cell::RefCell::new(PassMemo::EMPTY) };
 }
 
 #[cfg(test)]
@@ -267,7 +333,7 @@ mod tests {
                 tree.link_poses(&q, &mut reference);
                 for (i, (l, p)) in tree.links.iter().zip(&reference).enumerate() {
                     assert_eq!(bits(&memo.poses[i]), bits(p), "link {i} round {round}");
-                    let m = mass_moment(l, p);
+                    let m = mass_moment(l.mass, &Point3::from(l.com), p);
                     assert_eq!(
                         memo.moments[i].map(f64::to_bits),
                         m.map(f64::to_bits),

@@ -3,11 +3,11 @@
 
 use std::sync::Arc;
 
-use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
 use crate::error::RobotsError;
-use crate::fk_pass::{CompiledTree, PassMemo};
+use crate::fk_pass::{CompiledTree, JointAxis, child_pose, joint_angle, mass_moment};
 use crate::jupp_description::{JuppDescription, urdf_pose};
 
 /// One link of the tree, in topological order (parents first).
@@ -238,39 +238,17 @@ impl KinematicTree {
         for l in &self.links {
             let pose = match l.parent {
                 None => Isometry3::identity(),
-                Some(p) => self.link_pose(l, &out[p], Self::angle(l, q)),
+                Some(p) => child_pose(
+                    &out[p],
+                    &l.origin,
+                    l.origin_rotated,
+                    &JointAxis::of(&l.axis),
+                    l.joint.and_then(|i| self.half_angle_table(i)),
+                    joint_angle(l.joint, q),
+                ),
             };
             out.push(pose);
         }
-    }
-
-    /// The angle of `l`'s joint in `q` (0 for a link without a joint reading).
-    #[inline]
-    fn angle(l: &TreeLink, q: &[f64]) -> f64 {
-        l.joint.and_then(|i| q.get(i)).copied().unwrap_or(0.0)
-    }
-
-    /// Pose of link `l` in the trunk frame from its parent's pose and its joint angle.
-    #[inline]
-    fn link_pose(&self, l: &TreeLink, parent: &Isometry3<f64>, angle: f64) -> Isometry3<f64> {
-        let half = match l.joint.and_then(|i| self.half_angle_table(i)) {
-            Some(t) => t.half_sin_cos(angle),
-            None => (angle / 2.0).sin_cos(),
-        };
-        let joint_frame = joint_frame(parent, &l.origin, l.origin_rotated);
-        // `joint_frame * Isometry(0, R)` without rotating the zero translation: the
-        // same numbers, one vector rotation less.
-        Isometry3::from_parts(
-            joint_frame.translation,
-            rotated_about_half(joint_frame.rotation, &l.axis, angle, half),
-        )
-    }
-
-    /// `mass · position` of link `l`'s centre of mass in the trunk frame, kg·m, for
-    /// its pose `pose`: the terms summed by [`Self::com_from_poses`].
-    #[inline]
-    fn mass_moment(l: &TreeLink, pose: &Isometry3<f64>) -> Vector3<f64> {
-        crate::fk_pass::mass_moment(l, pose)
     }
 
     /// Whole-body centre of mass in the trunk frame from link poses.
@@ -279,7 +257,7 @@ impl KinematicTree {
             self.links
                 .iter()
                 .zip(poses)
-                .map(|(l, p)| Self::mass_moment(l, p)),
+                .map(|(l, p)| mass_moment(l.mass, &Point3::from(l.com), p)),
         )
     }
 
@@ -327,19 +305,6 @@ pub fn joint_frame(
     }
 }
 
-/// `q * UnitQuaternion::from_axis_angle(axis, angle)`, with the same numbers, given
-/// `half = (angle / 2).sin_cos()` (e.g. from a [`HalfAngleTable`]), and without the
-/// products with zero when `axis` is a coordinate axis (every joint of Jupp's URDF):
-/// the forward kinematics runs every control tick.
-pub fn rotated_about_half(
-    q: UnitQuaternion<f64>,
-    axis: &Unit<Vector3<f64>>,
-    angle: f64,
-    half: (f64, f64),
-) -> UnitQuaternion<f64> {
-    crate::fk_pass::JointAxis::of(axis).rotate(q, angle, half)
-}
-
 /// [`Kinematics`] of Jupp from measured joint angles.
 ///
 /// Each thread remembers its last pass (link poses and mass moments, with the joint
@@ -352,50 +317,20 @@ pub fn rotated_about_half(
 pub struct JuppKinematics {
     tree: KinematicTree,
     compiled: Arc<CompiledTree>,
-    /// Identifies `tree` for the per-thread memory (a clone shares it: same tree).
-    id: u64,
 }
 
 impl JuppKinematics {
     /// Wraps a kinematic tree.
     pub fn new(tree: KinematicTree) -> Self {
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Self {
             compiled: Arc::new(CompiledTree::new(&tree)),
             tree,
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
         }
     }
 
     /// The tree.
     pub fn tree(&self) -> &KinematicTree {
         &self.tree
-    }
-}
-
-thread_local! {
-    /// Per-thread memory of the last pass, so forward kinematics allocates only on a
-    /// thread's first call and recomputes only what changed (the kinematics is shared
-    /// between threads by `Arc`).
-    static PASS: std::cell::RefCell<PassMemo> = const { std::cell::RefCell::new(PassMemo::EMPTY) };
-}
-
-impl JuppKinematics {
-    fn with_pass<R>(&self, q: &[f64], f: impl FnOnce(&PassMemo) -> R) -> R {
-        PASS.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut memo) => {
-                let reuse = memo.owner == self.id;
-                memo.owner = self.id;
-                self.compiled.update(q, &mut memo, reuse);
-                f(&memo)
-            }
-            // Re-entrant call (cannot happen today): a fresh pass.
-            Err(_) => {
-                let mut memo = PassMemo::EMPTY;
-                self.compiled.update(q, &mut memo, false);
-                f(&memo)
-            }
-        })
     }
 }
 
@@ -409,14 +344,11 @@ impl Kinematics for JuppKinematics {
     }
 
     fn body_in_trunk(&self, q: &[f64]) -> upright_core::BodyKinematics {
-        self.with_pass(q, |memo| {
-            let c = self.tree.com_from_moments(memo.moments.iter().copied());
+        self.compiled.with_pass(q, |poses, moments| {
+            let c = self.tree.com_from_moments(moments.iter().copied());
             upright_core::BodyKinematics {
                 com: [c.x, c.y, c.z],
-                soles: self
-                    .tree
-                    .feet
-                    .map(|f| memo.poses[f] * self.tree.sole_offset),
+                soles: self.tree.feet.map(|f| poses[f] * self.tree.sole_offset),
             }
         })
     }
@@ -448,7 +380,7 @@ mod tests {
             );
             let angle = uniform(-4.0, 4.0);
             for axis in &axes {
-                let fast = rotated_about_half(q, axis, angle, (angle / 2.0).sin_cos());
+                let fast = JointAxis::of(axis).rotate(q, angle, (angle / 2.0).sin_cos());
                 let generic = q * UnitQuaternion::from_axis_angle(axis, angle);
                 for k in 0..4 {
                     assert_eq!(

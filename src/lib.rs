@@ -9,6 +9,7 @@ pub mod experiment;
 pub mod learn;
 pub mod output_files;
 pub mod plot;
+pub mod shard;
 pub mod single_run;
 
 use upright_core::{Registry, RegistryError, Scenario, ScenarioError};

@@ -58,8 +58,15 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
         /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
-        #[arg(long, value_parser = parse_shard, default_value = "1/1")]
-        shard: (usize, usize),
+        /// Without it, a Slurm array task runs its own shard (from
+        /// SLURM_ARRAY_TASK_ID and the array's size), and so does a Kubernetes
+        /// indexed job's pod with --shards (from JOB_COMPLETION_INDEX).
+        #[arg(long, value_parser = parse_shard)]
+        shard: Option<(usize, usize)>,
+        /// Experiments: the number of shards, the shard number coming from the batch
+        /// scheduler's environment (SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX).
+        #[arg(long)]
+        shards: Option<usize>,
         /// Experiments: no shortcuts, for measuring what they save: every trial walks
         /// its own warm-up instead of branching from a shared warm state, and runs its
         /// whole duration instead of ending once the robot is stable again.
@@ -147,7 +154,7 @@ enum PlotCommand {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => cmd_run(None, None, None, false, None, (1, 1), false),
+        None => cmd_run(None, None, None, false, None, (None, None), false),
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
         Some(Command::Run {
@@ -157,8 +164,17 @@ fn main() -> ExitCode {
             quick,
             threads,
             shard,
+            shards,
             no_shortcuts,
-        }) => cmd_run(scenario, out, seed, quick, threads, shard, no_shortcuts),
+        }) => cmd_run(
+            scenario,
+            out,
+            seed,
+            quick,
+            threads,
+            (shard, shards),
+            no_shortcuts,
+        ),
         Some(Command::Learn {
             scenario,
             robot,
@@ -286,16 +302,21 @@ fn cmd_run(
     seed: Option<u64>,
     quick: bool,
     threads: Option<usize>,
-    shard: (usize, usize),
+    (shard, shards): (Option<(usize, usize)>, Option<usize>),
     no_shortcuts: bool,
 ) -> Result<ExitCode, AppError> {
     let s = load_scenario(scenario.as_deref())?;
     if s.experiment.is_some() {
+        let shard = upright::shard::resolve(shard, shards, |k| std::env::var(k).ok())
+            .map_err(AppError::Message)?;
+        if shard.count > 1 {
+            eprintln!("{}: {shard}", s.name);
+        }
         let opts = ExperimentOptions {
             out_dir: out,
             quick,
             threads,
-            shard,
+            shard: (shard.index, shard.count),
             seed,
             progress: true,
             no_shortcuts,

@@ -22,6 +22,7 @@ const SCENARIO: &str = r#"Scenario(
         warmup: 3.0,
         trial_duration: 40.0,
         stable_end: None,
+        held_end: None,
     ),
 )"#;
 

@@ -17,6 +17,7 @@ pub mod config_patch;
 pub mod disturbance;
 pub mod error;
 pub mod ground_truth;
+pub mod held_standing;
 pub mod observation;
 pub mod pipeline;
 pub mod plugin;

@@ -46,6 +46,9 @@ pub enum RunEnd {
     Fell,
     /// The robot was stable again for `judge.end_when_stable_for` after the last push.
     Stable,
+    /// The robot stood still on its feet, stopped by a reflex, for
+    /// [`Run::end_when_held_for`] after the last push ([`crate::held_standing`]).
+    Held,
     /// A replayed log ran out of samples.
     EndOfData,
     /// The simulation became invalid (the reason is in the summary).
@@ -74,6 +77,8 @@ pub struct Run {
     last_push_t: Option<f64>,
     stable_since: Option<f64>,
     end_when_stable_for: Option<f64>,
+    held_since: Option<f64>,
+    end_when_held_for: Option<f64>,
     last_cmd: MotionCommand,
 }
 
@@ -203,6 +208,8 @@ impl Run {
             last_push_t: None,
             stable_since: None,
             end_when_stable_for: None,
+            held_since: None,
+            end_when_held_for: None,
             last_cmd: MotionCommand::default(),
         }
     }
@@ -233,6 +240,14 @@ impl Run {
         self.end_when_stable_for = seconds;
     }
 
+    /// Ends the run once the robot has been held standing for `seconds` after the
+    /// last push: stopped, still, its capture point inside its feet
+    /// ([`crate::held_standing::is_held_standing`] with the default limits), whatever
+    /// its reflexes are doing. Judged on ground truth.
+    pub fn end_when_held_for(&mut self, seconds: Option<f64>) {
+        self.end_when_held_for = seconds;
+    }
+
     /// Replaces the gait target schedule.
     pub fn set_command(&mut self, command: Vec<CommandKey>) {
         self.command = command;
@@ -261,6 +276,7 @@ impl Run {
             self.pipeline.reflex_ids().map(str::to_string).collect(),
         );
         self.stable_since = None;
+        self.held_since = None;
         self.last_push_t = None;
     }
 
@@ -321,6 +337,7 @@ impl Run {
         let raw = self.robot.readings();
         let t = raw.t;
         let phase = raw.gait.phase;
+        let walking = raw.gait.walking;
         let target = target_at(&self.command, t);
         let truth = self.robot.ground_truth();
         let cmd = if self.pipeline.has_oracles() {
@@ -352,6 +369,10 @@ impl Run {
         }
         if self.check_stable(t, truth.tilt) {
             self.end = RunEnd::Stable;
+            return false;
+        }
+        if self.check_held(t, walking, &truth) {
+            self.end = RunEnd::Held;
             return false;
         }
         match self.robot.step(&cmd) {
@@ -391,6 +412,30 @@ impl Run {
             return false;
         }
         let since = *self.stable_since.get_or_insert(t);
+        t - since >= hold
+    }
+
+    fn check_held(&mut self, t: f64, walking: bool, truth: &crate::GroundTruth) -> bool {
+        let (Some(hold), Some(last)) = (self.end_when_held_for, self.last_push_t) else {
+            return false;
+        };
+        if self.judge.fall_time().is_some() || t < last || !self.pushes.is_empty() {
+            self.held_since = None;
+            return false;
+        }
+        // The cheap tests first: the polygon is only asked for while stopped.
+        let held = !walking
+            && crate::held_standing::is_held_standing(
+                walking,
+                truth,
+                &self.robot.support_polygon(),
+                &crate::held_standing::HeldStanding::default(),
+            );
+        if !held {
+            self.held_since = None;
+            return false;
+        }
+        let since = *self.held_since.get_or_insert(t);
         t - since >= hold
     }
 
@@ -439,6 +484,7 @@ impl Run {
                     .map_err(|e| e.to_string())?;
                 self.last_push_t = Some(t);
                 self.stable_since = None;
+                self.held_since = None;
                 self.judge.push_started(PushRecord {
                     t_s: t,
                     point: p.push.point,

@@ -2,7 +2,11 @@
 //! support speeds of method.md §3, from standstill with the start ramp, and prints
 //! falls and the speeds reached.
 //!
-//! `cargo run -p upright-robots --release --example support_grid [-- SECONDS]`
+//! `cargo run -p upright-robots --release --example support_grid [-- SECONDS [INDICES]]`
+//!
+//! `PHYSICS_DT=0.002` simulates at another physics step (the physics-step study,
+//! `examples/physics_step/README.md`); `JUPP_RON` and `GAIT` replace the description
+//! and the gait parameters.
 
 use upright_core::MotionCommand;
 use upright_robots::walk_stats::walk;
@@ -32,6 +36,12 @@ fn main() {
             .map(|(_, v)| *v)
             .collect();
     }
+    let physics_dt: f64 = match std::env::var("PHYSICS_DT") {
+        Ok(v) => v
+            .parse()
+            .expect("PHYSICS_DT: a step in seconds, e.g. 0.002"),
+        Err(_) => JuppOptions::default().physics_dt,
+    };
     let threads = std::thread::available_parallelism()
         .map_or(2, |n| n.get())
         .min(2);
@@ -45,6 +55,7 @@ fn main() {
                     for (i, v) in grid.iter().enumerate().skip(k).step_by(threads) {
                         let opts = JuppOptions {
                             seed: i as u64,
+                            physics_dt,
                             ..JuppOptions::default()
                         };
                         let mut r = match std::env::var("JUPP_RON") {

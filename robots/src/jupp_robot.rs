@@ -284,6 +284,10 @@ impl JuppRobot {
         let stand_height = -min_z + 0.0005;
 
         let dt = opts.physics_dt;
+        desc.leg_servo
+            .check_step("robot description", "leg_servo", dt)?;
+        desc.arm_servo
+            .check_step("robot description", "arm_servo", dt)?;
         let mut world = PhysicsWorld3::new(dt, opts.solver_iterations, opts.pgs_iterations);
         let mu = desc.sole_friction as Real;
         let ground_half = opts.ground_half_size;
@@ -436,7 +440,7 @@ impl JuppRobot {
                         goals[i] as Real,
                         0.0,
                         s.stiffness as Real,
-                        s.damping as Real,
+                        s.motor_damping(opts.physics_dt) as Real,
                     );
                     d.set_motor_max_force(JointAxis::AngX, s.max_torque as Real);
                 }
@@ -723,7 +727,7 @@ impl JuppRobot {
                         s.setpoint as Real,
                         s.setpoint_vel as Real,
                         sh.specs[i].stiffness as Real,
-                        sh.specs[i].damping as Real,
+                        sh.specs[i].motor_damping(dt) as Real,
                     );
                 }
             }

@@ -8,6 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::RobotsError;
 
+/// The physics step at which a servo's `damping` is its motor's damping, s (see
+/// [`ServoSpec::motor_damping`]): the step every shipped result was simulated at
+/// until version 0.3.0.
+pub const REFERENCE_DT: f64 = 0.001;
+
 /// Parameters of one servo type.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -64,6 +69,45 @@ impl ServoSpec {
         }
     }
 
+    /// The damping to give rapier's motor at physics step `dt` (s), N·m·s/rad, so that
+    /// the simulated servo behaves the same at every step.
+    ///
+    /// rapier integrates a motor's spring implicitly: over one step the PD law acts
+    /// on the new velocity with damping `damping_rapier + stiffness · dt` (implicit
+    /// Euler), so the same gains damp more at a longer step (legs: 0.66 at 1 ms,
+    /// 0.72 at 2 ms). The servo is defined as simulated at [`REFERENCE_DT`], where
+    /// its damping acts as `damping + stiffness · REFERENCE_DT`; at another step the
+    /// motor gets `damping + stiffness · (REFERENCE_DT − dt)`, the same effective
+    /// damping (exactly `damping` at the reference step, so results there are
+    /// unchanged). Positive whenever [`ServoSpec::check_step`] passed.
+    pub fn motor_damping(&self, dt: f64) -> f64 {
+        self.damping + self.stiffness * (REFERENCE_DT - dt)
+    }
+
+    /// Checks that the servo can be simulated at physics step `dt` (s): the
+    /// compensated motor damping ([`ServoSpec::motor_damping`]) stays positive.
+    ///
+    /// # Errors
+    /// [`RobotsError::Field`] naming `prefix.damping`, the step and the largest step
+    /// these gains allow.
+    pub fn check_step(&self, file: &str, prefix: &str, dt: f64) -> Result<(), RobotsError> {
+        if self.motor_damping(dt) > 0.0 {
+            return Ok(());
+        }
+        Err(RobotsError::field(
+            file,
+            format!("{prefix}.damping"),
+            format!(
+                "{} N·m·s/rad with stiffness {} N·m/rad is too little damping for physics_dt = {dt} s: \
+                 rapier's implicit motor adds stiffness · dt, and keeping the servo's effective damping \
+                 needs physics_dt < {:.4} s",
+                self.damping,
+                self.stiffness,
+                REFERENCE_DT + self.damping / self.stiffness
+            ),
+        ))
+    }
+
     /// Torque of the PD law, clamped to the limit, N·m.
     pub fn torque(&self, target: f64, target_vel: f64, q: f64, qd: f64) -> f64 {
         (self.stiffness * (target - q) + self.damping * (target_vel - qd))
@@ -91,5 +135,57 @@ impl ServoState {
         } else {
             step / dt
         };
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn leg() -> ServoSpec {
+        ServoSpec {
+            stiffness: 60.0,
+            damping: 0.6,
+            max_torque: 4.0,
+            max_speed: 7.0,
+            encoder_resolution: 0.0,
+        }
+    }
+
+    #[test]
+    fn motor_damping_is_the_servo_damping_at_the_reference_step() {
+        assert_eq!(
+            leg().motor_damping(REFERENCE_DT).to_bits(),
+            0.6f64.to_bits()
+        );
+    }
+
+    #[test]
+    fn effective_damping_is_the_same_at_every_step() {
+        let s = leg();
+        let reference = s.damping + s.stiffness * REFERENCE_DT;
+        for dt in [0.0005, 0.0015, 0.002, 0.003] {
+            let effective = s.motor_damping(dt) + s.stiffness * dt;
+            assert!(
+                (effective - reference).abs() < 1e-12,
+                "dt {dt}: {effective}"
+            );
+        }
+        assert!((s.motor_damping(0.002) - 0.54).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_step_too_long_for_the_gains_is_an_error_naming_the_field() {
+        let s = leg();
+        assert!(s.check_step("f.ron", "leg_servo", 0.002).is_ok());
+        // 0.6 / 60 + 1 ms = 11 ms is the longest step these gains allow.
+        let e = s
+            .check_step("f.ron", "leg_servo", 0.012)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("leg_servo.damping") && e.contains("0.0110"),
+            "{e}"
+        );
     }
 }

@@ -45,9 +45,10 @@ pub struct ExperimentOptions {
     pub progress: bool,
     /// No shortcuts (for measuring what they save): every trial walks its own
     /// warm-up from standstill instead of cloning the group's warm state, and runs
-    /// its whole `trial_duration` (`stable_end` off). The outcome of each trial is
-    /// that of the same trial with shortcuts except where a robot falls after having
-    /// been stable for `stable_end`.
+    /// its whole `trial_duration` (`stable_end` and `held_end` off). The outcome of
+    /// each trial is that of the same trial with shortcuts except where a robot
+    /// falls after having been stable for `stable_end` or held standing for
+    /// `held_end`.
     pub no_shortcuts: bool,
 }
 
@@ -175,6 +176,7 @@ pub fn run_experiment(
     let mut spec = experiment_of(&scenario, opts.quick)?;
     if opts.no_shortcuts {
         spec.stable_end = None;
+        spec.held_end = None;
     }
     let (k, n) = opts.shard;
     if n == 0 || k == 0 || k > n {
@@ -246,8 +248,23 @@ pub fn run_experiment(
         .filter(|t| !done.contains_key(&t.index))
         .collect();
 
-    // Trials, in parallel; the journal is written here as results arrive.
-    let tbar = bar(pending.len(), "trials");
+    // Trials, in parallel; the journal is written here as results arrive. The bar
+    // counts the whole shard, finished trials included, and its rate and time left
+    // come from the trials run now only (a resumed run starts with the journal's).
+    let tbar = if opts.progress {
+        ProgressBar::new(mine.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    tbar.set_style(
+        ProgressStyle::with_template(
+            "{msg:>12} [{bar:40}] {pos}/{len} ({per_sec:.2}, {elapsed} so far, {eta} left)",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    tbar.set_message("trials");
+    tbar.set_position((mine.len() - pending.len()) as u64);
+    tbar.reset_eta();
     let (tx, rx) = std::sync::mpsc::channel::<TrialResult>();
     let mut write_error = None;
     std::thread::scope(|scope| {
@@ -346,8 +363,46 @@ pub fn write_experiment_outputs(
     Ok(summary)
 }
 
-/// Joins the journals of several shard directories into `out_dir` and writes the
-/// whole experiment's outputs.
+/// The shard directories to merge: each of `dirs` that holds a journal, and for one
+/// that does not, every directory directly inside it that does (in name order), so
+/// that a cluster job's output directory (`out/falls/shard-1`, `…/shard-2`, …) can be
+/// given as one.
+///
+/// # Errors
+/// A directory that neither holds a journal nor has a subdirectory with one, or
+/// cannot be read.
+pub fn shard_dirs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
+    let mut out = Vec::new();
+    for d in dirs {
+        if d.join(journal::JOURNAL).is_file() {
+            out.push(d.clone());
+            continue;
+        }
+        let entries = std::fs::read_dir(d).map_err(|e| AppError::Io {
+            path: d.clone(),
+            source: e,
+        })?;
+        let mut inner: Vec<PathBuf> = entries
+            .filter_map(Result::ok)
+            .map(|e| e.path())
+            .filter(|p| p.join(journal::JOURNAL).is_file())
+            .collect();
+        if inner.is_empty() {
+            return Err(AppError::Message(format!(
+                "{}: no {} in it nor in any directory directly inside it: not a shard directory \
+                 nor a directory of shard directories",
+                d.display(),
+                journal::JOURNAL
+            )));
+        }
+        inner.sort();
+        out.extend(inner);
+    }
+    Ok(out)
+}
+
+/// Joins the journals of several shard directories (or directories of them, see
+/// [`shard_dirs`]) into `out_dir` and writes the whole experiment's outputs.
 ///
 /// # Errors
 /// Missing or mismatched journals, duplicate or missing trials.
@@ -363,13 +418,15 @@ pub fn merge(
     // with or without --no-shortcuts.
     let mut no_shortcuts = spec.clone();
     no_shortcuts.stable_end = None;
+    no_shortcuts.held_end = None;
     let expected = [
         experiment_hash(scenario, &spec),
         experiment_hash(scenario, &no_shortcuts),
     ];
     let mut merged: BTreeMap<usize, TrialResult> = BTreeMap::new();
     let mut hash: Option<String> = None;
-    for d in dirs {
+    let mut shard_counts = std::collections::BTreeSet::new();
+    for d in &shard_dirs(dirs)? {
         let path = d.join(journal::JOURNAL);
         let (h, results, _) = journal::read_journal(&path)?;
         let h = h.ok_or_else(|| AppError::BadData {
@@ -404,6 +461,7 @@ pub fn merge(
             }
             _ => {}
         }
+        shard_counts.insert(h.shard[1]);
         if h.trials_total != all.len() {
             return Err(AppError::BadData {
                 path,
@@ -429,8 +487,18 @@ pub fn merge(
         .filter(|i| !merged.contains_key(i))
         .collect();
     if !missing.is_empty() {
+        // With one shard count throughout, name the shards the missing trials belong to.
+        let shards = match (shard_counts.len(), shard_counts.first()) {
+            (1, Some(&n)) if n > 1 => {
+                let s: std::collections::BTreeSet<usize> =
+                    missing.iter().map(|i| i % n + 1).collect();
+                let s: Vec<String> = s.iter().map(|k| format!("{k}/{n}")).collect();
+                format!(" (of shards {})", s.join(", "))
+            }
+            _ => String::new(),
+        };
         return Err(AppError::Message(format!(
-            "{} of {} trials are missing from the shards (first: {:?}); run the missing shards first",
+            "{} of {} trials are missing from the shards{shards} (first: {:?}); run the missing shards first",
             missing.len(),
             all.len(),
             &missing[..missing.len().min(5)]

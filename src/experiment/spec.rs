@@ -242,6 +242,12 @@ pub struct ExperimentSpec {
     pub trial_duration: f64,
     /// End a trial once the robot has been stable this long after the push, s.
     pub stable_end: Option<f64>,
+    /// End a trial once the robot has been held standing this long after the push,
+    /// s: stopped by a reflex, still, its capture point inside its feet
+    /// (`upright_core::held_standing`). Default 1 s, about six times the time
+    /// constant of the pendulum's unstable mode (`1/ω₀` ≈ 0.17 s on Jupp), so a robot
+    /// balanced on an edge would have moved; `None`: never.
+    pub held_end: Option<f64>,
     /// Undisturbed walking per (condition, speed) for false alarms, s (0: none).
     pub undisturbed: f64,
     /// Name of the condition that is the "no reaction" baseline (default: the first).
@@ -278,6 +284,8 @@ struct RawExperiment<'a> {
     trial_duration: f64,
     #[serde(default = "default_stable_end")]
     stable_end: Option<f64>,
+    #[serde(default = "default_held_end")]
+    held_end: Option<f64>,
     #[serde(default)]
     undisturbed: f64,
     #[serde(default)]
@@ -299,6 +307,9 @@ fn default_trial_duration() -> f64 {
 }
 fn default_stable_end() -> Option<f64> {
     Some(2.0)
+}
+fn default_held_end() -> Option<f64> {
+    Some(1.0)
 }
 
 #[derive(Deserialize)]
@@ -462,6 +473,7 @@ impl ExperimentSpec {
             warmup: raw.warmup,
             trial_duration: raw.trial_duration,
             stable_end: raw.stable_end,
+            held_end: raw.held_end,
             undisturbed: raw.undisturbed,
             baseline: raw.baseline,
             quick: raw.quick,
@@ -641,6 +653,9 @@ impl Validate for ExperimentSpec {
         check::non_negative("undisturbed", self.undisturbed)?;
         if let Some(s) = self.stable_end {
             check::positive("stable_end", s)?;
+        }
+        if let Some(s) = self.held_end {
+            check::positive("held_end", s)?;
         }
         if let Some(b) = &self.baseline
             && !self.conditions.iter().any(|c| &c.name == b)

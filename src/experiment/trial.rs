@@ -408,6 +408,7 @@ pub fn run_trial_recorded(
                 },
             );
             run.end_when_stable_for(spec.stable_end);
+            run.end_when_held_for(spec.held_end);
         }
         TrialDisturbance::Wall {
             angle_deg,

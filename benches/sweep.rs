@@ -1,6 +1,6 @@
 //! The cost of experiments: one push trial end to end (branching from a warm state,
-//! push, run to a fall or to stable again), and the throughput of a small sweep on
-//! 1 and 2 threads.
+//! push, run to a fall, to stable again, or, with reflexes, to held standing), and
+//! the throughput of a small sweep on 1 and 2 threads.
 //!
 //!     cargo bench --bench sweep
 
@@ -54,6 +54,26 @@ fn benches(c: &mut Criterion) {
             .expect("trial");
         g.bench_function(label, |b| b.iter(|| run_trial(&warm, &s, &spec, t)));
     }
+    // A push the reflexes answer with a stop and a crouch: the trial ends once the
+    // robot is held standing (`held_end`) instead of running out its 6 s.
+    let g1 = groups(&spec)[1];
+    let warm_reflexes = warm_up(&s, &spec, g1).expect("warm-up");
+    let t = trials
+        .iter()
+        .find(|t| {
+            t.group == 1
+                && matches!(&t.disturbance, upright::experiment::trial::TrialDisturbance::Push { impulse: j, point, .. }
+                    if (*j - 0.3).abs() < 1e-9 && point == "trunk_left")
+        })
+        .expect("trial");
+    let r = run_trial(&warm_reflexes, &s, &spec, t);
+    eprintln!(
+        "reflex_trial: ends {} after {:.2} s simulated (fell: {})",
+        r.end, r.duration_s, r.fell
+    );
+    g.bench_function("reflex_trial", |b| {
+        b.iter(|| run_trial(&warm_reflexes, &s, &spec, t))
+    });
     g.finish();
 
     let mut g = c.benchmark_group("sweep_16_trials");

@@ -20,9 +20,11 @@ const G: f64 = 9.81;
 /// The thresholds of [`is_held_standing`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HeldStanding {
-    /// Largest trunk roll/pitch rate magnitude, rad/s. 0.1: below the midpoint
-    /// (0.15 rad/s) of the stop-walk reflex's standstill sigmoid (method.md eqn 14),
-    /// a fifth of walking sway rates.
+    /// Largest trunk roll/pitch rate magnitude, rad/s. 0.5: the lower end of walking
+    /// sway rates (0.5–1 rad/s), above a reflex's stand-up from a crouch (about
+    /// 0.25 rad/s on Jupp: 20° of lean undone in 1.44 s), so a robot rising from its
+    /// crouch still counts, one tumbling in place does not. Stillness itself is the
+    /// CoM's: its speed and its capture point below.
     pub max_trunk_rate: f64,
     /// Largest horizontal centre-of-mass speed, m/s. 0.05: a capture-point lead of
     /// about 9 mm at Jupp's CoM height, under a tenth of its sole's length.
@@ -36,26 +38,30 @@ pub struct HeldStanding {
 impl Default for HeldStanding {
     fn default() -> Self {
         Self {
-            max_trunk_rate: 0.1,
+            max_trunk_rate: 0.5,
             max_com_speed: 0.05,
             min_capture_margin: 0.01,
         }
     }
 }
 
-/// True when the robot stands still on its feet: the gait is not stepping
-/// (`walking` false), nothing but the soles touches the ground, the trunk's roll and
+/// True when the robot stands on its feet with its CoM at rest: the gait is not stepping
+/// (`walking` false), the robot has not fallen (`truth.fallen`: no trunk, head, pelvis
+/// or arm on the ground), the trunk's roll and
 /// pitch rates and the CoM's horizontal speed are within the limits, and the
 /// instantaneous capture point `com + v / ω₀` lies inside `polygon` (ground plane,
 /// world frame, counter-clockwise, as [`crate::Robot::support_polygon`]) by at least
 /// `min_capture_margin`. An empty polygon (in the air, or unknown) is never held.
+/// Other contacts (`truth.body_contact`: a knee or a foot's edge touching in a deep
+/// crouch, as on Jupp) are allowed: they add support, and the polygon of the soles
+/// alone that the capture point must lie in is then the stricter test.
 pub fn is_held_standing(
     walking: bool,
     truth: &GroundTruth,
     polygon: &[[f64; 2]],
     limits: &HeldStanding,
 ) -> bool {
-    if walking || truth.fallen || truth.body_contact || polygon.len() < 3 {
+    if walking || truth.fallen || polygon.len() < 3 {
         return false;
     }
     if truth.roll_rate.hypot(truth.pitch_rate) >= limits.max_trunk_rate {
@@ -142,12 +148,15 @@ mod tests {
         );
         let mut t = still();
         t.body_contact = true;
-        assert!(!is_held_standing(false, &t, &sq, &l), "body contact");
+        assert!(
+            is_held_standing(false, &t, &sq, &l),
+            "a knee down adds support"
+        );
         let mut t = still();
         t.fallen = true;
         assert!(!is_held_standing(false, &t, &sq, &l), "fallen");
         let mut t = still();
-        t.pitch_rate = 0.12;
+        t.pitch_rate = 0.6;
         assert!(!is_held_standing(false, &t, &sq, &l), "trunk rotating");
         let mut t = still();
         t.com_velocity = [0.0, 0.06, 0.0];

@@ -1,0 +1,54 @@
+//! Ending a trial once the robot is held standing (`held_end`) changes its length,
+//! not its outcome: a push that the stop-walk reflex answers with a stop and a
+//! crouch ends early as `Held`, not fallen, and the same trial run to its full
+//! duration does not fall either.
+
+use std::path::PathBuf;
+
+use upright::experiment::experiment_of;
+use upright::experiment::trial::{TrialDisturbance, enumerate, groups, run_trial, warm_up};
+use upright_core::Scenario;
+
+#[test]
+fn a_crouched_stop_ends_held_with_the_outcome_of_the_full_trial() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/falls.ron");
+    let scenario = Scenario::from_file(&path).expect("falls.ron");
+    let spec = experiment_of(&scenario, true).expect("experiment");
+    assert_eq!(spec.held_end, Some(1.0), "the documented default");
+    let condition = spec
+        .conditions
+        .iter()
+        .position(|c| c.name == "slow down + stop walk")
+        .expect("condition");
+    // Front push, 0.4 N·s, in left single support: the reflexes stop and crouch, and
+    // the robot stays up (as in falls.ron --quick's example trial).
+    let trials = enumerate(&spec, scenario.seed);
+    let t = trials
+        .iter()
+        .find(|t| {
+            t.condition == condition
+                && t.repetition == 0
+                && matches!(&t.disturbance, TrialDisturbance::Push { point, impulse, phase, .. }
+                    if point == "trunk_front" && (*impulse - 0.4).abs() < 1e-9 && phase.label() == "single_left")
+        })
+        .expect("the trial");
+    let warm = warm_up(&scenario, &spec, groups(&spec)[t.group]).expect("warm-up");
+
+    let held = run_trial(&warm, &scenario, &spec, t);
+    let mut full_spec = spec.clone();
+    full_spec.held_end = None;
+    let full = run_trial(&warm, &scenario, &full_spec, t);
+
+    assert_eq!(held.end, "Held", "{held:?}");
+    assert!(!held.fell && !full.fell, "held {held:?}\nfull {full:?}");
+    assert_eq!(full.end, "Duration");
+    assert!(
+        held.duration_s < full.duration_s - 1.0,
+        "held ends at {} s, the full trial at {} s",
+        held.duration_s,
+        full.duration_s
+    );
+    // Up to the end of the shorter trial both are the same simulation.
+    assert_eq!(held.push_after_s, full.push_after_s);
+    assert_eq!(held.detections[0].delay_s, full.detections[0].delay_s);
+}

@@ -14,7 +14,7 @@ fn a_crouched_stop_ends_held_with_the_outcome_of_the_full_trial() {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("scenarios/falls.ron");
     let scenario = Scenario::from_file(&path).expect("falls.ron");
     let spec = experiment_of(&scenario, true).expect("experiment");
-    assert_eq!(spec.held_end, Some(1.0), "the documented default");
+    assert_eq!(spec.held_end, Some(2.0), "the documented default");
     let condition = spec
         .conditions
         .iter()

@@ -8,7 +8,10 @@
 //! still on its feet with its capture point inside the support polygon, the push is
 //! over: the linear inverted pendulum's unstable mode grows as `exp(ω₀ t)` with
 //! `ω₀ = √(g / z_com)` (about 5.7 s⁻¹ for Jupp, 1/ω₀ ≈ 0.17 s), so a robot that stays
-//! still for many `1/ω₀` is not balanced on an edge but statically stable.
+//! still for many `1/ω₀` is not balanced on an edge but statically stable. How long
+//! it must stay so is the caller's choice ([`crate::Run::end_when_held_for`]); the
+//! experiments' default (2 s) also outlasts a reflex's stand-up from its crouch, in
+//! which a robot at rest in the crouch can still fall.
 //!
 //! Judged on ground truth only (it decides when a *trial* ends; no plugin sees it).
 

@@ -2,10 +2,11 @@
 """Compares the trials of one experiment run at two integration settings, trial by
 trial (examples/physics_step/README.md).
 
-    compare.py A_DIR B_DIR [--markdown]
+    compare.py A B
 
-A_DIR and B_DIR are output directories of `upright run` (each with trials.csv) of the
-same scenario and seed at two settings. Both ran the same trials: the same pushes at
+A and B are output directories of `upright run` (each with trials.csv), or trials.csv
+files (gzipped or not, as in results/physics_step/), of the same scenario and seed at
+two settings. Both ran the same trials: the same pushes at
 the same times with the same sensor noise, so the outcomes can be paired.
 
 Prints per condition and push point: falls in A and in B out of n, with 95% Wilson
@@ -16,6 +17,8 @@ impulse the same pooled over the points, and the mean trial duration (the cost).
 """
 
 import csv
+import gzip
+import os
 import math
 import sys
 from collections import defaultdict
@@ -43,7 +46,10 @@ def mcnemar_p(b, c):
 
 
 def load(d):
-    with open(f"{d}/trials.csv", newline="") as f:
+    """The valid trials of an output directory's trials.csv, or of a trials.csv(.gz)."""
+    path = f"{d}/trials.csv" if os.path.isdir(d) else d
+    opener = gzip.open if path.endswith(".gz") else open
+    with opener(path, "rt", newline="") as f:
         rows = list(csv.DictReader(f))
     return {int(r["trial"]): r for r in rows if r["valid"] == "true"}
 

@@ -243,10 +243,13 @@ pub struct ExperimentSpec {
     /// End a trial once the robot has been stable this long after the push, s.
     pub stable_end: Option<f64>,
     /// End a trial once the robot has been held standing this long after the push,
-    /// s: stopped by a reflex, still, its capture point inside its feet
-    /// (`upright_core::held_standing`). Default 1 s, about six times the time
-    /// constant of the pendulum's unstable mode (`1/ω₀` ≈ 0.17 s on Jupp), so a robot
-    /// balanced on an edge would have moved; `None`: never.
+    /// s: stopped by a reflex, its CoM at rest, its capture point inside its feet
+    /// (`upright_core::held_standing`); `None`: never. Default 2 s: longer than a
+    /// stop-walk reflex's stand-up from its crouch (`t_act4` = 1.44 s), because a
+    /// robot can rest in the crouch and fall while it rises: with 1 s, 25 of the
+    /// 13,630 falls of the 0.3.0 `falls.ron` run (sideways pushes towards the stance
+    /// leg) came 0.6–1.5 s after the robot had been held for 1 s; with 2 s, none of
+    /// its 2,432 falls later than 1 s after the push changes (`results/held_end/`).
     pub held_end: Option<f64>,
     /// Undisturbed walking per (condition, speed) for false alarms, s (0: none).
     pub undisturbed: f64,
@@ -309,7 +312,7 @@ fn default_stable_end() -> Option<f64> {
     Some(2.0)
 }
 fn default_held_end() -> Option<f64> {
-    Some(1.0)
+    Some(2.0)
 }
 
 #[derive(Deserialize)]

@@ -227,7 +227,7 @@ mod tests {
             ("SLURM_ARRAY_TASK_MAX", "7"),
             ("SLURM_ARRAY_TASK_COUNT", "3"),
         ]);
-        let m = resolve(None, None, e).unwrap_err();
+        let m = resolve(None, None, e).expect_err("an error");
         assert!(m.contains("not evenly spaced"), "{m}");
     }
 
@@ -238,9 +238,17 @@ mod tests {
         let e = env(&[("JOB_COMPLETION_INDEX", "5")]);
         assert_eq!(pair(resolve(None, Some(6), e)), (6, 6));
         let e = env(&[("JOB_COMPLETION_INDEX", "6")]);
-        assert!(resolve(None, Some(6), e).unwrap_err().contains("outside"));
+        assert!(
+            resolve(None, Some(6), e)
+                .expect_err("an error")
+                .contains("outside")
+        );
         let e = env(&[("JOB_COMPLETION_INDEX", "2")]);
-        assert!(resolve(None, None, e).unwrap_err().contains("--shards"));
+        assert!(
+            resolve(None, None, e)
+                .expect_err("an error")
+                .contains("--shards")
+        );
     }
 
     #[test]
@@ -248,7 +256,7 @@ mod tests {
         let e = env(&[("SLURM_ARRAY_TASK_ID", "x")]);
         assert!(
             resolve(None, None, e)
-                .unwrap_err()
+                .expect_err("an error")
                 .contains("SLURM_ARRAY_TASK_ID=\"x\"")
         );
         let e = env(&[
@@ -257,17 +265,17 @@ mod tests {
         ]);
         assert!(
             resolve(None, Some(3), e)
-                .unwrap_err()
+                .expect_err("an error")
                 .contains("--shards 3")
         );
         assert!(
             resolve(None, Some(3), env(&[]))
-                .unwrap_err()
+                .expect_err("an error")
                 .contains("--shard K/3")
         );
         assert!(
             resolve(Some((1, 2)), Some(3), env(&[]))
-                .unwrap_err()
+                .expect_err("an error")
                 .contains("disagree")
         );
     }

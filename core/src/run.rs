@@ -46,7 +46,7 @@ pub enum RunEnd {
     Fell,
     /// The robot was stable again for `judge.end_when_stable_for` after the last push.
     Stable,
-    /// The robot stood still on its feet, stopped by a reflex, for
+    /// The robot stood on its feet with its CoM at rest, stopped by a reflex, for
     /// [`Run::end_when_held_for`] after the last push ([`crate::held_standing`]).
     Held,
     /// A replayed log ran out of samples.
@@ -241,7 +241,7 @@ impl Run {
     }
 
     /// Ends the run once the robot has been held standing for `seconds` after the
-    /// last push: stopped, still, its capture point inside its feet
+    /// last push: stopped, its CoM at rest, its capture point inside its feet
     /// ([`crate::held_standing::is_held_standing`] with the default limits), whatever
     /// its reflexes are doing. Judged on ground truth.
     pub fn end_when_held_for(&mut self, seconds: Option<f64>) {

@@ -181,7 +181,7 @@ mod tests {
         // 0.6 / 60 + 1 ms = 11 ms is the longest step these gains allow.
         let e = s
             .check_step("f.ron", "leg_servo", 0.012)
-            .unwrap_err()
+            .expect_err("too long a step")
             .to_string();
         assert!(
             e.contains("leg_servo.damping") && e.contains("0.0110"),

@@ -140,18 +140,15 @@ fn checked_i64(index: i64, count: i64, source: String) -> Result<Shard, String> 
             "{source}: shard {index} of {count} is outside 1..={count}"
         ));
     }
-    checked(index as usize, count as usize, source)
+    Ok(Shard {
+        index: index as usize,
+        count: count as usize,
+        source,
+    })
 }
 
 fn checked(index: usize, count: usize, source: String) -> Result<Shard, String> {
-    if count == 0 || index == 0 || index > count {
-        return Err(format!("{source}: need 1 ≤ K ≤ N, got {index}/{count}"));
-    }
-    Ok(Shard {
-        index,
-        count,
-        source,
-    })
+    checked_i64(index as i64, count as i64, source)
 }
 
 #[cfg(test)]

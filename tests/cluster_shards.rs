@@ -41,6 +41,18 @@ fn have_parallel() -> bool {
         })
 }
 
+/// `upright ARGS` in `dir`, without any scheduler variables from the caller's
+/// environment; its output.
+fn upright(dir: &Path, args: &[&std::ffi::OsStr]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_upright"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .output()
+        .expect("run upright")
+}
+
 fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
@@ -61,14 +73,17 @@ fn gnu_parallel_shards_from_the_slurm_environment_merge_to_the_unsharded_run() {
     let bin = env!("CARGO_BIN_EXE_upright");
 
     let whole = dir.path().join("whole");
-    let st = Command::new(bin)
-        .args(["run", "cluster_test.ron", "--threads", "1", "--out"])
-        .arg(&whole)
-        .current_dir(dir.path())
-        .env_remove("SLURM_ARRAY_TASK_ID")
-        .env_remove("JOB_COMPLETION_INDEX")
-        .output()
-        .expect("run unsharded");
+    let st = upright(
+        dir.path(),
+        &[
+            "run".as_ref(),
+            "cluster_test.ron".as_ref(),
+            "--threads".as_ref(),
+            "1".as_ref(),
+            "--out".as_ref(),
+            whole.as_os_str(),
+        ],
+    );
     assert!(
         st.status.success(),
         "{}",
@@ -102,14 +117,19 @@ fn gnu_parallel_shards_from_the_slurm_environment_merge_to_the_unsharded_run() {
     }
 
     let merged = dir.path().join("merged");
-    let st = Command::new(bin)
-        .args(["merge", "cluster_test.ron"])
-        .arg(&shards)
-        .arg("--out")
-        .arg(&merged)
-        .current_dir(dir.path())
-        .output()
-        .expect("merge");
+    let merge = |out: &Path| {
+        upright(
+            dir.path(),
+            &[
+                "merge".as_ref(),
+                "cluster_test.ron".as_ref(),
+                shards.as_os_str(),
+                "--out".as_ref(),
+                out.as_os_str(),
+            ],
+        )
+    };
+    let st = merge(&merged);
     assert!(
         st.status.success(),
         "{}",
@@ -124,14 +144,7 @@ fn gnu_parallel_shards_from_the_slurm_environment_merge_to_the_unsharded_run() {
 
     // A shard left out is named.
     std::fs::remove_dir_all(shards.join("shard-2")).expect("remove a shard");
-    let st = Command::new(bin)
-        .args(["merge", "cluster_test.ron"])
-        .arg(&shards)
-        .arg("--out")
-        .arg(dir.path().join("partial"))
-        .current_dir(dir.path())
-        .output()
-        .expect("merge");
+    let st = merge(&dir.path().join("partial"));
     let err = String::from_utf8_lossy(&st.stderr);
     assert!(
         !st.status.success() && err.contains("of shards 3/4"),

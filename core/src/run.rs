@@ -423,14 +423,12 @@ impl Run {
             self.held_since = None;
             return false;
         }
-        // The cheap tests first: the polygon is only asked for while stopped.
-        let held = !walking
-            && crate::held_standing::is_held_standing(
-                walking,
-                truth,
-                &self.robot.support_polygon(),
-                &crate::held_standing::HeldStanding::default(),
-            );
+        // The support polygon (a hull built from contacts) only while stopped.
+        let held = !walking && {
+            let polygon = self.robot.support_polygon();
+            let limits = crate::held_standing::HeldStanding::default();
+            crate::held_standing::is_held_standing(walking, truth, &polygon, &limits)
+        };
         if !held {
             self.held_since = None;
             return false;

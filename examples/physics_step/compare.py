@@ -69,11 +69,10 @@ def main():
     print(f"A = {args[0]}\nB = {args[1]}\n{len(common)} paired valid trials"
           f" ({only[0]} valid in A only, {only[1]} in B only)\n")
 
-    def table(title, key):
-        cells = defaultdict(lambda: [0, 0, 0, 0, 0, 0.0, 0.0])  # n, fa, fb, a_only, b_only, dur_a, dur_b
-        for i in common:
-            k = key(a[i])
-            c = cells[k]
+    def tally(trials):
+        """[n, falls A, falls B, A only, B only, seconds A, seconds B] of paired trials."""
+        c = [0, 0, 0, 0, 0, 0.0, 0.0]
+        for i in trials:
             fa, fb = a[i]["fell"] == "true", b[i]["fell"] == "true"
             c[0] += 1
             c[1] += fa
@@ -82,11 +81,17 @@ def main():
             c[4] += fb and not fa
             c[5] += float(a[i]["duration_s"])
             c[6] += float(b[i]["duration_s"])
+        return c
+
+    def table(title, key):
+        groups = defaultdict(list)
+        for i in common:
+            groups[key(a[i])].append(i)
         print(f"### {title}\n")
         print("| condition | " + title.split(" per ")[-1] + " | n | falls A (95%) | falls B (95%) | A only | B only | McNemar p | mean s A | mean s B |")
         print("| --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: |")
-        for k in sorted(cells):
-            n, fa, fb, ao, bo, da, db = cells[k]
+        for k in sorted(groups):
+            n, fa, fb, ao, bo, da, db = tally(groups[k])
             la, ha = wilson(fa, n)
             lb, hb = wilson(fb, n)
             p = mcnemar_p(ao, bo)
@@ -98,14 +103,7 @@ def main():
     table("falls per push point", lambda r: (r["condition"], r["point"]))
     table("falls per impulse", lambda r: (r["condition"], f"{float(r['impulse_ns']):.2f}"))
     table("falls per gait target", lambda r: (r["condition"], f"({r['speed_x']}, {r['speed_y']}, {r['speed_theta']})"))
-    tot = [0, 0, 0, 0, 0]
-    for i in common:
-        fa, fb = a[i]["fell"] == "true", b[i]["fell"] == "true"
-        tot[0] += 1
-        tot[1] += fa
-        tot[2] += fb
-        tot[3] += fa and not fb
-        tot[4] += fb and not fa
+    tot = tally(common)
     print(f"all: {tot[1]}/{tot[0]} falls in A, {tot[2]}/{tot[0]} in B; discordant {tot[3]} (A only) / {tot[4]} (B only),"
           f" McNemar p = {mcnemar_p(tot[3], tot[4]):.3f}; same outcome in {tot[0]-tot[3]-tot[4]} of {tot[0]}")
 

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::step_request::StepRequest;
+
 /// Gait target vector, normalised: each component in [-1, 1], 1 being the robot's
 /// maximal speed on that axis (the robot's description says what that is in SI).
 ///
@@ -89,6 +91,12 @@ pub struct MotionCommand {
     /// begins (see `StopParams`). Non-finite targets count as `None`.
     #[serde(default)]
     pub step_target: Option<StepTarget>,
+    /// Where and when the current or next swing foot should land (see
+    /// [`StepRequest`]), while walking or stopping; `None` (default): the gait's own
+    /// steps. Honoured by robots whose `RobotInfo::stepping` is set; a request for a
+    /// stop's step replaces that step's `step_target`. Invalid requests count as `None`.
+    #[serde(default)]
+    pub step: Option<StepRequest>,
 }
 
 impl Default for MotionCommand {
@@ -99,6 +107,7 @@ impl Default for MotionCommand {
             stop: false,
             crouch: 0.0,
             step_target: None,
+            step: None,
         }
     }
 }
@@ -129,6 +138,7 @@ impl MotionCommand {
             stop: self.stop,
             crouch: sanitize_unit(self.crouch, 0.0),
             step_target: self.step_target.filter(StepTarget::is_finite),
+            step: self.step.filter(StepRequest::is_valid),
         }
     }
 }
@@ -186,6 +196,7 @@ mod tests {
             step_target: Some(StepTarget {
                 shift: [0.1, f64::NAN],
             }),
+            step: None,
         }
         .sanitized();
         assert_eq!(c.speed_scale, 1.0);

@@ -39,6 +39,10 @@ pub struct GroundTruth {
     pub fallen: bool,
     /// Whether any part other than the soles touches the ground.
     pub body_contact: bool,
+    /// Smallest distance between the two legs' collision shapes, m: 0 when they
+    /// overlap (passed into each other), infinite where the robot does not say.
+    #[serde(default = "infinite")]
+    pub legs_distance: f64,
     /// The IMU's true gyro bias `[roll, pitch]`, rad/s, where the robot simulates one
     /// (NaN if unknown): for judging a bias estimate, never visible to plugins.
     pub gyro_bias: [f64; 2],
@@ -51,4 +55,8 @@ pub struct InvalidState {
     pub t: f64,
     /// Human-readable reason, e.g. "trunk position is NaN".
     pub reason: String,
+}
+
+fn infinite() -> f64 {
+    f64::INFINITY
 }

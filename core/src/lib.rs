@@ -29,6 +29,7 @@ pub mod robot;
 pub mod run;
 pub mod scenario;
 pub mod signals;
+pub mod step_request;
 pub mod summary;
 pub mod synthetic_robot;
 
@@ -50,6 +51,7 @@ pub use robot::{BodyKinematics, Kinematics, Robot, RobotInfo, SoleGeometry};
 pub use run::{PushTiming, Run, RunEnd};
 pub use scenario::Scenario;
 pub use signals::{SignalId, SignalLayout};
+pub use step_request::{Leg, StepLimits, StepRequest};
 pub use summary::RunSummary;
 
 /// Re-exported so plugin crates can register without naming `inventory` themselves.

@@ -1,6 +1,7 @@
 //! What one reflex asks of the gait in one tick, and the rule that combines several.
 
 use crate::command::{MotionCommand, StepTarget};
+use crate::step_request::StepRequest;
 
 /// One reflex's request for one tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -24,6 +25,9 @@ pub struct ReflexOutput {
     /// Where the steps of the stop should land (see [`StepTarget`]); only read with
     /// `stop`. `None`: the gait places them by itself.
     pub step_target: Option<StepTarget>,
+    /// Where and when the current or next swing foot should land (see
+    /// [`StepRequest`]); asked while walking or stopping. `None`: no request.
+    pub step: Option<StepRequest>,
 }
 
 impl ReflexOutput {
@@ -36,6 +40,7 @@ impl ReflexOutput {
         stop: false,
         crouch: 0.0,
         step_target: None,
+        step: None,
     };
 
     /// Combines the requests of several reflexes into `cmd`, whose `target` is the
@@ -55,7 +60,11 @@ impl ReflexOutput {
     /// - when every stop request has been released the gait walks again at
     ///   `target × speed_scale`, so a stop reflex that ramps its own scale back up
     ///   (stop-walk phase 5) and a slow-down still active both hold the speed down,
-    ///   whichever is lower.
+    ///   whichever is lower;
+    /// - the step request is that of the most activated reflex that makes a valid
+    ///   one, stopping or not (on equal activation, [`StepRequest::key`] decides); a
+    ///   step request does not stop the robot nor keep it from stopping: with a stop
+    ///   it places the stop's step (the capture steps first, then the stop).
     ///
     /// Non-finite requests are ignored (treated as idle).
     pub fn combine(outputs: &[ReflexOutput], cmd: &mut MotionCommand) {
@@ -64,7 +73,22 @@ impl ReflexOutput {
         let mut stop = false;
         let mut crouch: f64 = 0.0;
         let mut target: Option<(f64, StepTarget)> = None;
+        let mut step: Option<(f64, StepRequest)> = None;
         for o in outputs {
+            if let Some(r) = o.step.filter(StepRequest::is_valid) {
+                let a = if o.activation.is_finite() {
+                    o.activation
+                } else {
+                    0.0
+                };
+                let better = match &step {
+                    None => true,
+                    Some((b, u)) => (a, r.key()) > (*b, u.key()),
+                };
+                if better {
+                    step = Some((a, r));
+                }
+            }
             if o.speed_scale.is_finite() {
                 scale = scale.min(o.speed_scale.clamp(0.0, 1.0));
             }
@@ -96,6 +120,7 @@ impl ReflexOutput {
         cmd.stop = stop;
         cmd.crouch = crouch;
         cmd.step_target = target.map(|(_, t)| t);
+        cmd.step = step.map(|(_, r)| r);
     }
 }
 
@@ -256,6 +281,52 @@ mod tests {
         let mut c = MotionCommand::walk([1.0, 0.0, 0.0]);
         ReflexOutput::combine(&[slow, bad], &mut c);
         assert_eq!(c.speed_scale, 0.5);
+    }
+
+    #[test]
+    fn step_request_comes_from_the_most_activated_reflex_in_any_order() {
+        use crate::step_request::Leg;
+        let req = |y: f64| StepRequest {
+            leg: Leg::Left,
+            landing: [0.0, y],
+            touchdown_in: Some(0.1),
+            following: None,
+        };
+        let a = ReflexOutput {
+            activation: 1.0,
+            step: Some(req(0.1)),
+            ..ReflexOutput::IDLE
+        };
+        let b = ReflexOutput {
+            activation: 0.5,
+            step: Some(req(0.14)),
+            ..ReflexOutput::IDLE
+        };
+        let c = ReflexOutput {
+            activation: 1.0,
+            step: Some(req(0.12)),
+            ..out(1.0, true, 0.5)
+        };
+        let bad = ReflexOutput {
+            activation: 2.0,
+            step: Some(req(f64::NAN)),
+            ..ReflexOutput::IDLE
+        };
+        for list in [[a, b, c, bad], [bad, c, b, a], [b, bad, a, c]] {
+            let mut cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+            ReflexOutput::combine(&list, &mut cmd);
+            // Equal activation of a and c: the longer landing vector wins; the
+            // stop of c still stops.
+            assert_eq!(cmd.step, Some(req(0.12)));
+            assert!(cmd.stop);
+        }
+        // A request without a stop walks on with the step.
+        let mut cmd = MotionCommand::walk([0.5, 0.0, 0.0]);
+        ReflexOutput::combine(&[b], &mut cmd);
+        assert_eq!(cmd.step, Some(req(0.14)));
+        assert!(!cmd.stop);
+        ReflexOutput::combine(&[ReflexOutput::IDLE], &mut cmd);
+        assert_eq!(cmd.step, None);
     }
 
     #[test]

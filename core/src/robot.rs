@@ -77,6 +77,9 @@ pub struct RobotInfo {
     pub gait_frequency: f64,
     /// Nominal height of the centre of mass above the ground while walking, m.
     pub com_height: f64,
+    /// Whether and within which limits the gait honours
+    /// [`crate::MotionCommand::step`] requests (`None`: it ignores them).
+    pub stepping: Option<crate::step_request::StepLimits>,
 }
 
 /// A robot the control loop can drive.

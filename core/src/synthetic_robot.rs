@@ -105,6 +105,7 @@ impl SyntheticRobot {
             max_speed: [0.3, 0.15, 1.0],
             gait_frequency: cfg.gait_frequency,
             com_height: cfg.length,
+            stepping: None,
         };
         let mut r = Self {
             cfg,
@@ -190,6 +191,7 @@ impl Robot for SyntheticRobot {
             trunk_yaw: 0.0,
             fallen: tilt > 1.2,
             body_contact: tilt > 1.2,
+            legs_distance: f64::INFINITY,
             gyro_bias: [f64::NAN; 2],
         }
     }

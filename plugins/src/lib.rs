@@ -39,6 +39,8 @@ pub mod standstill_indicator;
 pub mod step_placement;
 pub mod stop_walk;
 pub mod stop_walk_profile;
+pub mod capture_step;
+pub mod capture_step_plan;
 
 pub mod capture_point;
 pub mod capture_point_oracle;

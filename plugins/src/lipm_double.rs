@@ -175,6 +175,7 @@ impl LipmDouble {
             max_speed: [p.max_speed, 0.0, p.max_turn],
             gait_frequency: 0.5 / p.step_time,
             com_height: p.com_height,
+            stepping: None,
         };
         let w = (9.81 / p.com_height).sqrt();
         let e = (w * p.step_time).exp();
@@ -446,6 +447,7 @@ impl Robot for LipmDouble {
             },
             fallen: self.fallen,
             body_contact: self.fallen,
+            legs_distance: f64::INFINITY,
             gyro_bias: [f64::NAN; 2],
         }
     }

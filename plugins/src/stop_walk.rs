@@ -293,6 +293,7 @@ impl Reflex for StopWalk {
             stop: self.profile.stop(),
             crouch: alpha * self.depth,
             step_target,
+            step: None,
             speed_floor: if self.profile.phase() == StopWalkPhase::Idle
                 && self.since_ahead <= self.cfg.forward_hold_s
             {

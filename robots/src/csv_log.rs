@@ -389,6 +389,7 @@ impl CsvLogRobot {
             max_speed: [f64::NAN; 3],
             gait_frequency: cfg.gait_frequency,
             com_height: f64::NAN,
+            stepping: None,
         };
         let mut r = Self {
             log: std::sync::Arc::new(log),
@@ -483,6 +484,7 @@ impl Robot for CsvLogRobot {
             trunk_yaw: f64::NAN,
             fallen: false,
             body_contact: false,
+            legs_distance: f64::INFINITY,
             gyro_bias: [f64::NAN; 2],
         }
     }

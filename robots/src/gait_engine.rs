@@ -32,7 +32,7 @@ use std::f64::consts::{PI, TAU};
 use upright_core::angle::wrap_angle as wrap;
 
 use serde::{Deserialize, Serialize};
-use upright_core::{GaitReading, MotionCommand, StepTarget};
+use upright_core::{GaitReading, Leg, MotionCommand, StepLimits, StepRequest, StepTarget};
 
 use crate::leg_ik::LegInterface;
 
@@ -118,6 +118,39 @@ impl Default for StopParams {
     }
 }
 
+/// How the gait honours step requests (`MotionCommand::step`, from a capture-step
+/// reflex). The lateral and sagittal reach are those of the stop's targeted steps
+/// ([`StopParams::min_foot_gap`], [`StopParams::max_step_x`],
+/// [`StopParams::max_step_y`]), so no step of either kind crosses the legs.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StepParams {
+    /// Honour step requests at all (default true; false: `RobotInfo::stepping` is
+    /// `None` and requests are ignored).
+    pub enabled: bool,
+    /// Shortest swing, lift-off to touchdown, s (default 0.16: the nominal swing at
+    /// 1.75 Hz is 0.257 s; 0.16 s moves the leg servos 1.6 times as fast, within the
+    /// servo model's velocity limit for the swing's 0.1 rad leg-pitch amplitude).
+    pub min_step_time: f64,
+    /// Longest swing when a request asks to land later, s (default 0.4).
+    pub max_step_time: f64,
+    /// A request that changes the landing point is followed until this share of the
+    /// swing, in [0, 1] (default 0.8); later the landing is kept, so the foot never
+    /// jumps just before touchdown.
+    pub replan_until: f64,
+}
+
+impl Default for StepParams {
+    fn default() -> Self {
+        Self {
+            enabled: true,
+            min_step_time: 0.16,
+            max_step_time: 0.4,
+            replan_until: 0.8,
+        }
+    }
+}
+
 /// Parameters of the gait engine. Angles in rad, extensions relative to the full leg
 /// length, speeds normalised (1 = [`GaitParams::max_speed`]).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -196,6 +229,8 @@ pub struct GaitParams {
     pub combined_speed_limit: f64,
     /// Stop and crouch.
     pub stop: StopParams,
+    /// Step requests.
+    pub steps: StepParams,
 }
 
 impl Default for GaitParams {
@@ -224,6 +259,7 @@ impl Default for GaitParams {
             max_speed: [0.26, 0.09, 0.69],
             combined_speed_limit: 1.6,
             stop: StopParams::default(),
+            steps: StepParams::default(),
         }
     }
 }
@@ -311,6 +347,29 @@ impl GaitParams {
                 return bad(n, v);
             }
         }
+        let st = &self.steps;
+        let swing = self.swing_ratio / (2.0 * self.frequency_hz);
+        if !(fin(st.min_step_time) && st.min_step_time > 0.0 && st.min_step_time <= swing) {
+            return Err((
+                "steps.min_step_time".into(),
+                format!(
+                    "{} is out of range: must be in (0, {swing:.3}] s, the gait's own swing",
+                    st.min_step_time
+                ),
+            ));
+        }
+        if !(fin(st.max_step_time) && st.max_step_time >= swing && st.max_step_time <= 5.0) {
+            return Err((
+                "steps.max_step_time".into(),
+                format!(
+                    "{} is out of range: must be in [{swing:.3}, 5] s (at least the gait's own swing)",
+                    st.max_step_time
+                ),
+            ));
+        }
+        if !(fin(st.replan_until) && (0.0..=1.0).contains(&st.replan_until)) {
+            return bad("steps.replan_until", st.replan_until);
+        }
         if self.stop.max_step_y < self.stop.min_foot_gap {
             return bad("stop.max_step_y", self.stop.max_step_y);
         }
@@ -359,6 +418,19 @@ impl GaitParams {
 
     fn sigma(&self) -> f64 {
         self.swing_ratio * PI / 2.0
+    }
+
+    /// What the gait does with step requests, for `RobotInfo::stepping` (`None`
+    /// with `steps.enabled` false).
+    pub fn step_limits(&self) -> Option<StepLimits> {
+        self.steps.enabled.then_some(StepLimits {
+            max_length: self.stop.max_step_x,
+            min_width: self.stop.min_foot_gap,
+            max_width: self.stop.max_step_y,
+            min_step_time: self.steps.min_step_time,
+            max_step_time: self.steps.max_step_time,
+            swing_share: self.swing_ratio,
+        })
     }
 }
 
@@ -410,6 +482,10 @@ struct Placement {
     landed: bool,
     /// The target is no longer followed.
     latched: bool,
+    /// A step request's step made while walking: at touchdown its correction
+    /// becomes the leg's offset (kept while the foot stands, blended out during its
+    /// next swing).
+    requested: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -452,6 +528,13 @@ pub struct GaitEngine {
     place: [Option<Placement>; 2],
     /// Shortfall of the last targeted stop step towards its target, m (x, y).
     shortfall: [f64; 2],
+    /// Factor on the phase rate from a step request's timing (1: the gait's own).
+    rate: f64,
+    /// The step following a requested step (`StepRequest::following`), for the other
+    /// leg, landing relative to the new stance sole; used while no request comes.
+    pending: Option<StepRequest>,
+    /// Touchdowns of steps placed by a request since the start.
+    requested_steps: u64,
 }
 
 /// The normalised speed target `target` (v_x, v_y, v_θ, each in [-1, 1], 1 =
@@ -510,7 +593,15 @@ impl GaitEngine {
             geom: StepGeometry::default(),
             place: [None; 2],
             shortfall: [0.0; 2],
+            rate: 1.0,
+            pending: None,
+            requested_steps: 0,
         }
+    }
+
+    /// Touchdowns of steps placed by a step request since the start.
+    pub fn requested_steps(&self) -> u64 {
+        self.requested_steps
     }
 
     /// Sets the leg geometry used to place targeted stop steps (default: Jupp's).
@@ -607,10 +698,21 @@ impl GaitEngine {
     }
 
     /// Advances the gait by `dt` seconds under `cmd` and returns the posture.
+    ///
+    /// A step request (`cmd.step`, or the following step of the last one while no
+    /// request comes) places and times the requested leg's step: while walking the
+    /// gait walks on from there; while stopping it is the stop's step, and the stop
+    /// freezes at its touchdown unless the request names a following step; a
+    /// stopped or standing-up gait asked for a step steps again.
     pub fn step(&mut self, cmd: &MotionCommand, dt: f64) -> GaitOutput {
         let cmd = cmd.sanitized();
         let target = limit_combined_speed(cmd.scaled_target(), self.p.combined_speed_limit);
         let sigma = self.p.sigma();
+        let req = if self.p.steps.enabled {
+            cmd.step.or(self.pending)
+        } else {
+            None
+        };
         match self.mode {
             Mode::Walking => {
                 for (i, s) in self.speed.iter_mut().enumerate() {
@@ -622,21 +724,26 @@ impl GaitEngine {
                 } else {
                     1.0
                 };
-                self.advance_phase(dt);
+                self.follow_request(req.as_ref());
+                self.advance_phase(dt, req.as_ref());
                 if cmd.stop {
-                    self.begin_stop(cmd.step_target.as_ref());
+                    self.begin_stop(cmd.step_target.as_ref(), req.as_ref());
                 }
             }
             Mode::Stopping { leg, armed, steps } => {
                 let was = self.leg_phase(leg);
-                self.advance_phase(dt);
+                let mine = req.filter(|r| r.leg.index() == leg);
+                self.follow_request(mine.as_ref());
+                self.advance_phase(dt, mine.as_ref());
                 let now = self.leg_phase(leg);
                 let swing_now = now.abs() < sigma;
                 let armed = armed || swing_now;
-                if let Some(t) = cmd.step_target {
-                    self.track_target(leg, &t);
+                if mine.is_none() {
+                    if let Some(t) = cmd.step_target {
+                        self.track_target(leg, &t);
+                    }
+                    self.latch_if_swinging(leg);
                 }
-                self.latch_if_swinging(leg);
                 if armed && !swing_now && was < sigma && now >= sigma {
                     // Touchdown of the stop's step.
                     let steps = steps + 1;
@@ -647,7 +754,22 @@ impl GaitEngine {
                         }
                         None => false,
                     };
-                    if placed
+                    let following = mine.and_then(|r| r.following);
+                    if let Some(f) = following {
+                        // The request asks for another step: the other leg steps.
+                        self.pending = Some(StepRequest {
+                            leg: Leg::from_index(1 - leg),
+                            landing: f,
+                            touchdown_in: None,
+                            following: None,
+                        });
+                        self.mode = Mode::Stopping {
+                            leg: 1 - leg,
+                            armed: false,
+                            steps,
+                        };
+                    } else if placed
+                        && mine.is_none()
                         && (self.shortfall[0] > self.p.stop.step_tolerance[0]
                             || self.shortfall[1] > self.p.stop.step_tolerance[1])
                         && steps < self.p.stop.max_steps
@@ -665,10 +787,27 @@ impl GaitEngine {
                         self.theta = if leg == 0 { sigma } else { wrap(sigma + PI) };
                         self.mode = Mode::Stopped;
                         self.in_swing = [false; 2];
+                        self.rate = 1.0;
                     }
                 } else {
                     self.mode = Mode::Stopping { leg, armed, steps };
                 }
+            }
+            Mode::Stopped | Mode::StandingUp if req.is_some() => {
+                // A step asked of a stopped gait: step again (the stop goes on and
+                // freezes at that step's touchdown), with the weight shift back.
+                let leg = req.map_or(0, |r| r.leg.index());
+                self.dynamic = 1.0;
+                self.mode = Mode::Stopping {
+                    leg,
+                    armed: false,
+                    steps: self.stop_steps(),
+                };
+                if self.place[leg].is_none_or(|p| p.landed) {
+                    self.start_placement(leg, -1.0);
+                }
+                self.follow_request(req.as_ref());
+                self.advance_phase(dt, req.as_ref());
             }
             Mode::Stopped => {
                 self.dynamic = (self.dynamic - dt / self.p.stop.shift_blend_s).max(0.0);
@@ -692,25 +831,140 @@ impl GaitEngine {
         self.posture()
     }
 
-    fn advance_phase(&mut self, dt: f64) {
-        let next = self.theta + TAU * self.p.frequency_hz * dt;
+    /// Places and times the step `req` asks for (nothing, and the gait's own timing,
+    /// for `None`). The landing is followed until [`StepParams::replan_until`] of
+    /// the swing, each change blended in from the correction the foot has then, so
+    /// the foot moves smoothly; the phase rate is set so that the touchdown comes
+    /// `touchdown_in` from now, within the step-time limits.
+    fn follow_request(&mut self, req: Option<&StepRequest>) {
+        self.rate = 1.0;
+        let Some(r) = req else {
+            return;
+        };
+        let leg = r.leg.index();
+        let sigma = self.p.sigma();
+        let psi = self.leg_phase(leg);
+        let swinging = psi.abs() < sigma;
+        let other_swinging = self.leg_phase(1 - leg).abs() < sigma;
+        let progress = if swinging {
+            (psi + sigma) / (2.0 * sigma)
+        } else {
+            0.0
+        };
+        let walking = matches!(self.mode, Mode::Walking);
+        if self.place[leg].is_none_or(|p| p.landed) {
+            let from = self.place[leg].map_or([0.0; 2], |p| p.goal);
+            let s0 = if swinging { self.leg_pattern(leg).0 } else { -1.0 };
+            self.place[leg] = Some(Placement {
+                from,
+                goal: from,
+                s0,
+                landed: false,
+                latched: false,
+                requested: walking,
+            });
+        }
+        if progress <= self.p.steps.replan_until {
+            let goal = self.landing_goal(leg, r.landing);
+            let now = self.correction_now(leg);
+            let s_now = self.leg_pattern(leg).0;
+            if let Some(p) = &mut self.place[leg]
+                && p.goal != goal
+            {
+                if swinging {
+                    p.from = now;
+                    p.s0 = s_now;
+                }
+                p.goal = goal;
+                p.latched = true;
+            }
+        }
+        let Some(t) = r.touchdown_in else {
+            return;
+        };
+        // Phase left to the touchdown of the requested leg.
+        let left = if swinging {
+            sigma - psi
+        } else if other_swinging {
+            return;
+        } else {
+            (-sigma - psi).rem_euclid(TAU) + 2.0 * sigma
+        };
+        let own = TAU * self.p.frequency_hz;
+        let swing_s = 2.0 * sigma / own;
+        let hi = swing_s / self.p.steps.min_step_time;
+        let lo = swing_s / self.p.steps.max_step_time;
+        self.rate = (left / (own * t.max(1e-6))).clamp(lo, hi);
+    }
+
+    /// The correction (leg pitch, leg roll) leg `side`'s placement gives now.
+    fn correction_now(&self, side: usize) -> [f64; 2] {
+        let Some(p) = &self.place[side] else {
+            return [0.0; 2];
+        };
+        let (s, _, _, progress) = self.leg_pattern(side);
+        let w = if p.landed || !self.stepping() {
+            1.0
+        } else if progress >= 0.0 && p.s0 < 1.0 {
+            ((s - p.s0) / (1.0 - p.s0)).clamp(0.0, 1.0)
+        } else if progress >= 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        [0, 1].map(|k| p.from[k] + w * (p.goal[k] - p.from[k]))
+    }
+
+    fn advance_phase(&mut self, dt: f64, req: Option<&StepRequest>) {
+        let next = self.theta + TAU * self.p.frequency_hz * dt * self.rate;
         if next >= PI {
             self.period += 1;
         }
         self.theta = wrap(next);
         // Offsets of a leg are gone once it has swung.
         let sigma = self.p.sigma();
+        let stopping = matches!(self.mode, Mode::Stopping { .. });
         for side in 0..2 {
             let sw = self.leg_phase(side).abs() < sigma;
             if self.in_swing[side] && !sw {
                 self.offsets[side] = LegInterface::default();
                 if let Some((leg, _)) = self.extra
                     && leg == side
-                    && !matches!(self.mode, Mode::Stopping { .. })
+                    && !stopping
                 {
                     self.extra = None;
                 }
-                if !matches!(self.mode, Mode::Stopping { .. }) {
+                if let Some(p) = &mut self.place[side]
+                    && p.requested
+                {
+                    // A requested step landed: while walking its correction stays
+                    // as the leg's offset until the leg's next swing.
+                    self.requested_steps += 1;
+                    if stopping {
+                        p.landed = true;
+                    } else {
+                        self.offsets[side] = LegInterface {
+                            leg_pitch: p.goal[0],
+                            leg_roll: p.goal[1],
+                            ..LegInterface::default()
+                        };
+                    }
+                }
+                if self.pending.is_some_and(|q| q.leg.index() == side) {
+                    self.pending = None;
+                }
+                if let Some(r) = req
+                    && r.leg.index() == side
+                    && !stopping
+                {
+                    self.pending = r.following.map(|f| StepRequest {
+                        leg: r.leg.other(),
+                        landing: f,
+                        touchdown_in: None,
+                        following: None,
+                    });
+                }
+                if !stopping {
                     self.place[side] = None;
                 }
             }
@@ -718,9 +972,11 @@ impl GaitEngine {
         }
     }
 
-    fn begin_stop(&mut self, target: Option<&StepTarget>) {
+    fn begin_stop(&mut self, target: Option<&StepTarget>, req: Option<&StepRequest>) {
         let sigma = self.p.sigma();
-        self.place = [None; 2];
+        // A requested step in flight is kept (its correction must not jump).
+        let in_flight = self.place.map(|p| p.filter(|p| p.requested && !p.landed));
+        self.place = in_flight;
         self.shortfall = [0.0; 2];
         self.held_speed = self.effective_speed();
         let mut chosen = None;
@@ -728,7 +984,9 @@ impl GaitEngine {
             let psi = self.leg_phase(side);
             if psi.abs() < sigma {
                 let progress = (psi + sigma) / (2.0 * sigma);
-                if progress < self.p.stop.late_swing_limit {
+                if progress < self.p.stop.late_swing_limit
+                    || req.is_some_and(|r| r.leg.index() == side)
+                {
                     chosen = Some((side, (PI / 2.0 * psi / sigma).sin(), true));
                 } else {
                     chosen = Some((1 - side, -1.0, false));
@@ -736,9 +994,13 @@ impl GaitEngine {
             }
         }
         let (leg, s0, armed) = chosen.unwrap_or_else(|| {
-            // Double support: the leg whose swing starts next.
+            // Double support: the requested leg, else the leg whose swing starts next.
             let to_start = |side: usize| (-sigma - self.leg_phase(side)).rem_euclid(TAU);
-            let leg = if to_start(0) < to_start(1) { 0 } else { 1 };
+            let leg = match req {
+                Some(r) => r.leg.index(),
+                None if to_start(0) < to_start(1) => 0,
+                None => 1,
+            };
             (leg, -1.0, false)
         });
         self.mode = Mode::Stopping {
@@ -746,6 +1008,13 @@ impl GaitEngine {
             armed,
             steps: 0,
         };
+        if req.is_some_and(|r| r.leg.index() == leg) {
+            self.extra = None;
+            if self.place[leg].is_none() {
+                self.start_placement(leg, s0);
+            }
+            return;
+        }
         match target {
             Some(t) => {
                 self.extra = None;
@@ -756,7 +1025,6 @@ impl GaitEngine {
             None => self.extra = Some((leg, s0)),
         }
     }
-
     /// Starts a targeted step of leg `side` whose blend begins at swing coordinate
     /// `s0`, from the correction the leg has now.
     fn start_placement(&mut self, side: usize, s0: f64) {
@@ -767,6 +1035,7 @@ impl GaitEngine {
             s0,
             landed: false,
             latched: false,
+            requested: false,
         });
     }
 
@@ -818,20 +1087,58 @@ impl GaitEngine {
             nominal_xy[0] + t.shift[0] - stance_xy[0],
             nominal_xy[1] + t.shift[1] - stance_xy[1],
         ];
+        let (goal, shortfall) = self.goal_for(leg, &swing, stance_xy, want);
+        self.shortfall = shortfall;
+        if let Some(p) = &mut self.place[leg] {
+            p.goal = goal;
+        }
+    }
+
+    /// The touchdown correction (leg pitch, leg roll added to the pattern's `swing`
+    /// posture at touchdown) that lands leg `leg`'s sole at `want` from the standing
+    /// sole at `stance_xy` (pelvis level frame), clamped to the allowed step (never
+    /// across the standing foot), and the shortfall towards `want`, m.
+    fn goal_for(
+        &self,
+        leg: usize,
+        swing: &LegInterface,
+        stance_xy: [f64; 2],
+        want: [f64; 2],
+    ) -> ([f64; 2], [f64; 2]) {
         let stop = &self.p.stop;
         let dx = want[0].clamp(-stop.max_step_x, stop.max_step_x);
         // Left of the standing foot for the left leg, right of it for the right one.
         let sgn = if leg == 0 { 1.0 } else { -1.0 };
         let dy = sgn * (sgn * want[1]).clamp(stop.min_foot_gap, stop.max_step_y);
-        self.shortfall = [(want[0] - dx).abs(), (want[1] - dy).abs()];
+        let shortfall = [(want[0] - dx).abs(), (want[1] - dy).abs()];
         let l = self.geom.leg_length * (1.0 - swing.extension);
         let x = stance_xy[0] + dx;
         let y = stance_xy[1] + dy - self.geom.hip_y[leg];
         let roll = (y / l).clamp(-0.95, 0.95).asin();
         let pitch = (-x / (l * roll.cos())).clamp(-0.95, 0.95).asin();
-        if let Some(p) = &mut self.place[leg] {
-            p.goal = [pitch - swing.leg_pitch, roll - swing.leg_roll];
+        ([pitch - swing.leg_pitch, roll - swing.leg_roll], shortfall)
+    }
+
+    /// The touchdown correction of leg `leg` for a requested landing point relative
+    /// to the standing sole (H taken as the pelvis level frame, the trunk's heading),
+    /// m; records the shortfall.
+    fn landing_goal(&mut self, leg: usize, landing: [f64; 2]) -> [f64; 2] {
+        let st = 1 - leg;
+        let sigma = self.p.sigma();
+        let theta_td = if leg == 0 { sigma } else { wrap(sigma + PI) };
+        let mut stance = self.pattern_at(theta_td, st);
+        let o = self.offsets[st];
+        stance.leg_pitch += o.leg_pitch;
+        stance.leg_roll += o.leg_roll;
+        if let Some(p) = self.place[st] {
+            stance.leg_pitch += p.goal[0];
+            stance.leg_roll += p.goal[1];
         }
+        let swing = self.pattern_at(theta_td, leg);
+        let stance_xy = self.sole_xy(st, &stance);
+        let (goal, shortfall) = self.goal_for(leg, &swing, stance_xy, landing);
+        self.shortfall = shortfall;
+        goal
     }
 
     /// Latches the target of stepping leg `leg` once its swing has begun (with

@@ -103,6 +103,9 @@ struct Shared {
     ground: ColliderHandle,
     ground_body: RigidBodyHandle,
     parts: Vec<(ColliderHandle, Part)>,
+    /// Colliders of the left `[0]` and right `[1]` leg (hip to foot), which collide
+    /// with each other and the ground.
+    leg_colliders: [Vec<ColliderHandle>; 2],
     mb: MultibodyIndex,
     push_points: Vec<(usize, Point3<f64>, Vector3<f64>)>,
     sole_offset: Isometry3<f64>,
@@ -364,7 +367,16 @@ impl JuppRobot {
             first_collider(foot_bodies[1], &desc.feet.1)?,
         ];
         let mut parts = Vec::new();
+        let mut leg_colliders: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
         for (i, l) in tree.links.iter().enumerate() {
+            // The legs' colliders, for measuring how close the legs come to each
+            // other (the robot does not simulate leg-to-leg contact: see
+            // `legs_distance`).
+            if let Some(side) = leg_side(&tree, i)
+                && let Some(rb) = world.bodies.get(link_bodies[i])
+            {
+                leg_colliders[side].extend(rb.colliders().iter().copied());
+            }
             let kind = if tree.feet.contains(&i) {
                 Part::Sole
             } else if i == 0
@@ -480,6 +492,7 @@ impl JuppRobot {
             max_speed: desc.gait.max_speed,
             gait_frequency: desc.gait.frequency_hz,
             com_height: com0,
+            stepping: desc.gait.step_limits(),
         };
         let substeps = ((opts.control_dt / opts.physics_dt).round() as u32).max(1);
         let imu = ImuModel::new(desc.imu, opts.noise, opts.seed);
@@ -507,6 +520,7 @@ impl JuppRobot {
             ground,
             ground_body,
             parts,
+            leg_colliders,
             mb,
             push_points,
             sole_offset,
@@ -885,6 +899,34 @@ impl JuppRobot {
         (total, body, fall)
     }
 
+    /// Smallest distance between a left-leg and a right-leg collision shape now, m
+    /// (0 when they overlap; infinite without leg colliders). The simulation has no
+    /// leg-to-leg contact (rapier's multibody self-contacts are off, as adjacent
+    /// links overlap at their joints and speculative contacts between the legs would
+    /// cost a tenth of the step), so the legs could pass through each other; the
+    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and the
+    /// judge refuses a trial in which the legs overlap while the robot stands.
+    fn legs_distance(&self) -> f64 {
+        let mut best = f64::INFINITY;
+        for &a in &self.sh.leg_colliders[0] {
+            for &b in &self.sh.leg_colliders[1] {
+                let (Some(ca), Some(cb)) = (self.world.colliders.get(a), self.world.colliders.get(b))
+                else {
+                    continue;
+                };
+                let d = rapier3d::parry::query::distance(
+                    ca.position(),
+                    ca.shape(),
+                    cb.position(),
+                    cb.shape(),
+                )
+                .map_or(Real::INFINITY, |d| d.distance);
+                best = best.min(f64::from(d));
+            }
+        }
+        best
+    }
+
     fn add_wall(&mut self, w: &Wall) -> Result<(), RobotError> {
         let ok = w.distance.is_finite() && w.angle_deg.is_finite() && w.height > 0.0;
         if !ok {
@@ -960,6 +1002,7 @@ impl Robot for JuppRobot {
             },
             fallen,
             body_contact,
+            legs_distance: self.legs_distance(),
             gyro_bias: {
                 let b = self.imu.gyro_bias();
                 [b[0], b[1]]
@@ -1069,4 +1112,26 @@ mod tests {
         // Once moved, the tile stays until the trunk is a whole step away again.
         assert_eq!(ground_tile_centre([37.0, 0.0], [25.0, 0.0], 25.0), None);
     }
+}
+
+/// The leg (0 left, 1 right) link `i` of `tree` belongs to: a link on the chain
+/// from the trunk to one foot but not the other's (so the pelvis and trunk belong to
+/// neither), or a link below a foot; `None` for every other link.
+fn leg_side(tree: &KinematicTree, i: usize) -> Option<usize> {
+    let chain = |mut k: usize| {
+        let mut v = vec![k];
+        while let Some(p) = tree.links[k].parent {
+            v.push(p);
+            k = p;
+        }
+        v
+    };
+    let feet = [chain(tree.feet[0]), chain(tree.feet[1])];
+    for side in 0..2 {
+        if feet[side].contains(&i) && !feet[1 - side].contains(&i) {
+            return Some(side);
+        }
+    }
+    let up = chain(i);
+    (0..2).find(|&side| up.contains(&tree.feet[side]))
 }

@@ -1,0 +1,359 @@
+//! `capture_step`: the reflex that steps where the capture point goes (the paper's
+//! "lunge step" for a capture point outside the support polygon; Missura and
+//! Behnke's capture steps), from what the robot senses.
+//!
+//! Reads the `capture_point` indicator's signals (capture point and sole centres in
+//! the ground frame H, from the measured joint angles and the attitude estimate) and
+//! the gait phase. It learns, while walking undisturbed, the capture point relative
+//! to the standing sole per gait phase ([`CaptureDeviation`]) and each leg's landing
+//! point relative to the other sole; the deviation from the first is what a push did.
+//! Before each step (and at once when a push arrives during a swing that has time
+//! left) it carries the deviation to the touchdown with the pendulum and, when it is
+//! beyond the gait's own step, asks for a shifted, possibly earlier step
+//! ([`crate::capture_step_plan`]). The step is kept (latched) until it lands: while
+//! the swing leg moves, the whole-body capture point moves with it (the legs are a
+//! third of Jupp's mass), and following it would feed the step back on itself.
+//!
+//! It never stops the robot; with `stop_walk` in the scenario the stop's steps are
+//! the capture steps, and the stop freezes once no further step is asked for. It
+//! needs a robot that honours step requests (`RobotInfo::stepping`).
+//!
+//! Signals: `dev_x`, `dev_y` (the deviation now, m), `pred_x`, `pred_y` (predicted at
+//! the planned touchdown, m), `landing_x`, `landing_y` (asked landing relative to the
+//! standing sole, m), `leg` (0 left, 1 right; NaN idle), `steps` (capture steps
+//! asked for since the start).
+
+use std::f64::consts::{FRAC_PI_2, TAU};
+
+use serde::{Deserialize, Serialize};
+use upright_core::config::{ConfigError, Validate, check};
+use upright_core::{
+    BuildContext, FieldError, InitContext, Leg, Observation, PluginError, PluginFactory,
+    PluginRegistration, Reflex, ReflexOutput, SignalId, StepLimits, StepRequest,
+};
+
+use crate::capture_step_plan::{Plan, PlanConfig, StepSituation, plan_step};
+use crate::step_placement::CaptureDeviation;
+
+/// Config of `capture_step`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CaptureStepConfig {
+    /// Id of the `capture_point` indicator whose signals are read (default "cp").
+    pub indicator: String,
+    /// Deviation of the capture point now, `[sagittal, lateral]`, m, beyond which
+    /// (on either axis) a step is planned at all (default `[0.015, 0.015]`: about
+    /// twice the largest deviation the estimate shows in 40 s of undisturbed walking
+    /// on Jupp at command 0.5, 8 mm sagittal and 6.5 mm lateral). Carried to the
+    /// touchdown by the pendulum, estimation noise grows as much as a push does, so
+    /// the trigger is on the deviation now.
+    pub trigger: [f64; 2],
+    /// The planner.
+    pub plan: PlanConfig,
+    /// Gait-phase bins of the undisturbed capture point (default 24).
+    pub bins: usize,
+    /// Weight of a new sample in the running means (default 0.05: about 20 gait
+    /// periods of memory).
+    pub learn_rate: f64,
+    /// Samples a bin needs before the reflex acts, and landings each leg needs
+    /// (default 8: four gait periods of steady walking at two control ticks per
+    /// bin, four landings per leg; the experiments' 8 s warm-up has about seven
+    /// periods of steady walking after the gait's 3 s start ramp).
+    pub min_samples: u32,
+    /// The gait speed must have been constant for this long before walking counts
+    /// as undisturbed and is learned, s (default 1.0): the capture point's course
+    /// over the gait phase depends on the speed, and the start and the speed ramps
+    /// of the gait change it.
+    pub steady_s: f64,
+    /// After a capture step, learning waits this long, s (default 2.0), so the
+    /// recovery is not learned as undisturbed walking.
+    pub relearn_after_s: f64,
+    /// A push found later than this before the touchdown of the swinging foot is
+    /// left to the next step, s (default 0.06: the foot cannot be moved far in the
+    /// last few ticks of its swing).
+    pub min_replan_s: f64,
+}
+
+impl Default for CaptureStepConfig {
+    fn default() -> Self {
+        Self {
+            indicator: "cp".into(),
+            trigger: [0.015, 0.015],
+            plan: PlanConfig::default(),
+            bins: 24,
+            learn_rate: 0.05,
+            min_samples: 8,
+            steady_s: 1.0,
+            relearn_after_s: 2.0,
+            min_replan_s: 0.06,
+        }
+    }
+}
+
+impl Validate for CaptureStepConfig {
+    fn validate(&self) -> Result<(), FieldError> {
+        self.plan.validate()?;
+        for k in 0..2 {
+            check::in_range(&format!("trigger[{k}]"), self.trigger[k], 0.0, 1.0)?;
+        }
+        check::in_range("bins", self.bins as f64, 1.0, 1000.0)?;
+        check::in_range("learn_rate", self.learn_rate, 1e-6, 1.0)?;
+        check::in_range("relearn_after_s", self.relearn_after_s, 0.0, 600.0)?;
+        check::in_range("steady_s", self.steady_s, 0.0, 600.0)?;
+        check::in_range("min_replan_s", self.min_replan_s, 0.0, 1.0)
+    }
+}
+
+/// A capture step asked for and not yet landed.
+#[derive(Clone, Copy, Debug)]
+struct Active {
+    plan: Plan,
+    /// Time of the planned touchdown, s (robot time), if the timing was asked for.
+    deadline: Option<f64>,
+}
+
+/// The reflex.
+#[derive(Clone, Debug)]
+pub struct CaptureStep {
+    cfg: CaptureStepConfig,
+    limits: StepLimits,
+    /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y, com_height`.
+    ids: [SignalId; 7],
+    nominal_height: f64,
+    gait_frequency: f64,
+    /// The undisturbed capture point relative to the standing sole, per standing
+    /// leg (the reference sole changes at the gait's nominal support exchange, so a
+    /// phase bin around it would otherwise mix two references).
+    deviation: [CaptureDeviation; 2],
+    /// Undisturbed landing of each leg relative to the other sole, H, m.
+    landing: [[f64; 2]; 2],
+    landing_count: [u32; 2],
+    swing_before: Option<Leg>,
+    active: Option<Active>,
+    since_active: f64,
+    steps: u64,
+    /// The gait speed last tick and how long it has been constant, s.
+    speed: [f64; 3],
+    steady: f64,
+}
+
+impl CaptureStep {
+    /// A reflex with this config (wired by `init`).
+    pub fn new(cfg: CaptureStepConfig) -> Self {
+        Self {
+            deviation: [0, 1]
+                .map(|_| CaptureDeviation::new(cfg.bins, cfg.learn_rate, cfg.min_samples)),
+            cfg,
+            limits: StepLimits {
+                max_length: 0.0,
+                min_width: 0.0,
+                max_width: 0.0,
+                min_step_time: 0.1,
+                max_step_time: 0.1,
+                swing_share: 1.0,
+            },
+            ids: [SignalId(0); 7],
+            nominal_height: f64::NAN,
+            gait_frequency: 1.0,
+            landing: [[0.0; 2]; 2],
+            landing_count: [0; 2],
+            swing_before: None,
+            active: None,
+            since_active: f64::INFINITY,
+            steps: 0,
+            speed: [f64::NAN; 3],
+            steady: 0.0,
+        }
+    }
+
+    /// Time to the touchdown of `leg` at the gait's own timing and at the fastest
+    /// swing, s, from gait phase `theta`; `None` if the other leg swings now.
+    fn touchdown_times(&self, theta: f64, leg: Leg) -> Option<(f64, f64)> {
+        let own = TAU * self.gait_frequency;
+        let sigma = self.limits.swing_share * FRAC_PI_2;
+        match self.limits.swing_at(theta) {
+            Some((l, left)) if l == leg => {
+                Some((left / own, left / (2.0 * sigma) * self.limits.min_step_time))
+            }
+            Some(_) => None,
+            None => {
+                let (next, wait) = self.limits.next_swing(theta);
+                (next == leg).then(|| {
+                    (
+                        (wait + 2.0 * sigma) / own,
+                        wait / own + self.limits.min_step_time,
+                    )
+                })
+            }
+        }
+    }
+}
+
+impl Reflex for CaptureStep {
+    fn signal_names(&self) -> Vec<String> {
+        [
+            "dev_x",
+            "dev_y",
+            "pred_x",
+            "pred_y",
+            "landing_x",
+            "landing_y",
+            "leg",
+            "steps",
+        ]
+        .map(String::from)
+        .to_vec()
+    }
+
+    fn init(&mut self, ctx: &InitContext<'_>) -> Result<(), PluginError> {
+        self.limits = ctx.robot.stepping.ok_or_else(|| {
+            PluginError::new(
+                ctx.plugin_id,
+                format!(
+                    "robot `{}` does not honour step requests (its RobotInfo::stepping is \
+                     None), so `capture_step` cannot place steps",
+                    ctx.robot.name
+                ),
+            )
+        })?;
+        let names = [
+            "cp_x", "cp_y", "sole_l_x", "sole_l_y", "sole_r_x", "sole_r_y", "com_height",
+        ];
+        for (id, n) in self.ids.iter_mut().zip(names) {
+            *id = ctx.signal(&format!("{}.{n}", self.cfg.indicator))?;
+        }
+        self.nominal_height = ctx.robot.com_height;
+        self.gait_frequency = ctx.robot.gait_frequency;
+        Ok(())
+    }
+
+    fn update(&mut self, obs: &Observation, out: &mut [f64]) -> ReflexOutput {
+        let v = self.ids.map(|id| obs.signal(id));
+        let theta = obs.raw.gait.phase;
+        let walking = obs.raw.gait.walking;
+        let soles = [[v[2], v[3]], [v[4], v[5]]];
+        let finite = v[..6].iter().all(|x| x.is_finite()) && theta.is_finite();
+        let swing = self.limits.swing_at(theta).map(|s| s.0);
+        self.steady = if obs.raw.gait.speed == self.speed {
+            self.steady + obs.dt
+        } else {
+            0.0
+        };
+        self.speed = obs.raw.gait.speed;
+        let undisturbed = walking
+            && self.active.is_none()
+            && self.since_active > self.cfg.relearn_after_s
+            && self.steady >= self.cfg.steady_s;
+        // Touchdowns: learn the landing, retire the capture step that landed.
+        if let Some(l) = self.swing_before
+            && swing != Some(l)
+            && walking
+        {
+            let (i, o) = (l.index(), l.other().index());
+            if self.active.is_some_and(|a| a.plan.request.leg == l) {
+                self.active = None;
+            } else if finite && undisturbed {
+                let rel = [soles[i][0] - soles[o][0], soles[i][1] - soles[o][1]];
+                let c = self.landing_count[i];
+                let w = (1.0 / f64::from(c + 1)).max(self.cfg.learn_rate);
+                for k in 0..2 {
+                    self.landing[i][k] += w * (rel[k] - self.landing[i][k]);
+                }
+                self.landing_count[i] = c.saturating_add(1);
+            }
+        }
+        self.swing_before = swing;
+        if !walking {
+            // A stopped robot's capture point is not the walking one's: nothing to
+            // compare with; the stop reflex has it.
+            self.active = None;
+        }
+        let (next, _) = self.limits.next_swing(theta);
+        let stance = next.other().index();
+        let h = if v[6].is_finite() && v[6] > 0.0 {
+            v[6]
+        } else {
+            self.nominal_height
+        };
+        let omega = (9.81 / h).sqrt();
+        let mut dev = [f64::NAN; 2];
+        if finite {
+            let rel = [v[0] - soles[stance][0], v[1] - soles[stance][1]];
+            let model = &mut self.deviation[stance];
+            if undisturbed {
+                model.learn(theta, rel);
+            }
+            if model.mean(theta).is_some() {
+                dev = model.deviation(theta, rel);
+            }
+        }
+        let learned = self
+            .landing_count
+            .iter()
+            .all(|&c| c >= self.cfg.min_samples.div_ceil(2));
+        let pushed = dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1];
+        if self.active.is_none() && walking && learned && pushed {
+            if let Some((own, early)) = self.touchdown_times(theta, next)
+                && own >= self.cfg.min_replan_s
+            {
+                let s = StepSituation {
+                    leg: next,
+                    time_to_touchdown: own,
+                    earliest_touchdown: early.min(own),
+                    deviation: dev,
+                    nominal_landing: self.landing[next.index()],
+                    nominal_following: self.landing[next.other().index()],
+                    omega: if omega.is_finite() { omega } else { 0.0 },
+                };
+                if let Some(plan) = plan_step(&s, &self.limits, &self.cfg.plan) {
+                    self.steps += 1;
+                    self.active = Some(Active {
+                        plan,
+                        deadline: plan.request.touchdown_in.map(|t| obs.t + t),
+                    });
+                }
+            }
+        }
+        self.since_active = if self.active.is_some() {
+            0.0
+        } else {
+            self.since_active + obs.dt
+        };
+        let request = self.active.map(|a| StepRequest {
+            touchdown_in: a.deadline.map(|d| (d - obs.t).max(0.0)),
+            ..a.plan.request
+        });
+        let pred = self.active.map_or([f64::NAN; 2], |a| a.plan.predicted);
+        let landing = request.map_or([f64::NAN; 2], |r| r.landing);
+        out[0] = dev[0];
+        out[1] = dev[1];
+        out[2] = pred[0];
+        out[3] = pred[1];
+        out[4] = landing[0];
+        out[5] = landing[1];
+        out[6] = request.map_or(f64::NAN, |r| r.leg.index() as f64);
+        out[7] = self.steps as f64;
+        ReflexOutput {
+            activation: if request.is_some() { 1.0 } else { 0.0 },
+            phase: self.active.map_or(0, |a| a.plan.kind as u8),
+            step: request,
+            ..ReflexOutput::IDLE
+        }
+    }
+}
+
+/// Factory of `capture_step`.
+pub struct CaptureStepFactory;
+
+impl PluginFactory for CaptureStepFactory {
+    const NAME: &'static str = "capture_step";
+    const DESCRIPTION: &'static str = "reflex: step where the capture point goes (shifted and earlier steps from the LIPM; the paper's lunge step)";
+    type Config = CaptureStepConfig;
+    type Output = Box<dyn Reflex>;
+
+    fn build(cfg: CaptureStepConfig, _ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(CaptureStep::new(cfg)))
+    }
+}
+
+inventory::submit!(PluginRegistration::of::<CaptureStepFactory>());

@@ -72,6 +72,26 @@ pub struct CaptureStepConfig {
     /// left to the next step, s (default 0.06: the foot cannot be moved far in the
     /// last few ticks of its swing).
     pub min_replan_s: f64,
+    /// Control ticks over which the deviation's rate is measured (default 3: 36 ms
+    /// on Jupp, long enough to average the estimate's tick-to-tick noise, short
+    /// against the 0.26 s swing).
+    pub rate_ticks: usize,
+    /// Follow the deviation during the swing, re-planning each tick until the gait's
+    /// re-plan limit (default false: the first plan of each step is kept; while
+    /// the swing leg moves the whole-body capture point moves with it, which a
+    /// re-plan would feed back into the step).
+    pub replan: bool,
+    /// A step is planned only this close to its touchdown (at the gait's own
+    /// timing), s (default 0.12, about half of Jupp's 0.257 s swing). Right after a
+    /// push the deviation's rate is impulsive, and the ankles and the gait take
+    /// part of the push back within 0.1–0.2 s: planned at once, the steps
+    /// overshoot (measured on sideways pushes at command 0.5 with gain 0.5: 33
+    /// falls of 36 planning at once against 20 without reaction; 25 of 72 at
+    /// 0.12 s against 36; see docs/experiments.md).
+    pub decide_before_s: f64,
+    /// Capture steps per disturbance (steps asked for with less than
+    /// `relearn_after_s` between them count as one disturbance; default 4).
+    pub max_steps: u32,
 }
 
 impl Default for CaptureStepConfig {
@@ -86,6 +106,10 @@ impl Default for CaptureStepConfig {
             steady_s: 1.0,
             relearn_after_s: 2.0,
             min_replan_s: 0.06,
+            max_steps: 4,
+            rate_ticks: 3,
+            decide_before_s: 0.12,
+            replan: false,
         }
     }
 }
@@ -100,6 +124,7 @@ impl Validate for CaptureStepConfig {
         check::in_range("learn_rate", self.learn_rate, 1e-6, 1.0)?;
         check::in_range("relearn_after_s", self.relearn_after_s, 0.0, 600.0)?;
         check::in_range("steady_s", self.steady_s, 0.0, 600.0)?;
+        check::in_range("rate_ticks", self.rate_ticks as f64, 1.0, 100.0)?;
         check::in_range("min_replan_s", self.min_replan_s, 0.0, 1.0)
     }
 }
@@ -135,6 +160,10 @@ pub struct CaptureStep {
     /// The gait speed last tick and how long it has been constant, s.
     speed: [f64; 3],
     steady: f64,
+    /// Capture steps asked for in the current disturbance.
+    episode_steps: u32,
+    /// The last `rate_ticks + 1` deviations and the standing leg they refer to.
+    history: std::collections::VecDeque<(usize, [f64; 2])>,
 }
 
 impl CaptureStep {
@@ -163,6 +192,8 @@ impl CaptureStep {
             steps: 0,
             speed: [f64::NAN; 3],
             steady: 0.0,
+            episode_steps: 0,
+            history: std::collections::VecDeque::new(),
         }
     }
 
@@ -291,22 +322,55 @@ impl Reflex for CaptureStep {
             .landing_count
             .iter()
             .all(|&c| c >= self.cfg.min_samples.div_ceil(2));
-        let pushed = dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1];
-        if self.active.is_none() && walking && learned && pushed {
+        // The deviation's rate over the last ticks, on the same standing leg.
+        if self.history.len() > self.cfg.rate_ticks {
+            self.history.pop_front();
+        }
+        self.history.push_back((stance, dev));
+        let rate = match self.history.front() {
+            Some(&(leg, old))
+                if leg == stance
+                    && self.history.len() > self.cfg.rate_ticks
+                    && old.iter().all(|v| v.is_finite()) =>
+            {
+                let span = self.cfg.rate_ticks as f64 * obs.dt;
+                [(dev[0] - old[0]) / span, (dev[1] - old[1]) / span]
+            }
+            _ => [f64::NAN; 2],
+        };
+        let pushed = (dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1])
+            && rate.iter().all(|r| r.is_finite());
+        let replanning = self.cfg.replan
+            && self
+                .active
+                .is_some_and(|a| a.plan.request.leg == next && pushed);
+        if self.since_active > self.cfg.relearn_after_s {
+            self.episode_steps = 0;
+        }
+        if (replanning || (self.active.is_none() && self.episode_steps < self.cfg.max_steps))
+            && walking
+            && learned
+            && pushed
+        {
             if let Some((own, early)) = self.touchdown_times(theta, next)
                 && own >= self.cfg.min_replan_s
+                && own <= self.cfg.decide_before_s
             {
                 let s = StepSituation {
                     leg: next,
                     time_to_touchdown: own,
                     earliest_touchdown: early.min(own),
                     deviation: dev,
+                    deviation_rate: rate,
                     nominal_landing: self.landing[next.index()],
                     nominal_following: self.landing[next.other().index()],
                     omega: if omega.is_finite() { omega } else { 0.0 },
                 };
                 if let Some(plan) = plan_step(&s, &self.limits, &self.cfg.plan) {
-                    self.steps += 1;
+                    if !replanning {
+                        self.steps += 1;
+                        self.episode_steps += 1;
+                    }
                     self.active = Some(Active {
                         plan,
                         deadline: plan.request.touchdown_in.map(|t| obs.t + t),

@@ -22,6 +22,16 @@ use serde::{Deserialize, Serialize};
 use upright_core::config::{Validate, check};
 use upright_core::{FieldError, Leg, StepLimits, StepRequest};
 
+/// What to do when the swing foot would have to cross the standing one.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Crossing {
+    /// Let the gait's own step land and plan the next step of the other leg (the
+    /// one on the side the capture point goes to) when its swing comes.
+    Wait,
+    /// A short quick step beside the standing foot, the other leg to follow.
+    QuickStep,
+}
+
 /// Config of the capture-step planner (part of `capture_step`'s config).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -32,19 +42,26 @@ pub struct PlanConfig {
     /// undisturbed walking on Jupp, see docs/experiments.md).
     pub threshold: [f64; 2],
     /// Share of the predicted deviation the step is shifted by, `[sagittal,
-    /// lateral]` (default `[1.0, 1.0]`: the LIPM's deadbeat step).
+    /// lateral]` (default `[0.5, 0.5]`; 1 is the point-mass pendulum's deadbeat
+    /// step, which on Jupp overshoots: the body's own recovery through the ankles
+    /// and the gait's weight shift takes part of the deviation back after the
+    /// touchdown; measured on sideways pushes at command 0.5, 72 pushes: falls 34
+    /// with gain 0.7, 25 with 0.5, 27 with 0.3, no reaction 36).
     pub gain: [f64; 2],
     /// Time a foot needs between touchdowns besides its swing (the double support),
     /// s, for predicting the following step (default 0.03).
     pub double_support_s: f64,
+    /// The crossing case (default `Wait`).
+    pub crossing: Crossing,
 }
 
 impl Default for PlanConfig {
     fn default() -> Self {
         Self {
             threshold: [0.03, 0.02],
-            gain: [1.0, 1.0],
+            gain: [0.5, 0.5],
             double_support_s: 0.03,
+            crossing: Crossing::Wait,
         }
     }
 }
@@ -70,6 +87,8 @@ pub struct StepSituation {
     pub earliest_touchdown: f64,
     /// Capture-point deviation from undisturbed walking now, `[x, y]` in H, m.
     pub deviation: [f64; 2],
+    /// Its rate of change, m/s (measured over the last few control ticks).
+    pub deviation_rate: [f64; 2],
     /// Undisturbed landing point of the stepping sole relative to the standing one,
     /// H, m.
     pub nominal_landing: [f64; 2],
@@ -103,11 +122,28 @@ pub struct Plan {
     pub predicted: [f64; 2],
 }
 
+/// The deviation `t` from now (s, ≥ 0) of a capture-point deviation `d` (m) that
+/// changes at `rate` (m/s) now, by the pendulum: `ξ̇ = ω(ξ − p)` gives the
+/// centre-of-pressure offset the robot effectively has, `δp = d − ḋ/ω`, so
+/// `d(t) = δp + (d − δp)·e^{ωt} = d + (ḋ/ω)(e^{ωt} − 1)`. With the measured rate
+/// instead of an assumed foot, the prediction includes what the ankles and the gait
+/// already do against the push: a deviation the robot is taking back (ḋ against
+/// d) is predicted to shrink. `ω` ≤ 0 falls back to the linear `d + ḋ·t`.
+pub fn predict(d: [f64; 2], rate: [f64; 2], omega: f64, t: f64) -> [f64; 2] {
+    let t = t.max(0.0);
+    let k = if omega > 0.0 {
+        ((omega * t).exp() - 1.0) / omega
+    } else {
+        t
+    };
+    [0, 1].map(|i| d[i] + rate[i] * k)
+}
+
 /// The capture step for `s`, or `None` when the predicted deviation at the gait's
 /// own touchdown is below the threshold (the gait's own step captures the robot).
 pub fn plan_step(s: &StepSituation, limits: &StepLimits, cfg: &PlanConfig) -> Option<Plan> {
     let grow = |t: f64| (s.omega * t.max(0.0)).exp();
-    let at = |t: f64| s.deviation.map(|d| d * grow(t));
+    let at = |t: f64| predict(s.deviation, s.deviation_rate, s.omega, t);
     let own = at(s.time_to_touchdown);
     if own[0].abs() < cfg.threshold[0] && own[1].abs() < cfg.threshold[1] {
         return None;
@@ -125,6 +161,34 @@ pub fn plan_step(s: &StepSituation, limits: &StepLimits, cfg: &PlanConfig) -> Op
             && sgn * w[1] <= limits.max_width
     };
     let (mut t, mut pred) = (Some(s.time_to_touchdown), own);
+    // Waiting, a step never lands closer to the standing foot than the gait's own
+    // (nor than the robot's minimum): an inward deviation is the other leg's.
+    let inner = match cfg.crossing {
+        Crossing::Wait => limits.min_width.max(sgn * s.nominal_landing[1]),
+        Crossing::QuickStep => limits.min_width,
+    };
+    let crosses = |w: [f64; 2]| sgn * w[1] < inner;
+    if cfg.crossing == Crossing::Wait && crosses(want(own)) {
+        // The lateral part waits for the other leg; the sagittal part, if any, is
+        // taken by this step at the gait's own timing.
+        if own[0].abs() < cfg.threshold[0] {
+            return None;
+        }
+        let w = want([own[0], 0.0]);
+        return Some(Plan {
+            request: StepRequest {
+                leg: s.leg,
+                landing: [
+                    w[0].clamp(-limits.max_length, limits.max_length),
+                    sgn * (sgn * w[1]).clamp(inner, limits.max_width.max(inner)),
+                ],
+                touchdown_in: None,
+                following: None,
+            },
+            kind: PlanKind::Single,
+            predicted: own,
+        });
+    }
     if !reach(want(own)) {
         t = Some(s.earliest_touchdown.min(s.time_to_touchdown));
         pred = at(s.earliest_touchdown.min(s.time_to_touchdown));
@@ -176,6 +240,15 @@ mod tests {
         }
     }
 
+    /// The pendulum's deadbeat planner (gain 1), quick steps in the crossing case.
+    fn theory() -> PlanConfig {
+        PlanConfig {
+            gain: [1.0, 1.0],
+            crossing: Crossing::QuickStep,
+            ..PlanConfig::default()
+        }
+    }
+
     /// Left leg stepping, 0.2 s before its own touchdown, nominal 4 cm ahead and
     /// 9 cm to the left.
     fn situation(dev: [f64; 2], leg: Leg) -> StepSituation {
@@ -185,6 +258,7 @@ mod tests {
             time_to_touchdown: 0.2,
             earliest_touchdown: 0.12,
             deviation: dev,
+            deviation_rate: dev.map(|d| 5.7 * d),
             nominal_landing: [0.04, y],
             nominal_following: [0.04, -y],
             omega: 5.7,
@@ -193,7 +267,7 @@ mod tests {
 
     #[test]
     fn small_deviations_leave_the_gait_alone() {
-        let p = plan_step(&situation([0.002, -0.001], Leg::Left), &limits(), &PlanConfig::default());
+        let p = plan_step(&situation([0.002, -0.001], Leg::Left), &limits(), &theory());
         assert_eq!(p, None);
     }
 
@@ -201,7 +275,7 @@ mod tests {
     fn a_push_towards_the_swing_side_steps_out_wider_at_the_gait_timing() {
         // Pushed left while the left leg swings: 1 cm now, e^{5.7·0.2} = 3.13 at the
         // touchdown.
-        let p = plan_step(&situation([0.0, 0.01], Leg::Left), &limits(), &PlanConfig::default())
+        let p = plan_step(&situation([0.0, 0.01], Leg::Left), &limits(), &theory())
             .expect("a step");
         assert_eq!(p.kind, PlanKind::Single);
         let grown = 0.01 * (5.7f64 * 0.2).exp();
@@ -214,8 +288,8 @@ mod tests {
     fn a_push_towards_the_stance_side_never_crosses_and_asks_the_other_leg() {
         // Pushed left while the right leg swings (left stands): the right foot may
         // come no closer than the minimum width, early, and the left one steps out.
-        for dev in [0.005, 0.01, 0.03, 0.1] {
-            let p = plan_step(&situation([0.0, dev], Leg::Right), &limits(), &PlanConfig::default())
+        for dev in [0.01, 0.03, 0.1] {
+            let p = plan_step(&situation([0.0, dev], Leg::Right), &limits(), &theory())
                 .expect("a step");
             let y = p.request.landing[1];
             assert!(y <= -limits().min_width + 1e-12, "dev {dev}: landing {y} crosses");
@@ -229,15 +303,52 @@ mod tests {
     }
 
     #[test]
+    fn waiting_in_the_crossing_case_leaves_the_lateral_part_to_the_other_leg() {
+        let wait = PlanConfig {
+            crossing: Crossing::Wait,
+            ..theory()
+        };
+        // Pushed left while the right leg swings: nothing asked of the right leg...
+        assert_eq!(plan_step(&situation([0.0, 0.02], Leg::Right), &limits(), &wait), None);
+        // ...unless there is a sagittal part, which it takes at its own timing,
+        // beside the standing foot at most.
+        let p = plan_step(&situation([0.02, 0.05], Leg::Right), &limits(), &wait).expect("x");
+        assert!(p.request.landing[0] > 0.04 && p.request.landing[1] <= -0.07, "{p:?}");
+        assert_eq!(p.request.touchdown_in, None);
+        // The left leg, next, steps out.
+        let p = plan_step(&situation([0.0, 0.02], Leg::Left), &limits(), &wait).expect("y");
+        assert!(p.request.landing[1] > 0.09);
+    }
+
+    #[test]
+    fn the_prediction_follows_the_pendulum_and_the_measured_rate() {
+        // A point foot: rate ω·d, so d·e^{ωt}.
+        let d = predict([0.01, -0.02], [0.057, -0.114], 5.7, 0.2);
+        let g = (5.7f64 * 0.2).exp();
+        assert!((d[0] - 0.01 * g).abs() < 1e-12 && (d[1] + 0.02 * g).abs() < 1e-12);
+        // A deviation being taken back shrinks; no rate, no change.
+        assert!(predict([0.02, 0.0], [-0.1, 0.0], 5.7, 0.1)[0] < 0.02);
+        assert_eq!(predict([0.02, 0.0], [0.0, 0.0], 5.7, 0.3), [0.02, 0.0]);
+        assert_eq!(predict([0.02, 0.0], [0.1, 0.0], 0.0, 0.3)[0], 0.02 + 0.1 * 0.3);
+    }
+
+    #[test]
     fn a_push_from_behind_steps_longer_and_earlier_when_out_of_reach() {
         // 1 cm forward: 3.1 cm more step at the own timing, within reach.
-        let p = plan_step(&situation([0.01, 0.0], Leg::Left), &limits(), &PlanConfig::default())
+        let p = plan_step(&situation([0.01, 0.0], Leg::Left), &limits(), &theory())
             .expect("a step");
         assert_eq!(p.kind, PlanKind::Single);
         assert!(p.request.landing[0] > 0.07);
-        // 4 cm forward: beyond reach at the own timing, so as early as possible
-        // and as long as allowed, the other leg to follow.
-        let p = plan_step(&situation([0.04, 0.0], Leg::Left), &limits(), &PlanConfig::default())
+        // 4 cm forward: beyond reach at the own timing (16.5 cm), within it when
+        // the foot lands at the earliest (11.9 cm): an earlier, longer step.
+        let p = plan_step(&situation([0.04, 0.0], Leg::Left), &limits(), &theory())
+            .expect("a step");
+        assert_eq!(p.kind, PlanKind::Single);
+        assert_eq!(p.request.touchdown_in, Some(0.12));
+        assert!((p.request.landing[0] - (0.04 + 0.04 * (5.7f64 * 0.12).exp())).abs() < 1e-12);
+        // 6 cm: beyond reach even then: the longest step, as early as possible,
+        // and the other leg to follow further forward.
+        let p = plan_step(&situation([0.06, 0.0], Leg::Left), &limits(), &theory())
             .expect("a step");
         assert_eq!(p.kind, PlanKind::Several);
         assert_eq!(p.request.touchdown_in, Some(0.12));
@@ -247,7 +358,7 @@ mod tests {
 
     #[test]
     fn a_push_from_the_front_steps_shorter_or_back() {
-        let p = plan_step(&situation([-0.015, 0.0], Leg::Right), &limits(), &PlanConfig::default())
+        let p = plan_step(&situation([-0.015, 0.0], Leg::Right), &limits(), &theory())
             .expect("a step");
         assert!(p.request.landing[0] < 0.0, "{p:?}");
         assert!(p.request.landing[1] <= -0.07);

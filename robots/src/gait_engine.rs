@@ -138,6 +138,10 @@ pub struct StepParams {
     /// swing, in [0, 1] (default 0.8); later the landing is kept, so the foot never
     /// jumps just before touchdown.
     pub replan_until: f64,
+    /// A stop asked for while a step is requested begins only once no step is
+    /// requested any more (the capture steps first, then the stop's own steps;
+    /// default true). False: the requested step is the stop's step.
+    pub defer_stop: bool,
 }
 
 impl Default for StepParams {
@@ -147,6 +151,7 @@ impl Default for StepParams {
             min_step_time: 0.16,
             max_step_time: 0.4,
             replan_until: 0.8,
+            defer_stop: true,
         }
     }
 }
@@ -535,6 +540,19 @@ pub struct GaitEngine {
     pending: Option<StepRequest>,
     /// Touchdowns of steps placed by a request since the start.
     requested_steps: u64,
+    /// Per leg, the correction (leg pitch, leg roll) of a requested step that landed
+    /// while walking, blended out linearly over the leg's support (see
+    /// [`landed_weight`]).
+    landed: [Option<[f64; 2]>; 2],
+}
+
+/// Weight of a landed requested step's correction at swing coordinate `s` of the
+/// standing leg (1 at its touchdown, `s` = 1; 0 at its lift-off, `s` = −1): the
+/// correction placed the foot where the capture point goes, relative to where the
+/// body was; once the body stands over it the stance leg goes back to the gait's
+/// pattern, so the pelvis is not held off the new stance foot by the correction.
+fn landed_weight(s: f64) -> f64 {
+    (0.5 * (1.0 + s)).clamp(0.0, 1.0)
 }
 
 /// The normalised speed target `target` (v_x, v_y, v_θ, each in [-1, 1], 1 =
@@ -596,6 +614,7 @@ impl GaitEngine {
             rate: 1.0,
             pending: None,
             requested_steps: 0,
+            landed: [None; 2],
         }
     }
 
@@ -726,7 +745,7 @@ impl GaitEngine {
                 };
                 self.follow_request(req.as_ref());
                 self.advance_phase(dt, req.as_ref());
-                if cmd.stop {
+                if cmd.stop && (req.is_none() || !self.p.steps.defer_stop) {
                     self.begin_stop(cmd.step_target.as_ref(), req.as_ref());
                 }
             }
@@ -926,6 +945,9 @@ impl GaitEngine {
         let stopping = matches!(self.mode, Mode::Stopping { .. });
         for side in 0..2 {
             let sw = self.leg_phase(side).abs() < sigma;
+            if sw && !self.in_swing[side] {
+                self.landed[side] = None;
+            }
             if self.in_swing[side] && !sw {
                 self.offsets[side] = LegInterface::default();
                 if let Some((leg, _)) = self.extra
@@ -943,11 +965,7 @@ impl GaitEngine {
                     if stopping {
                         p.landed = true;
                     } else {
-                        self.offsets[side] = LegInterface {
-                            leg_pitch: p.goal[0],
-                            leg_roll: p.goal[1],
-                            ..LegInterface::default()
-                        };
+                        self.landed[side] = Some(p.goal);
                     }
                 }
                 if self.pending.is_some_and(|q| q.leg.index() == side) {
@@ -1130,6 +1148,13 @@ impl GaitEngine {
         let o = self.offsets[st];
         stance.leg_pitch += o.leg_pitch;
         stance.leg_roll += o.leg_roll;
+        if let Some(c) = self.landed[st] {
+            let mut g = self.clone();
+            g.theta = theta_td;
+            let w = landed_weight(g.leg_pattern(st).0);
+            stance.leg_pitch += w * c[0];
+            stance.leg_roll += w * c[1];
+        }
         if let Some(p) = self.place[st] {
             stance.leg_pitch += p.goal[0];
             stance.leg_roll += p.goal[1];
@@ -1163,6 +1188,7 @@ impl GaitEngine {
         self.dynamic = 1.0;
         self.extra = None;
         self.place = [None; 2];
+        self.landed = [None; 2];
         self.held_speed = [0.0; 3];
         let plain = self.legs_now();
         self.offsets = [sub(&frozen[0], &plain[0]), sub(&frozen[1], &plain[1])];
@@ -1245,6 +1271,13 @@ impl GaitEngine {
                 1.0
             };
             add_scaled(&mut li, &o, k);
+            if let Some(c) = self.landed[side]
+                && progress < 0.0
+            {
+                let w = landed_weight(s);
+                li.leg_pitch += w * c[0];
+                li.leg_roll += w * c[1];
+            }
             li
         })
     }
@@ -1511,6 +1544,147 @@ mod tests {
         let l = sole_of(&g, 0, &out.legs[0]);
         let r = sole_of(&g, 1, &out.legs[1]);
         ([l[0] - r[0], l[1] - r[1]], g.stop_steps())
+    }
+
+    /// Walks 5 s at v_x = 0.5, then sends `req(leg)` for the leg whose swing comes
+    /// next (from double support) until that leg's touchdown; returns the landing
+    /// (stepping sole minus standing sole, level frame) and the swing's duration, s.
+    fn requested_step(
+        req: impl Fn(Leg) -> StepRequest,
+        stop: bool,
+    ) -> (GaitEngine, [f64; 2], f64) {
+        let dt = 0.012;
+        let mut g = GaitEngine::new(GaitParams::default());
+        let walk = MotionCommand::walk([0.5, 0.0, 0.0]);
+        for _ in 0..400 {
+            g.step(&walk, dt);
+        }
+        // To double support.
+        while g.swinging(0) || g.swinging(1) {
+            g.step(&walk, dt);
+        }
+        let leg = if (-g.p.sigma() - g.leg_phase(0)).rem_euclid(TAU)
+            < (-g.p.sigma() - g.leg_phase(1)).rem_euclid(TAU)
+        {
+            Leg::Left
+        } else {
+            Leg::Right
+        };
+        let i = leg.index();
+        let cmd = MotionCommand {
+            step: Some(req(leg)),
+            stop,
+            ..walk
+        };
+        let (mut lifted, mut swing_s) = (false, 0.0);
+        for _ in 0..200 {
+            let out = g.step(&cmd, dt);
+            if g.swinging(i) {
+                lifted = true;
+                swing_s += dt;
+            } else if lifted {
+                let a = sole_of(&g, i, &out.legs[i]);
+                let b = sole_of(&g, 1 - i, &out.legs[1 - i]);
+                return (g, [a[0] - b[0], a[1] - b[1]], swing_s);
+            }
+        }
+        panic!("no touchdown");
+    }
+
+    #[test]
+    fn a_requested_step_lands_where_asked_and_the_gait_walks_on() {
+        for y in [0.09, 0.12, 0.15] {
+            let (g, landing, _) = requested_step(
+                |leg| StepRequest {
+                    leg,
+                    landing: [0.06, leg.side_sign() * y],
+                    touchdown_in: None,
+                    following: None,
+                },
+                false,
+            );
+            let want = [0.06, if landing[1] > 0.0 { y } else { -y }];
+            assert!((landing[0] - want[0]).abs() < 2e-3, "{landing:?} for {want:?}");
+            assert!((landing[1] - want[1]).abs() < 2e-3, "{landing:?} for {want:?}");
+            assert!(g.reading().walking);
+            assert_eq!(g.requested_steps(), 1);
+        }
+    }
+
+    #[test]
+    fn a_requested_landing_never_crosses_the_standing_foot() {
+        let min = StopParams::default().min_foot_gap;
+        for y in [0.05, 0.0, -0.1] {
+            let (_, landing, _) = requested_step(
+                |leg| StepRequest {
+                    leg,
+                    landing: [0.0, leg.side_sign() * y],
+                    touchdown_in: None,
+                    following: None,
+                },
+                false,
+            );
+            assert!(landing[1].abs() >= min - 2e-3, "y {y}: gap {}", landing[1]);
+        }
+    }
+
+    #[test]
+    fn a_requested_early_touchdown_shortens_the_swing_within_the_limit() {
+        let own = GaitParams::default().swing_ratio / (2.0 * GaitParams::default().frequency_hz);
+        let (_, _, plain) = requested_step(
+            |leg| StepRequest {
+                leg,
+                landing: [0.0, leg.side_sign() * 0.09],
+                touchdown_in: None,
+                following: None,
+            },
+            false,
+        );
+        assert!((plain - own).abs() < 0.025, "{plain} vs {own}");
+        let (_, _, quick) = requested_step(
+            |leg| StepRequest {
+                leg,
+                landing: [0.0, leg.side_sign() * 0.09],
+                touchdown_in: Some(0.0),
+                following: None,
+            },
+            false,
+        );
+        let min = StepParams::default().min_step_time;
+        assert!((quick - min).abs() < 0.025, "{quick} vs the shortest {min}");
+        let (_, _, slow) = requested_step(
+            |leg| StepRequest {
+                leg,
+                landing: [0.0, leg.side_sign() * 0.09],
+                touchdown_in: Some(0.35),
+                following: None,
+            },
+            false,
+        );
+        assert!(slow > own + 0.05, "{slow} vs {own}");
+    }
+
+    #[test]
+    fn a_stop_waits_for_the_requested_step_then_stops() {
+        let (mut g, landing, _) = requested_step(
+            |leg| StepRequest {
+                leg,
+                landing: [0.0, leg.side_sign() * 0.12],
+                touchdown_in: None,
+                following: None,
+            },
+            true,
+        );
+        assert!((landing[1].abs() - 0.12).abs() < 2e-3, "{landing:?}");
+        // The stop began after the requested step landed; it stops within a step.
+        let stop = MotionCommand {
+            stop: true,
+            ..MotionCommand::walk([0.5, 0.0, 0.0])
+        };
+        for _ in 0..60 {
+            g.step(&stop, 0.012);
+        }
+        assert!(g.stopped());
     }
 
     #[test]

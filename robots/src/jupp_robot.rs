@@ -6,8 +6,10 @@
 //!
 //! *Fallen* (ground truth): the trunk is tilted more than `fall_tilt` (default 1.0 rad,
 //! 57°) from vertical, or the trunk origin is lower than half its standing height, or
-//! the trunk, head, pelvis or an arm touches the ground. `body_contact` is any contact
-//! of a part other than the soles with the ground.
+//! the trunk, head, pelvis or an arm touches the ground, or the two legs' collision
+//! shapes overlap (the simulation has no leg-to-leg contact, so legs could pass
+//! through each other, which a real robot cannot: it would trip over its own legs).
+//! `body_contact` is any contact of a part other than the soles with the ground.
 
 use std::sync::Arc;
 
@@ -904,8 +906,8 @@ impl JuppRobot {
     /// leg-to-leg contact (rapier's multibody self-contacts are off, as adjacent
     /// links overlap at their joints and speculative contacts between the legs would
     /// cost a tenth of the step), so the legs could pass through each other; the
-    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and the
-    /// judge refuses a trial in which the legs overlap while the robot stands.
+    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and legs
+    /// that overlap count as a fall (`GroundTruth::fallen`).
     fn legs_distance(&self) -> f64 {
         let mut best = f64::INFINITY;
         for &a in &self.sh.leg_colliders[0] {
@@ -982,8 +984,13 @@ impl Robot for JuppRobot {
         let (com, comv) = self.com_state();
         let (contacts, body_contact, fall_contact) = self.ground_contacts();
         let h = trunk.translation.vector.z;
-        let fallen =
-            tilt > self.sh.opts.fall_tilt || h < 0.5 * self.sh.stand_height || fall_contact;
+        // Legs that pass into each other count as a fall: the simulation has no
+        // leg-to-leg contact, and a real robot would trip over its own legs.
+        let legs_distance = self.legs_distance();
+        let fallen = tilt > self.sh.opts.fall_tilt
+            || h < 0.5 * self.sh.stand_height
+            || fall_contact
+            || legs_distance <= 0.0;
         GroundTruth {
             t: self.time(),
             roll,
@@ -1002,7 +1009,7 @@ impl Robot for JuppRobot {
             },
             fallen,
             body_contact,
-            legs_distance: self.legs_distance(),
+            legs_distance,
             gyro_bias: {
                 let b = self.imu.gyro_bias();
                 [b[0], b[1]]

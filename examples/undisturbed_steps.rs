@@ -57,7 +57,7 @@ fn walk(text: &str, v: [f64; 3], seconds: f64) -> Result<Walk, Box<dyn std::erro
     let mut fell = false;
     while run.step() {
         let truth = run.robot().ground_truth();
-        overlap += u64::from(truth.legs_distance <= 0.0);
+        overlap += u64::from(truth.legs_distance < 0.0);
         closest = closest.min(truth.legs_distance);
         fell |= truth.fallen;
         let t = run.time();
@@ -92,10 +92,16 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         args.get(2)
             .map_or("0.5,0,0;-0.3,0,0;0,0.25,0;0,0,0.5;0,0,1", String::as_str),
     )?;
-    println!("speed            capture steps  stops  speed [m/s] with / without reflexes  closest legs [mm] / overlap [s]  fell");
+    println!(
+        "speed            capture steps  stops  speed [m/s] with / without reflexes  closest legs [mm] / overlap [s]  fell"
+    );
     for v in speeds {
         let a = walk(WITH, v, minutes * 60.0)?;
-        let plain = WITH.split("    reflexes: [").next().unwrap_or(WITH).to_string()
+        let plain = WITH
+            .split("    reflexes: [")
+            .next()
+            .unwrap_or(WITH)
+            .to_string()
             + "    duration: 600.0,\n    seed: 1,\n)";
         let b = walk(&plain, v, minutes * 60.0)?;
         println!(

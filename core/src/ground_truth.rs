@@ -39,8 +39,8 @@ pub struct GroundTruth {
     pub fallen: bool,
     /// Whether any part other than the soles touches the ground.
     pub body_contact: bool,
-    /// Smallest distance between the two legs' collision shapes, m: 0 when they
-    /// overlap (passed into each other), infinite where the robot does not say.
+    /// Smallest distance between the two legs' collision shapes, m: negative when
+    /// they overlap (by that depth), infinite where the robot does not say.
     #[serde(default = "infinite")]
     pub legs_distance: f64,
     /// The IMU's true gyro bias `[roll, pitch]`, rad/s, where the robot simulates one

@@ -147,7 +147,11 @@ impl StepLimits {
         let sigma = self.swing_share * FRAC_PI_2;
         let to_start = |psi: f64| (-sigma - crate::angle::wrap_angle(psi)).rem_euclid(TAU);
         let (l, r) = (to_start(theta), to_start(theta - PI));
-        if l <= r { (Leg::Left, l) } else { (Leg::Right, r) }
+        if l <= r {
+            (Leg::Left, l)
+        } else {
+            (Leg::Right, r)
+        }
     }
 }
 

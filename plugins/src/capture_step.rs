@@ -10,9 +10,8 @@
 //! Before each step (and at once when a push arrives during a swing that has time
 //! left) it carries the deviation to the touchdown with the pendulum and, when it is
 //! beyond the gait's own step, asks for a shifted, possibly earlier step
-//! ([`crate::capture_step_plan`]). The step is kept (latched) until it lands: while
-//! the swing leg moves, the whole-body capture point moves with it (the legs are a
-//! third of Jupp's mass), and following it would feed the step back on itself.
+//! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
+//! keeps the landing (the last fifth of the swing).
 //!
 //! It never stops the robot; with `stop_walk` in the scenario the stop's steps are
 //! the capture steps, and the stop freezes once no further step is asked for. It
@@ -77,17 +76,18 @@ pub struct CaptureStepConfig {
     /// against the 0.26 s swing).
     pub rate_ticks: usize,
     /// Follow the deviation during the swing, re-planning each tick until the gait's
-    /// re-plan limit (default false: the first plan of each step is kept; while
-    /// the swing leg moves the whole-body capture point moves with it, which a
-    /// re-plan would feed back into the step).
+    /// re-plan limit (default true; false keeps the first plan of each step).
+    /// Measured on sideways pushes at command 0.5 (72 pushes): 14 falls
+    /// re-planning, 26 keeping the first plan, 36 without reaction
+    /// (examples/capture_step/README.md).
     pub replan: bool,
     /// A step is planned only this close to its touchdown (at the gait's own
     /// timing), s (default 0.12, about half of Jupp's 0.257 s swing). Right after a
     /// push the deviation's rate is impulsive, and the ankles and the gait take
     /// part of the push back within 0.1–0.2 s: planned at once, the steps
-    /// overshoot (measured on sideways pushes at command 0.5 with gain 0.5: 33
-    /// falls of 36 planning at once against 20 without reaction; 25 of 72 at
-    /// 0.12 s against 36; see docs/experiments.md).
+    /// overshoot (measured on 72 sideways pushes at command 0.5: 33 falls
+    /// planning at once, 14 at 0.12 s, 36 without reaction;
+    /// examples/capture_step/README.md).
     pub decide_before_s: f64,
     /// Capture steps per disturbance (steps asked for with less than
     /// `relearn_after_s` between them count as one disturbance; default 4).
@@ -109,7 +109,7 @@ impl Default for CaptureStepConfig {
             max_steps: 4,
             rate_ticks: 3,
             decide_before_s: 0.12,
-            replan: false,
+            replan: true,
         }
     }
 }
@@ -248,7 +248,13 @@ impl Reflex for CaptureStep {
             )
         })?;
         let names = [
-            "cp_x", "cp_y", "sole_l_x", "sole_l_y", "sole_r_x", "sole_r_y", "com_height",
+            "cp_x",
+            "cp_y",
+            "sole_l_x",
+            "sole_l_y",
+            "sole_r_x",
+            "sole_r_y",
+            "com_height",
         ];
         for (id, n) in self.ids.iter_mut().zip(names) {
             *id = ctx.signal(&format!("{}.{n}", self.cfg.indicator))?;
@@ -287,8 +293,8 @@ impl Reflex for CaptureStep {
                 let rel = [soles[i][0] - soles[o][0], soles[i][1] - soles[o][1]];
                 let c = self.landing_count[i];
                 let w = (1.0 / f64::from(c + 1)).max(self.cfg.learn_rate);
-                for k in 0..2 {
-                    self.landing[i][k] += w * (rel[k] - self.landing[i][k]);
+                for (m, r) in self.landing[i].iter_mut().zip(rel) {
+                    *m += w * (r - *m);
                 }
                 self.landing_count[i] = c.saturating_add(1);
             }
@@ -351,31 +357,29 @@ impl Reflex for CaptureStep {
             && walking
             && learned
             && pushed
+            && let Some((own, early)) = self.touchdown_times(theta, next)
+            && own >= self.cfg.min_replan_s
+            && own <= self.cfg.decide_before_s
         {
-            if let Some((own, early)) = self.touchdown_times(theta, next)
-                && own >= self.cfg.min_replan_s
-                && own <= self.cfg.decide_before_s
-            {
-                let s = StepSituation {
-                    leg: next,
-                    time_to_touchdown: own,
-                    earliest_touchdown: early.min(own),
-                    deviation: dev,
-                    deviation_rate: rate,
-                    nominal_landing: self.landing[next.index()],
-                    nominal_following: self.landing[next.other().index()],
-                    omega: if omega.is_finite() { omega } else { 0.0 },
-                };
-                if let Some(plan) = plan_step(&s, &self.limits, &self.cfg.plan) {
-                    if !replanning {
-                        self.steps += 1;
-                        self.episode_steps += 1;
-                    }
-                    self.active = Some(Active {
-                        plan,
-                        deadline: plan.request.touchdown_in.map(|t| obs.t + t),
-                    });
+            let s = StepSituation {
+                leg: next,
+                time_to_touchdown: own,
+                earliest_touchdown: early.min(own),
+                deviation: dev,
+                deviation_rate: rate,
+                nominal_landing: self.landing[next.index()],
+                nominal_following: self.landing[next.other().index()],
+                omega: if omega.is_finite() { omega } else { 0.0 },
+            };
+            if let Some(plan) = plan_step(&s, &self.limits, &self.cfg.plan) {
+                if !replanning {
+                    self.steps += 1;
+                    self.episode_steps += 1;
                 }
+                self.active = Some(Active {
+                    plan,
+                    deadline: plan.request.touchdown_in.map(|t| obs.t + t),
+                });
             }
         }
         self.since_active = if self.active.is_some() {

@@ -9,7 +9,10 @@
 //! shifted by that much from its undisturbed landing point puts ξ where the gait
 //! expects it relative to the new stance foot, so the gait walks on undisturbed from
 //! there: one step captures the push (Pratt et al. 2006; Koolen et al. 2012, the
-//! N-step capturability with N = 1), if the shifted landing is within reach.
+//! N-step capturability with N = 1), if the shifted landing is within reach. A real
+//! foot is not a point: its centre of pressure moves towards the push, so the
+//! growth is carried with the deviation's measured rate ([`predict`]), and the step
+//! is shifted by a share of it ([`PlanConfig::gain`]).
 //!
 //! When it is not, the landing is clamped and the rest is left to the next step of
 //! the other leg, as early as the gait can: a push towards the standing leg (the
@@ -39,14 +42,15 @@ pub struct PlanConfig {
     /// Predicted deviation at the touchdown, `[sagittal, lateral]`, m, below which
     /// the gait's own step captures the robot and no step is asked for (default
     /// `[0.03, 0.02]`: about three times the largest deviation the estimate shows in
-    /// undisturbed walking on Jupp, see docs/experiments.md).
+    /// undisturbed walking on Jupp, 8 mm sagittal and 6.5 mm lateral).
     pub threshold: [f64; 2],
     /// Share of the predicted deviation the step is shifted by, `[sagittal,
     /// lateral]` (default `[0.5, 0.5]`; 1 is the point-mass pendulum's deadbeat
     /// step, which on Jupp overshoots: the body's own recovery through the ankles
     /// and the gait's weight shift takes part of the deviation back after the
-    /// touchdown; measured on sideways pushes at command 0.5, 72 pushes: falls 34
-    /// with gain 0.7, 25 with 0.5, 27 with 0.3, no reaction 36).
+    /// touchdown; measured on sideways pushes at command 0.5, 72 pushes: falls 56
+    /// with gain 1, 39 with 0.7, 14 with 0.5, 22 with 0.3, no reaction 36;
+    /// examples/capture_step/README.md).
     pub gain: [f64; 2],
     /// Time a foot needs between touchdowns besides its swing (the double support),
     /// s, for predicting the following step (default 0.03).
@@ -275,11 +279,14 @@ mod tests {
     fn a_push_towards_the_swing_side_steps_out_wider_at_the_gait_timing() {
         // Pushed left while the left leg swings: 1 cm now, e^{5.7·0.2} = 3.13 at the
         // touchdown.
-        let p = plan_step(&situation([0.0, 0.01], Leg::Left), &limits(), &theory())
-            .expect("a step");
+        let p =
+            plan_step(&situation([0.0, 0.01], Leg::Left), &limits(), &theory()).expect("a step");
         assert_eq!(p.kind, PlanKind::Single);
         let grown = 0.01 * (5.7f64 * 0.2).exp();
-        assert!((p.request.landing[1] - (0.09 + grown)).abs() < 1e-12, "{p:?}");
+        assert!(
+            (p.request.landing[1] - (0.09 + grown)).abs() < 1e-12,
+            "{p:?}"
+        );
         assert_eq!(p.request.touchdown_in, None);
         assert_eq!(p.request.following, None);
     }
@@ -292,12 +299,18 @@ mod tests {
             let p = plan_step(&situation([0.0, dev], Leg::Right), &limits(), &theory())
                 .expect("a step");
             let y = p.request.landing[1];
-            assert!(y <= -limits().min_width + 1e-12, "dev {dev}: landing {y} crosses");
+            assert!(
+                y <= -limits().min_width + 1e-12,
+                "dev {dev}: landing {y} crosses"
+            );
             if dev * (5.7f64 * 0.12).exp() > 0.09 - 0.07 {
                 assert_eq!(p.kind, PlanKind::Crossing, "dev {dev}");
                 assert_eq!(p.request.touchdown_in, Some(0.12));
                 let f = p.request.following.expect("the left leg steps next");
-                assert!(f[1] > 0.09, "dev {dev}: the left foot steps out wider: {f:?}");
+                assert!(
+                    f[1] > 0.09,
+                    "dev {dev}: the left foot steps out wider: {f:?}"
+                );
             }
         }
     }
@@ -309,11 +322,17 @@ mod tests {
             ..theory()
         };
         // Pushed left while the right leg swings: nothing asked of the right leg...
-        assert_eq!(plan_step(&situation([0.0, 0.02], Leg::Right), &limits(), &wait), None);
+        assert_eq!(
+            plan_step(&situation([0.0, 0.02], Leg::Right), &limits(), &wait),
+            None
+        );
         // ...unless there is a sagittal part, which it takes at its own timing,
         // beside the standing foot at most.
         let p = plan_step(&situation([0.02, 0.05], Leg::Right), &limits(), &wait).expect("x");
-        assert!(p.request.landing[0] > 0.04 && p.request.landing[1] <= -0.07, "{p:?}");
+        assert!(
+            p.request.landing[0] > 0.04 && p.request.landing[1] <= -0.07,
+            "{p:?}"
+        );
         assert_eq!(p.request.touchdown_in, None);
         // The left leg, next, steps out.
         let p = plan_step(&situation([0.0, 0.02], Leg::Left), &limits(), &wait).expect("y");
@@ -329,27 +348,30 @@ mod tests {
         // A deviation being taken back shrinks; no rate, no change.
         assert!(predict([0.02, 0.0], [-0.1, 0.0], 5.7, 0.1)[0] < 0.02);
         assert_eq!(predict([0.02, 0.0], [0.0, 0.0], 5.7, 0.3), [0.02, 0.0]);
-        assert_eq!(predict([0.02, 0.0], [0.1, 0.0], 0.0, 0.3)[0], 0.02 + 0.1 * 0.3);
+        assert_eq!(
+            predict([0.02, 0.0], [0.1, 0.0], 0.0, 0.3)[0],
+            0.02 + 0.1 * 0.3
+        );
     }
 
     #[test]
     fn a_push_from_behind_steps_longer_and_earlier_when_out_of_reach() {
         // 1 cm forward: 3.1 cm more step at the own timing, within reach.
-        let p = plan_step(&situation([0.01, 0.0], Leg::Left), &limits(), &theory())
-            .expect("a step");
+        let p =
+            plan_step(&situation([0.01, 0.0], Leg::Left), &limits(), &theory()).expect("a step");
         assert_eq!(p.kind, PlanKind::Single);
         assert!(p.request.landing[0] > 0.07);
         // 4 cm forward: beyond reach at the own timing (16.5 cm), within it when
         // the foot lands at the earliest (11.9 cm): an earlier, longer step.
-        let p = plan_step(&situation([0.04, 0.0], Leg::Left), &limits(), &theory())
-            .expect("a step");
+        let p =
+            plan_step(&situation([0.04, 0.0], Leg::Left), &limits(), &theory()).expect("a step");
         assert_eq!(p.kind, PlanKind::Single);
         assert_eq!(p.request.touchdown_in, Some(0.12));
         assert!((p.request.landing[0] - (0.04 + 0.04 * (5.7f64 * 0.12).exp())).abs() < 1e-12);
         // 6 cm: beyond reach even then: the longest step, as early as possible,
         // and the other leg to follow further forward.
-        let p = plan_step(&situation([0.06, 0.0], Leg::Left), &limits(), &theory())
-            .expect("a step");
+        let p =
+            plan_step(&situation([0.06, 0.0], Leg::Left), &limits(), &theory()).expect("a step");
         assert_eq!(p.kind, PlanKind::Several);
         assert_eq!(p.request.touchdown_in, Some(0.12));
         assert_eq!(p.request.landing[0], 0.12);
@@ -358,8 +380,8 @@ mod tests {
 
     #[test]
     fn a_push_from_the_front_steps_shorter_or_back() {
-        let p = plan_step(&situation([-0.015, 0.0], Leg::Right), &limits(), &theory())
-            .expect("a step");
+        let p =
+            plan_step(&situation([-0.015, 0.0], Leg::Right), &limits(), &theory()).expect("a step");
         assert!(p.request.landing[0] < 0.0, "{p:?}");
         assert!(p.request.landing[1] <= -0.07);
     }

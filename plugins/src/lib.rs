@@ -33,14 +33,14 @@ pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};
 pub use speed_grid::SpeedGrid;
 
+pub mod capture_step;
+pub mod capture_step_plan;
 pub mod slow_down;
 pub mod slow_down_profile;
 pub mod standstill_indicator;
 pub mod step_placement;
 pub mod stop_walk;
 pub mod stop_walk_profile;
-pub mod capture_step;
-pub mod capture_step_plan;
 
 pub mod capture_point;
 pub mod capture_point_oracle;

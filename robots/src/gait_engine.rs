@@ -873,7 +873,11 @@ impl GaitEngine {
         let walking = matches!(self.mode, Mode::Walking);
         if self.place[leg].is_none_or(|p| p.landed) {
             let from = self.place[leg].map_or([0.0; 2], |p| p.goal);
-            let s0 = if swinging { self.leg_pattern(leg).0 } else { -1.0 };
+            let s0 = if swinging {
+                self.leg_pattern(leg).0
+            } else {
+                -1.0
+            };
             self.place[leg] = Some(Placement {
                 from,
                 goal: from,
@@ -1549,10 +1553,7 @@ mod tests {
     /// Walks 5 s at v_x = 0.5, then sends `req(leg)` for the leg whose swing comes
     /// next (from double support) until that leg's touchdown; returns the landing
     /// (stepping sole minus standing sole, level frame) and the swing's duration, s.
-    fn requested_step(
-        req: impl Fn(Leg) -> StepRequest,
-        stop: bool,
-    ) -> (GaitEngine, [f64; 2], f64) {
+    fn requested_step(req: impl Fn(Leg) -> StepRequest, stop: bool) -> (GaitEngine, [f64; 2], f64) {
         let dt = 0.012;
         let mut g = GaitEngine::new(GaitParams::default());
         let walk = MotionCommand::walk([0.5, 0.0, 0.0]);
@@ -1604,8 +1605,14 @@ mod tests {
                 false,
             );
             let want = [0.06, if landing[1] > 0.0 { y } else { -y }];
-            assert!((landing[0] - want[0]).abs() < 2e-3, "{landing:?} for {want:?}");
-            assert!((landing[1] - want[1]).abs() < 2e-3, "{landing:?} for {want:?}");
+            assert!(
+                (landing[0] - want[0]).abs() < 2e-3,
+                "{landing:?} for {want:?}"
+            );
+            assert!(
+                (landing[1] - want[1]).abs() < 2e-3,
+                "{landing:?} for {want:?}"
+            );
             assert!(g.reading().walking);
             assert_eq!(g.requested_steps(), 1);
         }

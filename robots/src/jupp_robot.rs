@@ -6,9 +6,9 @@
 //!
 //! *Fallen* (ground truth): the trunk is tilted more than `fall_tilt` (default 1.0 rad,
 //! 57°) from vertical, or the trunk origin is lower than half its standing height, or
-//! the trunk, head, pelvis or an arm touches the ground, or the two legs' collision
-//! shapes overlap (the simulation has no leg-to-leg contact, so legs could pass
-//! through each other, which a real robot cannot: it would trip over its own legs).
+//! the trunk, head, pelvis or an arm touches the ground. `legs_distance` says how
+//! close the legs come (the simulation has no leg-to-leg contact, so they could pass
+//! through each other; the run's judge counts that as a fall after a push).
 //! `body_contact` is any contact of a part other than the soles with the ground.
 
 use std::sync::Arc;
@@ -902,27 +902,34 @@ impl JuppRobot {
     }
 
     /// Smallest distance between a left-leg and a right-leg collision shape now, m
-    /// (0 when they overlap; infinite without leg colliders). The simulation has no
-    /// leg-to-leg contact (rapier's multibody self-contacts are off, as adjacent
-    /// links overlap at their joints and speculative contacts between the legs would
-    /// cost a tenth of the step), so the legs could pass through each other; the
-    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and legs
-    /// that overlap count as a fall (`GroundTruth::fallen`).
+    /// (negative: how deep they overlap; infinite without leg colliders). The simulation has no
+    /// leg-to-leg contact (rapier's multibody self-contacts are off: turned on
+    /// between the legs, their speculative contacts, about 1 cm apart in every step
+    /// of normal walking, changed every trajectory through the solver and cost 13%
+    /// of the run time), so the legs could pass through each other; the
+    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and the
+    /// run's judge counts legs that overlap after a push as a fall.
     fn legs_distance(&self) -> f64 {
         let mut best = f64::INFINITY;
         for &a in &self.sh.leg_colliders[0] {
             for &b in &self.sh.leg_colliders[1] {
-                let (Some(ca), Some(cb)) = (self.world.colliders.get(a), self.world.colliders.get(b))
+                let (Some(ca), Some(cb)) =
+                    (self.world.colliders.get(a), self.world.colliders.get(b))
                 else {
                     continue;
                 };
-                let d = rapier3d::parry::query::distance(
-                    ca.position(),
-                    ca.shape(),
-                    cb.position(),
-                    cb.shape(),
-                )
-                .map_or(Real::INFINITY, |d| d.distance);
+                let (pa, sa, pb, sb) = (ca.position(), ca.shape(), cb.position(), cb.shape());
+                let d = rapier3d::parry::query::distance(pa, sa, pb, sb)
+                    .map_or(Real::INFINITY, |d| d.distance);
+                let d = if d > 0.0 {
+                    d
+                } else {
+                    // Overlapping: the (negative) penetration depth.
+                    rapier3d::parry::query::contact(pa, sa, pb, sb, 0.0)
+                        .ok()
+                        .flatten()
+                        .map_or(0.0, |c| c.dist.min(0.0))
+                };
                 best = best.min(f64::from(d));
             }
         }
@@ -984,13 +991,9 @@ impl Robot for JuppRobot {
         let (com, comv) = self.com_state();
         let (contacts, body_contact, fall_contact) = self.ground_contacts();
         let h = trunk.translation.vector.z;
-        // Legs that pass into each other count as a fall: the simulation has no
-        // leg-to-leg contact, and a real robot would trip over its own legs.
         let legs_distance = self.legs_distance();
-        let fallen = tilt > self.sh.opts.fall_tilt
-            || h < 0.5 * self.sh.stand_height
-            || fall_contact
-            || legs_distance <= 0.0;
+        let fallen =
+            tilt > self.sh.opts.fall_tilt || h < 0.5 * self.sh.stand_height || fall_contact;
         GroundTruth {
             t: self.time(),
             roll,
@@ -1101,26 +1104,6 @@ impl Robot for JuppRobot {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::ground_tile_centre;
-
-    #[test]
-    fn ground_tile_stays_while_the_trunk_is_near_and_follows_it_in_whole_steps() {
-        assert_eq!(ground_tile_centre([24.9, -24.9], [0.0, 0.0], 25.0), None);
-        assert_eq!(
-            ground_tile_centre([25.1, 3.0], [0.0, 0.0], 25.0),
-            Some((25.0, 0.0))
-        );
-        assert_eq!(
-            ground_tile_centre([-40.0, 62.6], [0.0, 50.0], 25.0),
-            Some((-50.0, 75.0))
-        );
-        // Once moved, the tile stays until the trunk is a whole step away again.
-        assert_eq!(ground_tile_centre([37.0, 0.0], [25.0, 0.0], 25.0), None);
-    }
-}
-
 /// The leg (0 left, 1 right) link `i` of `tree` belongs to: a link on the chain
 /// from the trunk to one foot but not the other's (so the pelvis and trunk belong to
 /// neither), or a link below a foot; `None` for every other link.
@@ -1141,4 +1124,24 @@ fn leg_side(tree: &KinematicTree, i: usize) -> Option<usize> {
     }
     let up = chain(i);
     (0..2).find(|&side| up.contains(&tree.feet[side]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::ground_tile_centre;
+
+    #[test]
+    fn ground_tile_stays_while_the_trunk_is_near_and_follows_it_in_whole_steps() {
+        assert_eq!(ground_tile_centre([24.9, -24.9], [0.0, 0.0], 25.0), None);
+        assert_eq!(
+            ground_tile_centre([25.1, 3.0], [0.0, 0.0], 25.0),
+            Some((25.0, 0.0))
+        );
+        assert_eq!(
+            ground_tile_centre([-40.0, 62.6], [0.0, 50.0], 25.0),
+            Some((-50.0, 75.0))
+        );
+        // Once moved, the tile stays until the trunk is a whole step away again.
+        assert_eq!(ground_tile_centre([37.0, 0.0], [25.0, 0.0], 25.0), None);
+    }
 }

@@ -142,6 +142,10 @@ pub struct StepParams {
     /// requested any more (the capture steps first, then the stop's own steps;
     /// default true). False: the requested step is the stop's step.
     pub defer_stop: bool,
+    /// A stop that begins within this time after a requested step landed makes
+    /// the gait's own step, neither longer nor shifted by the stop's target, s
+    /// (default 0.5, about two steps).
+    pub plain_stop_after_s: f64,
 }
 
 impl Default for StepParams {
@@ -152,6 +156,7 @@ impl Default for StepParams {
             max_step_time: 0.4,
             replan_until: 0.8,
             defer_stop: true,
+            plain_stop_after_s: 0.5,
         }
     }
 }
@@ -375,6 +380,9 @@ impl GaitParams {
         if !(fin(st.replan_until) && (0.0..=1.0).contains(&st.replan_until)) {
             return bad("steps.replan_until", st.replan_until);
         }
+        if !(fin(st.plain_stop_after_s) && (0.0..=60.0).contains(&st.plain_stop_after_s)) {
+            return bad("steps.plain_stop_after_s", st.plain_stop_after_s);
+        }
         if self.stop.max_step_y < self.stop.min_foot_gap {
             return bad("stop.max_step_y", self.stop.max_step_y);
         }
@@ -544,6 +552,8 @@ pub struct GaitEngine {
     /// while walking, blended out linearly over the leg's support (see
     /// [`landed_weight`]).
     landed: [Option<[f64; 2]>; 2],
+    /// Time since a requested step last landed, s (infinite: none yet).
+    since_requested: f64,
 }
 
 /// Weight of a landed requested step's correction at swing coordinate `s` of the
@@ -615,6 +625,7 @@ impl GaitEngine {
             pending: None,
             requested_steps: 0,
             landed: [None; 2],
+            since_requested: f64::INFINITY,
         }
     }
 
@@ -725,6 +736,7 @@ impl GaitEngine {
     /// stopped or standing-up gait asked for a step steps again.
     pub fn step(&mut self, cmd: &MotionCommand, dt: f64) -> GaitOutput {
         let cmd = cmd.sanitized();
+        self.since_requested += dt;
         let target = limit_combined_speed(cmd.scaled_target(), self.p.combined_speed_limit);
         let sigma = self.p.sigma();
         let req = if self.p.steps.enabled {
@@ -966,6 +978,7 @@ impl GaitEngine {
                     // A requested step landed: while walking its correction stays
                     // as the leg's offset until the leg's next swing.
                     self.requested_steps += 1;
+                    self.since_requested = 0.0;
                     if stopping {
                         p.landed = true;
                     } else {
@@ -1035,6 +1048,12 @@ impl GaitEngine {
             if self.place[leg].is_none() {
                 self.start_placement(leg, s0);
             }
+            return;
+        }
+        if self.since_requested < self.p.steps.plain_stop_after_s {
+            // Right after a requested step the stop's step is the gait's own: the
+            // requested step has placed the feet for the push already, and a
+            // longer or shifted step would add to it.
             return;
         }
         match target {

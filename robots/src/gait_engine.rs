@@ -1714,6 +1714,44 @@ mod tests {
     }
 
     #[test]
+    fn a_stop_right_after_a_requested_step_makes_the_gaits_own_step() {
+        let request = |leg: Leg| StepRequest {
+            leg,
+            landing: [0.0, leg.side_sign() * 0.12],
+            touchdown_in: None,
+            following: None,
+        };
+        let walk = MotionCommand::walk([0.5, 0.0, 0.0]);
+        let stop = MotionCommand {
+            stop: true,
+            step_target: Some(StepTarget { shift: [0.0, 0.05] }),
+            ..walk
+        };
+        // Within `plain_stop_after_s` of the requested touchdown: no longer last
+        // step, no shift towards the stop's target.
+        let (mut g, _, _) = requested_step(request, false);
+        g.step(&stop, 0.012);
+        assert!(matches!(g.mode, Mode::Stopping { .. }));
+        assert_eq!(g.extra, None);
+        assert!(
+            g.place.iter().flatten().all(|p| p.requested),
+            "{:?}",
+            g.place
+        );
+        // A second later the stop places its step as before.
+        let (mut g, _, _) = requested_step(request, false);
+        for _ in 0..90 {
+            g.step(&walk, 0.012);
+        }
+        g.step(&stop, 0.012);
+        assert!(
+            g.place.iter().flatten().any(|p| !p.requested),
+            "{:?}",
+            g.place
+        );
+    }
+
+    #[test]
     fn targeted_stop_step_lands_where_asked() {
         // Stops requested at several gait phases (both legs making the step).
         for start in [0, 7, 15, 30] {

@@ -93,8 +93,10 @@ pub struct MotionCommand {
     pub step_target: Option<StepTarget>,
     /// Where and when the current or next swing foot should land (see
     /// [`StepRequest`]), while walking or stopping; `None` (default): the gait's own
-    /// steps. Honoured by robots whose `RobotInfo::stepping` is set; a request for a
-    /// stop's step replaces that step's `step_target`. Invalid requests count as `None`.
+    /// steps. Honoured by robots whose `RobotInfo::stepping` is set; with `stop`
+    /// the stop begins once no step is requested any more (the requested steps
+    /// first; on Jupp, `GaitParams::steps.defer_stop`). Invalid requests count as
+    /// `None`.
     #[serde(default)]
     pub step: Option<StepRequest>,
 }

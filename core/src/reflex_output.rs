@@ -63,8 +63,8 @@ impl ReflexOutput {
     ///   whichever is lower;
     /// - the step request is that of the most activated reflex that makes a valid
     ///   one, stopping or not (on equal activation, [`StepRequest::key`] decides); a
-    ///   step request does not stop the robot nor keep it from stopping: with a stop
-    ///   it places the stop's step (the capture steps first, then the stop).
+    ///   step request neither stops the robot nor cancels a stop: the requested
+    ///   steps come first, then the stop (the robot's gait defers it).
     ///
     /// Non-finite requests are ignored (treated as idle).
     pub fn combine(outputs: &[ReflexOutput], cmd: &mut MotionCommand) {

@@ -13,9 +13,10 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It never stops the robot; with `stop_walk` in the scenario the stop's steps are
-//! the capture steps, and the stop freezes once no further step is asked for. It
-//! needs a robot that honours step requests (`RobotInfo::stepping`).
+//! It never stops the robot; with `stop_walk` in the scenario a stop waits until the
+//! capture steps have landed (on Jupp it then makes the gait's own step, see
+//! `GaitParams::steps`). It needs a robot that honours step requests
+//! (`RobotInfo::stepping`); on another robot `init` fails and says so.
 //!
 //! Signals: `dev_x`, `dev_y` (the deviation now, m), `pred_x`, `pred_y` (predicted at
 //! the planned touchdown, m), `landing_x`, `landing_y` (asked landing relative to the

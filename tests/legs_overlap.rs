@@ -1,6 +1,7 @@
-//! Legs that pass into each other after a push count as a fall (the simulation has
-//! no leg-to-leg contact, and a real robot would trip over its own legs); a few
-//! millimetres, or an overlap before any push, do not.
+//! With `judge.legs_overlap_m`, legs that pass into each other after a push count as
+//! a fall (the simulation has no leg-to-leg contact, and a real robot would trip over
+//! its own legs); a few millimetres, an overlap before any push, or no such judge
+//! setting, do not.
 
 use std::path::Path;
 
@@ -70,7 +71,8 @@ impl PluginFactory for CrossingFactory {
 }
 inventory::submit!(PluginRegistration::of::<CrossingFactory>());
 
-fn run(depth: f64, before: bool) -> (RunEnd, Option<f64>) {
+fn run(depth: f64, before: bool, judged: bool) -> (RunEnd, Option<f64>) {
+    let judge = if judged { "Some(0.01)" } else { "None" };
     let s = Scenario::from_str_at(
         &format!(
             r#"Scenario(
@@ -79,6 +81,7 @@ fn run(depth: f64, before: bool) -> (RunEnd, Option<f64>) {
     command: [(t: 0.0, target: (0.3, 0.0, 0.0))],
     disturbances: [Push(at: 2.0, point: "trunk_front", impulse: 0.05)],
     duration: 5.0,
+    judge: (legs_overlap_m: {judge}),
 )"#
         ),
         Path::new("crossing.ron"),
@@ -91,7 +94,7 @@ fn run(depth: f64, before: bool) -> (RunEnd, Option<f64>) {
 
 #[test]
 fn legs_overlapping_after_a_push_are_a_fall() {
-    let (end, fall) = run(0.02, false);
+    let (end, fall) = run(0.02, false, true);
     assert_eq!(end, RunEnd::Fell);
     let t = fall.expect("a fall time");
     assert!(
@@ -101,10 +104,17 @@ fn legs_overlapping_after_a_push_are_a_fall() {
 }
 
 #[test]
-fn brushing_legs_and_overlaps_before_any_push_are_not() {
-    for (depth, before) in [(0.003, false), (0.02, true)] {
-        let (end, fall) = run(depth, before);
-        assert_eq!(fall, None, "depth {depth}, before the push {before}");
+fn brushing_legs_overlaps_before_any_push_and_unjudged_runs_are_not() {
+    for (depth, before, judged) in [
+        (0.003, false, true),
+        (0.02, true, true),
+        (0.02, false, false),
+    ] {
+        let (end, fall) = run(depth, before, judged);
+        assert_eq!(
+            fall, None,
+            "depth {depth}, before the push {before}, judged {judged}"
+        );
         assert_ne!(end, RunEnd::Fell);
     }
 }

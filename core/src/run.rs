@@ -14,13 +14,6 @@ use crate::robot::Robot;
 use crate::scenario::{CommandKey, DisturbanceSpec, ForcedReflex, Judge, Scenario, target_at};
 use crate::summary::{PushRecord, RunJudge, RunSummary};
 
-/// How deep the legs' collision shapes may overlap after a push before the judge
-/// counts a fall, m: the box feet's corners brush each other in tight turns of
-/// Jupp's undisturbed gait (by more than 5 mm somewhere in its learning sequence's
-/// turning speeds, which is left to the gait); a leg passing into the other after a
-/// push is centimetres.
-const LEGS_OVERLAP: f64 = 0.005;
-
 /// When a pending push fires.
 #[derive(Clone, Debug, PartialEq)]
 pub enum PushTiming {
@@ -347,7 +340,10 @@ impl Run {
         let walking = raw.gait.walking;
         let target = target_at(&self.command, t);
         let mut truth = self.robot.ground_truth();
-        if truth.legs_distance < -LEGS_OVERLAP && self.last_push_t.is_some() {
+        if let Some(depth) = self.judge.config().legs_overlap_m
+            && truth.legs_distance < -depth
+            && self.last_push_t.is_some()
+        {
             // The simulation has no leg-to-leg contact: a leg that passed into the
             // other after a push did what a real robot cannot (it would trip over
             // its own legs), so the trial counts as a fall from then on.

@@ -132,6 +132,15 @@ pub struct Judge {
     pub settle_time: f64,
     /// Stop the run this long after a fall, s (default 1).
     pub stop_after_fall: f64,
+    /// Legs whose collision shapes overlap deeper than this after a push count as a
+    /// fall, m (default `None`: not judged). The simulated Jupp has no leg-to-leg
+    /// contact, so a step could pass one leg through the other, which a real robot
+    /// cannot (it trips over its own legs); scenarios with step-placing reflexes set
+    /// it (`scenarios/lateral.ron`: 0.01). Not the default yet, because Jupp's own
+    /// gait lets the feet pass into each other by up to 7 mm turning on the spot at
+    /// command 1, and by more when pushed there (22 trials of `forewarn.ron` at that
+    /// speed would fall earlier); that is left to the gait.
+    pub legs_overlap_m: Option<f64>,
 }
 
 impl Default for Judge {
@@ -143,6 +152,7 @@ impl Default for Judge {
             disturbed_window: 3.0,
             settle_time: 3.0,
             stop_after_fall: 1.0,
+            legs_overlap_m: None,
         }
     }
 }
@@ -159,6 +169,9 @@ impl Validate for Judge {
         check::in_open_range("judge.alarm_threshold", self.alarm_threshold, 0.0, 1.0)?;
         check::non_negative("judge.disturbed_window", self.disturbed_window)?;
         check::non_negative("judge.settle_time", self.settle_time)?;
+        if let Some(d) = self.legs_overlap_m {
+            check::in_range("judge.legs_overlap_m", d, 0.0, 1.0)?;
+        }
         check::non_negative("judge.stop_after_fall", self.stop_after_fall)
     }
 }

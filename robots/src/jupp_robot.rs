@@ -8,7 +8,7 @@
 //! 57°) from vertical, or the trunk origin is lower than half its standing height, or
 //! the trunk, head, pelvis or an arm touches the ground. `legs_distance` says how
 //! close the legs come (the simulation has no leg-to-leg contact, so they could pass
-//! through each other; the run's judge counts that as a fall after a push).
+//! through each other; the run's judge can count that as a fall after a push).
 //! `body_contact` is any contact of a part other than the soles with the ground.
 
 use std::sync::Arc;
@@ -908,7 +908,8 @@ impl JuppRobot {
     /// of normal walking, changed every trajectory through the solver and cost 13%
     /// of the run time), so the legs could pass through each other; the
     /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and the
-    /// run's judge counts legs that overlap after a push as a fall.
+    /// run's judge can count legs that overlap after a push as a fall
+    /// (`Judge::legs_overlap_m`).
     fn legs_distance(&self) -> f64 {
         let mut best = f64::INFINITY;
         for &a in &self.sh.leg_colliders[0] {

@@ -8,19 +8,12 @@ of every condition share seeds and push times), with McNemar's exact test.
 REFERENCE_CONDITION defaults to the first condition in the file.
 """
 import csv
-import math
+import os
 import sys
 from collections import defaultdict
 
-
-def mcnemar_p(b, c):
-    """Two-sided exact McNemar p for b and c discordant pairs."""
-    n = b + c
-    if n == 0:
-        return 1.0
-    k = min(b, c)
-    tail = sum(math.comb(n, i) for i in range(k + 1)) / 2**n
-    return min(1.0, 2 * tail)
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "physics_step"))
+from compare import mcnemar_p  # noqa: E402  (the same exact test as the physics-step study)
 
 
 def main():

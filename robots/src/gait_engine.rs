@@ -501,6 +501,24 @@ struct Placement {
     requested: bool,
 }
 
+impl Placement {
+    /// The correction at swing coordinate `s` and swing progress `progress` (< 0 in
+    /// support) of its leg: `from` before the swing, blended to `goal` from `s0` on,
+    /// `goal` once landed or when the gait is not stepping.
+    fn at(&self, s: f64, progress: f64, stepping: bool) -> [f64; 2] {
+        let w = if self.landed || !stepping {
+            1.0
+        } else if progress >= 0.0 && self.s0 < 1.0 {
+            ((s - self.s0) / (1.0 - self.s0)).clamp(0.0, 1.0)
+        } else if progress >= 0.0 {
+            1.0
+        } else {
+            0.0
+        };
+        [0, 1].map(|k| self.from[k] + w * (self.goal[k] - self.from[k]))
+    }
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Mode {
     /// Stepping.
@@ -938,16 +956,7 @@ impl GaitEngine {
             return [0.0; 2];
         };
         let (s, _, _, progress) = self.leg_pattern(side);
-        let w = if p.landed || !self.stepping() {
-            1.0
-        } else if progress >= 0.0 && p.s0 < 1.0 {
-            ((s - p.s0) / (1.0 - p.s0)).clamp(0.0, 1.0)
-        } else if progress >= 0.0 {
-            1.0
-        } else {
-            0.0
-        };
-        [0, 1].map(|k| p.from[k] + w * (p.goal[k] - p.from[k]))
+        p.at(s, progress, self.stepping())
     }
 
     fn advance_phase(&mut self, dt: f64, req: Option<&StepRequest>) {
@@ -1249,18 +1258,7 @@ impl GaitEngine {
             let (mut s, lift, load, progress) = self.leg_pattern(side);
             let mut corr = [0.0; 2];
             if let Some(p) = &self.place[side] {
-                let w = if p.landed || !stepping {
-                    1.0
-                } else if progress >= 0.0 && p.s0 < 1.0 {
-                    ((s - p.s0) / (1.0 - p.s0)).clamp(0.0, 1.0)
-                } else if progress >= 0.0 {
-                    1.0
-                } else {
-                    0.0
-                };
-                for (k, c) in corr.iter_mut().enumerate() {
-                    *c = p.from[k] + w * (p.goal[k] - p.from[k]);
-                }
+                corr = p.at(s, progress, stepping);
             }
             if let Some((leg, s0)) = self.extra
                 && leg == side

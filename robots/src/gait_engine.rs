@@ -129,10 +129,11 @@ pub struct StepParams {
     /// `None` and requests are ignored).
     pub enabled: bool,
     /// Shortest swing, lift-off to touchdown, s (default 0.16: the nominal swing at
-    /// 1.75 Hz is 0.257 s; 0.16 s moves the leg servos 1.6 times as fast, within the
-    /// servo model's velocity limit for the swing's 0.1 rad leg-pitch amplitude).
+    /// 1.75 Hz is 0.257 s, so the legs move at most 1.6 times as fast as in the
+    /// gait's own steps; a chosen bound, not yet measured against the servos).
     pub min_step_time: f64,
-    /// Longest swing when a request asks to land later, s (default 0.4).
+    /// Longest swing when a request asks to land later, s (default 0.4, a chosen
+    /// bound; the capture step never asks for a later touchdown).
     pub max_step_time: f64,
     /// A request that changes the landing point is followed until this share of the
     /// swing, in [0, 1] (default 0.8); later the landing is kept, so the foot never

@@ -165,3 +165,110 @@ fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
         other => panic!("a 10 MN·s push neither diverged nor felled the robot: {other:?}"),
     }
 }
+
+/// The synthetic double, falling after 0.5 s (or, with `diverge`, diverging after 1 s) of its
+/// warm-up.
+#[derive(Clone)]
+struct ShortLived {
+    inner: SyntheticRobot,
+    diverge: bool,
+}
+
+impl Robot for ShortLived {
+    fn info(&self) -> &RobotInfo {
+        self.inner.info()
+    }
+    fn readings(&self) -> &RawReadings {
+        self.inner.readings()
+    }
+    fn ground_truth(&self) -> GroundTruth {
+        let mut g = self.inner.ground_truth();
+        if !self.diverge && self.inner.readings().t > 0.5 {
+            g.fallen = true;
+            g.tilt = 1.5;
+        }
+        g
+    }
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        if self.diverge && self.inner.readings().t > 1.0 {
+            return Err(RobotError::Diverged {
+                t: self.inner.readings().t,
+                reason: "gave out while walking undisturbed".into(),
+            });
+        }
+        self.inner.step(cmd)
+    }
+    fn apply(&mut self, d: &Disturbance) -> Result<(), RobotError> {
+        self.inner.apply(d)
+    }
+}
+
+#[derive(Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ShortLivedConfig {
+    diverge: bool,
+}
+impl Validate for ShortLivedConfig {}
+
+struct ShortLivedFactory;
+impl PluginFactory for ShortLivedFactory {
+    const NAME: &'static str = "short_lived_test_robot";
+    const DESCRIPTION: &'static str = "test: falls (or diverges) after 1 s";
+    type Config = ShortLivedConfig;
+    type Output = Box<dyn Robot>;
+    fn build(c: ShortLivedConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(ShortLived {
+            inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
+            diverge: c.diverge,
+        }))
+    }
+}
+inventory::submit!(PluginRegistration::of::<ShortLivedFactory>());
+
+#[test]
+fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
+    for (diverge, says) in [(false, "fell during the warm-up"), (true, "gave out")] {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let path = dir.path().join("short.ron");
+        std::fs::write(
+            &path,
+            format!(
+                r#"Scenario(
+    name: "short",
+    robot: (type: "short_lived_test_robot", config: (diverge: {diverge})),
+    indicators: [(id: "tilt", type: "tilt_threshold")],
+    duration: 10.0,
+    experiment: (
+        kind: Falls,
+        speeds: [(0.5, 0.0, 0.0)],
+        pushes: (points: ["trunk_front"], impulses: List([0.5, 1.0]), phases: [Double]),
+        repetitions: 2,
+        warmup: 2.0,
+        trial_duration: 3.0,
+    ),
+)"#
+            ),
+        )
+        .expect("write");
+        let s = Scenario::from_file(&path).expect("scenario");
+        let o = run_experiment(
+            &s,
+            &ExperimentOptions {
+                out_dir: Some(dir.path().join("out")),
+                threads: Some(1),
+                ..ExperimentOptions::default()
+            },
+        )
+        .expect("experiment");
+        assert_eq!(o.summary["trials"], 4);
+        assert_eq!(o.summary["valid_trials"], 0, "diverge {diverge}");
+        for r in &o.results {
+            assert!(!r.valid, "{r:?}");
+            let reason = r.invalid_reason.as_deref().unwrap_or_default();
+            assert!(
+                reason.contains("warm-up") && reason.contains(says),
+                "{reason}"
+            );
+        }
+    }
+}

@@ -240,7 +240,17 @@ pub fn run_experiment(
     wbar.finish_and_clear();
     let mut warm_runs: BTreeMap<usize, Mutex<Run>> = BTreeMap::new();
     for (g, r) in warm {
-        warm_runs.insert(g, Mutex::new(r?));
+        let r = r?;
+        if !matches!(r.end(), upright_core::RunEnd::Running) {
+            let group = all_groups[g];
+            eprintln!(
+                "warning: condition \"{}\" at speed {:?}: {}; its trials are invalid",
+                spec.conditions[group.condition].name,
+                spec.speeds[group.speed],
+                trial::warm_up_failure(&r)
+            );
+        }
+        warm_runs.insert(g, Mutex::new(r));
     }
     let (mut journal, mut done) = Journal::open(&out_dir, &journal_header)?;
     let pending: Vec<&TrialSpec> = pending

@@ -2,7 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 use upright_core::scenario::{CommandKey, PluginSpec};
-use upright_core::{Disturbance, Push, PushTiming, Run, Scenario, Wall};
+use upright_core::{Disturbance, Push, PushTiming, Run, RunEnd, Scenario, Wall};
 
 use super::spec::{ExperimentKind, ExperimentSpec, SupportPhase};
 use crate::error::AppError;
@@ -334,6 +334,27 @@ pub fn warm_up(scenario: &Scenario, spec: &ExperimentSpec, g: Group) -> Result<R
     Ok(run)
 }
 
+/// Why a warm-up that ended before its trials cannot be branched from (the
+/// invalid reason of every trial of its group).
+pub fn warm_up_failure(warm: &Run) -> String {
+    let s = warm.summary();
+    match warm.end() {
+        RunEnd::Fell => format!(
+            "the robot fell during the warm-up (at t = {:.2} s, before any push): the \
+             condition does not walk undisturbed at this speed",
+            s.fall_time_s.unwrap_or(s.duration_s)
+        ),
+        RunEnd::Invalid => format!(
+            "the warm-up became invalid: {}",
+            s.invalid_reason.as_deref().unwrap_or("no reason given")
+        ),
+        end => format!(
+            "the warm-up ended early ({end:?} at t = {:.2} s)",
+            s.duration_s
+        ),
+    }
+}
+
 /// Runs one trial from a warm state (or from standstill when `warm` is a fresh run
 /// and `spec.branch` is false).
 pub fn run_trial(
@@ -424,6 +445,12 @@ pub fn run_trial_recorded(
                 setup_error = Some(e.to_string());
             }
         }
+    }
+    // A warm-up that ended (the robot fell, or the simulation became invalid) has
+    // no walking robot to push: its trials are invalid and say so, rather than
+    // valid trials of zero length that did not fall.
+    if setup_error.is_none() && !matches!(warm.end(), RunEnd::Running) {
+        setup_error = Some(warm_up_failure(warm));
     }
     if setup_error.is_none() {
         while run.step() {}

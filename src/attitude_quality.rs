@@ -10,7 +10,7 @@
 //!   instant (the readings the pipeline used in a tick are those of the robot state
 //!   before that tick's physics step, so the truth is taken before the step);
 //! - the `attitude` indicator's τ with the alarm threshold (default 0.5): the
-//!   false-alarm rate is the share of ticks with τ > threshold (method.md §6);
+//!   false-alarm rate is the share of ticks with τ > threshold (docs/method.md §6);
 //! - the indicator's signed deviations δ per sensor, whose means show an offset of
 //!   the model from what the robot does.
 //!

@@ -1,5 +1,5 @@
 //! `upright learn`: walk the gait test sequence on a robot, learn the attitude model
-//! (method.md §3.1) and write it atomically.
+//! (docs/method.md §3.1) and write it atomically.
 //!
 //! The learning scenario is an ordinary scenario (robot, attitude sensor, seed) with
 //! an optional `learn` section:

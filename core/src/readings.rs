@@ -45,7 +45,7 @@ pub struct FootForceReading {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct GaitReading {
     /// Gait phase Θ in [-π, π). Θ = ±π: left single support; Θ = 0: right single
-    /// support; Θ = ±π/2: double support (method.md §2).
+    /// support; Θ = ±π/2: double support (docs/method.md §2).
     pub phase: f64,
     /// The gait speed actually commanded now, normalised, `[v_x, v_y, v_θ]` in
     /// [-1, 1]³ (x forward, y left, θ turning left); after speed-change limits.

@@ -34,7 +34,7 @@ use crate::error::{FieldError, Location, ScenarioError};
 use crate::registry::{BuildContext, Built, PluginKind, Registry};
 
 /// Default control period, s: 12 ms, the rate the paper's per-tick constants belong
-/// to (method.md §0).
+/// to (docs/method.md §0).
 pub const DEFAULT_CONTROL_DT: f64 = 0.012;
 /// Default physics step, s (1 kHz; push thresholds converge at ≤ 1 ms).
 pub const DEFAULT_PHYSICS_DT: f64 = 0.001;

@@ -1,4 +1,4 @@
-//! Instability detection with the attitude model (method.md §3.3, eqns 11–13), the
+//! Instability detection with the attitude model (docs/method.md §3.3, eqns 11–13), the
 //! state machine behind the `attitude` indicator plugin.
 //!
 //! Per tick, with Θ the gait phase:
@@ -50,7 +50,7 @@ use crate::gait_period::{PeriodLimits, PeriodTracker};
 use crate::instability_filter::{RecursiveFilter, Sigmoid};
 use crate::symmetry::{SymmetryFilter, case_evidence};
 
-/// How the tilt and rate deviations of one plane are combined (method.md §3.3 reads
+/// How the tilt and rate deviations of one plane are combined (docs/method.md §3.3 reads
 /// the paper's "absolute value of the attitude deviation and attitude derivative
 /// deviation" as a vector norm).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]

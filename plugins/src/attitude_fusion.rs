@@ -1,4 +1,4 @@
-//! `attitude_fusion`: the paper's attitude sensor fusion (method.md §1) as a
+//! `attitude_fusion`: the paper's attitude sensor fusion (docs/method.md §1) as a
 //! robot-independent [`Sensor`] plugin.
 //!
 //! Per tick it reads the trunk IMU of [`RawReadings`](upright_core::RawReadings):

@@ -1,4 +1,4 @@
-//! `attitude`: the paper's attitude-model instability indicator (method.md §3.3) as an
+//! `attitude`: the paper's attitude-model instability indicator (docs/method.md §3.3) as an
 //! [`InstabilityIndicator`] plugin. The math is in [`crate::attitude_detector`].
 //!
 //! It needs an attitude estimate in [`Observation::attitude`], i.e. a sensor such as
@@ -11,7 +11,7 @@
 //! error if none ships yet. The model's `model_key` must equal the robot's.
 //!
 //! **Control rate.** `zeta` and `gamma` are per-tick constants of a control period of
-//! `reference_dt` seconds (the paper's 0.012 s, method.md §0). At another control period
+//! `reference_dt` seconds (the paper's 0.012 s, docs/method.md §0). At another control period
 //! `dt` the filter uses `1 − ζ' = (1 − ζ)^(dt/reference_dt)` and
 //! `γ' = γ^(dt/reference_dt)`, which keeps both time constants (73.8 ms rise, 127 ms
 //! decay for the paper's values); see [`crate::instability_filter`].

@@ -1,4 +1,4 @@
-//! Incremental learning of the attitude model from a gait test sequence (method.md
+//! Incremental learning of the attitude model from a gait test sequence (docs/method.md
 //! §3.1–3.2, eqns 1–10).
 //!
 //! Per control tick, [`AttitudeLearner::observe`] takes the raw readings (gait phase,

@@ -1,4 +1,4 @@
-//! The attitude model (method.md §3): per support speed and per sensor of
+//! The attitude model (docs/method.md §3): per support speed and per sensor of
 //! S = {φ_l, φ̇_l, φ_s, φ̇_s}, Fourier series over the gait phase of the mean μ and the
 //! standard deviation σ; tri-linear interpolation of the coefficients between support
 //! speeds ([`AttitudeModel::interpolate_into`]); cheap per-tick evaluation of the
@@ -111,7 +111,7 @@ pub struct SeriesOrders {
     pub std: usize,
 }
 
-/// The paper's orders (method.md §3): φ_l (4, 6), φ̇_l (4, 7), φ_s (5, 6), φ̇_s (5, 7).
+/// The paper's orders (docs/method.md §3): φ_l (4, 6), φ̇_l (4, 7), φ_s (5, 6), φ̇_s (5, 7).
 pub fn paper_orders() -> PerSensor<SeriesOrders> {
     let o = |mean, std| SeriesOrders { mean, std };
     PerSensor {

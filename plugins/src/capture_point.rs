@@ -1,6 +1,6 @@
 //! `capture_point`: the capture point of the linear inverted pendulum (Pratt et al.
 //! 2006) and its signed distance to the support polygon, the paper's *dynamic
-//! stability* (method.md §4.3), from the robot's own sensing.
+//! stability* (docs/method.md §4.3), from the robot's own sensing.
 //!
 //! `cp = x_com + ẋ_com · sqrt(z / g)`, with the CoM state from
 //! [`crate::com_estimator`] (kinematics of the measured joint angles, attitude, IMU)

@@ -2,7 +2,7 @@
 //!
 //! Symmetry elimination (eqns 5–10) decides each period's case against the model
 //! mean at that period's speed, so each support model ends up in one of the two
-//! mirror cases s1, s2 (method.md §3.2) — but which one is a matter of how its first
+//! mirror cases s1, s2 (docs/method.md §3.2) — but which one is a matter of how its first
 //! periods came in. Tri-linear interpolation between two neighbouring support models
 //! in opposite cases averages a curve with its mirror image, which is neither: the
 //! model between them is flattened and its spread too small, and undisturbed walking

@@ -1,4 +1,4 @@
-//! One axis of the paper's attitude fusion (method.md §1): a complementary filter of
+//! One axis of the paper's attitude fusion (docs/method.md §1): a complementary filter of
 //! the accelerometer tilt and the integrated bias-corrected gyro rate, with the gyro
 //! bias calibrated over fixed windows.
 //!

@@ -1,9 +1,9 @@
 //! The instability sigmoid (eqn 11b) and the recursive filter with two time constants
 //! (eqn 13), shared by every indicator that maps a deviation to τ ∈ [0, 1] the paper's
-//! way (the attitude indicator; the ZMP indicator of method.md §5 may reuse them).
+//! way (the attitude indicator; the ZMP indicator of docs/method.md §5 may reuse them).
 //!
 //! The filter constants ζ and γ are per-tick factors of the paper's 12 ms control tick
-//! (method.md §0). [`FilterRates::at_dt`] converts them to another control period so
+//! (docs/method.md §0). [`FilterRates::at_dt`] converts them to another control period so
 //! that both time constants stay the same:
 //!
 //! ```text
@@ -15,7 +15,7 @@
 //! `γ > 1 − ζ` (rise faster than fall) survives the conversion.
 
 /// Sigmoid of a deviation: `τ' = 1 / (1 + exp(−(|δ| − a) / b))` (eqn 11b, the reading
-/// of method.md §3.3). `τ' = ½` at `|δ| = a`; `τ'(0) = 1/(1 + e^{a/b})` (0.105 for the
+/// of docs/method.md §3.3). `τ' = ½` at `|δ| = a`; `τ'(0) = 1/(1 + e^{a/b})` (0.105 for the
 /// paper's a = 3, b = 1.4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Sigmoid {

@@ -1,4 +1,4 @@
-//! `slow_down`: the reflex for mild instability (method.md §4.1). It scales the gait
+//! `slow_down`: the reflex for mild instability (docs/method.md §4.1). It scales the gait
 //! target speed by `1 − α/2` with α from [`SlowDownProfile`], driven by the τ of the
 //! indicator named in its config.
 

@@ -1,4 +1,4 @@
-//! The four-phase activation profile of the slow-down reflex (method.md §4.1, the
+//! The four-phase activation profile of the slow-down reflex (docs/method.md §4.1, the
 //! paper's Fig. 5), as a plain state machine driven by τ.
 //!
 //! 1. rise with slope `b_inc` up to `α_max = (τ_max − ε0)/(ε1 − ε0)` (1 if

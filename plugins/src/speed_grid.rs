@@ -1,4 +1,4 @@
-//! The grid of support speeds and its tri-linear interpolation weights (method.md §3).
+//! The grid of support speeds and its tri-linear interpolation weights (docs/method.md §3).
 //!
 //! Axis order is ours, `[v_x forward, v_y left, v_θ turning left]`, each normalised to
 //! [-1, 1]. The paper writes its grid lateral × sagittal × rotational; the paper's

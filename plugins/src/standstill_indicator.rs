@@ -1,4 +1,4 @@
-//! The standstill indicator of the stop-walk reflex (method.md eqn 14):
+//! The standstill indicator of the stop-walk reflex (docs/method.md eqn 14):
 //!
 //! `I_st,t = γ · sig(|(φ̇_l, φ̇_s)|) + (1 − γ) · I_st,t−1`
 //!

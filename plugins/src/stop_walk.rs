@@ -1,4 +1,4 @@
-//! `stop_walk`: the reflex for strong instability (method.md §4.2). Above ε2 it stops
+//! `stop_walk`: the reflex for strong instability (docs/method.md §4.2). Above ε2 it stops
 //! the gait (the gait engine waits for the next touchdown and places the last step
 //! for the stand) and crouches, holds until the trunk stands still (eqn 14), stands
 //! up, blocks re-activation while detection re-initialises, then lets walking resume

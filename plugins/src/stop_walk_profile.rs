@@ -1,4 +1,4 @@
-//! The five-phase activation profile of the stop-walk reflex (method.md §4.2, the
+//! The five-phase activation profile of the stop-walk reflex (docs/method.md §4.2, the
 //! paper's Fig. 6), as a plain state machine.
 //!
 //! 0. idle; triggered when τ > ε2 (and not blocked);

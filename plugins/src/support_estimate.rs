@@ -8,7 +8,7 @@
 //!    `max(contact_force, contact_fraction · (F_left + F_right))`;
 //! 2. without them (or when neither sole passes that test, e.g. in the air or lying
 //!    on the ground), the soles whose lowest corner is within `ground_tolerance` of
-//!    the lowest corner of both soles (method.md §5: "the part of each sole closer
+//!    the lowest corner of both soles (docs/method.md §5: "the part of each sole closer
 //!    than 1 cm to the ground").
 //!
 //! The supporting part of a sole in contact is the part of its rectangle at most

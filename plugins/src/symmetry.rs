@@ -1,4 +1,4 @@
-//! Symmetry elimination (method.md §3.2, eqns 5–10): which of the two mirror cases
+//! Symmetry elimination (docs/method.md §3.2, eqns 5–10): which of the two mirror cases
 //! s1, s2 a gait period is in, and mapping a period to case s1.
 //!
 //! Mirror of a period resampled on `n` (even) uniform phase bins, per plane:

@@ -1,4 +1,4 @@
-//! `zmp`: the ZMP instability indicator of the paper's comparison (method.md §5).
+//! `zmp`: the ZMP instability indicator of the paper's comparison (docs/method.md §5).
 //!
 //! The ZMP is taken as the **centre of pressure measured by the foot force sensors**:
 //! the normal-force-weighted mean of both soles' CoPs, each moved from its sole frame

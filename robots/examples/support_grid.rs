@@ -1,5 +1,5 @@
 //! Walks the default Jupp for 30 s (noise on, seed = grid index) at each of the 60
-//! support speeds of method.md §3, from standstill with the start ramp, and prints
+//! support speeds of docs/method.md §3, from standstill with the start ramp, and prints
 //! falls and the speeds reached.
 //!
 //! `cargo run -p upright-robots --release --example support_grid [-- SECONDS [INDICES]]`

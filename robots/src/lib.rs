@@ -28,7 +28,7 @@
 //!
 //! ## Measured (2-core VM, shared; commands in the examples' docs)
 //!
-//! - All 60 support speeds (method.md §3) walk 30 s from standstill, noise on
+//! - All 60 support speeds (docs/method.md §3) walk 30 s from standstill, noise on
 //!   (`cargo run -p upright-robots --release --example support_grid`: 60 of 60), and
 //!   the 20-minute gait test sequence of [`test_sequence`] walks without a fall
 //!   (`cargo test -p upright-robots --release --test walking -- --ignored`).

@@ -1,4 +1,4 @@
-//! The gait test sequence for learning the attitude model (method.md §3.1): one speed
+//! The gait test sequence for learning the attitude model (docs/method.md §3.1): one speed
 //! component at a time up to its limits, then two at a time, then all three, with
 //! the speed changing continuously (linear ramps between waypoints; the control
 //! loop's `target_at` interpolates linearly between keys).
@@ -15,7 +15,7 @@ use upright_core::scenario::CommandKey;
 /// held, so that the attitude estimate settles at every speed.
 pub const RAMP_SHARE: f64 = 0.3;
 
-/// The default support grid of the learner (method.md §3: 4 × 3 × 5 = 60 speeds,
+/// The default support grid of the learner (docs/method.md §3: 4 × 3 × 5 = 60 speeds,
 /// normalised, per axis x forward, y left, θ turning left), the same as
 /// `upright_plugins::speed_grid::SpeedGrid::default()` (this crate does not depend on
 /// the plugins; `upright learn` passes the learner's own grid to

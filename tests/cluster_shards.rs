@@ -1,5 +1,5 @@
 //! A cluster without glue: an experiment run as shards by GNU parallel (the recipe of
-//! the README's "Running on a cluster"), each shard taking its number from a Slurm
+//! docs/cluster.md), each shard taking its number from a Slurm
 //! array's environment, then `upright merge` of the directory of shard directories,
 //! gives the unsharded run's outputs byte for byte. Uses the physics-free `synthetic`
 //! robot so it runs in seconds.

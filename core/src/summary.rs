@@ -1,5 +1,5 @@
 //! Judging a run against ground truth, and the summary it produces
-//! (`summary.json`; the schema is documented in the README).
+//! (`summary.json`; the schema is documented in docs/running_experiments.md).
 
 use std::collections::BTreeMap;
 

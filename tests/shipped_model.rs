@@ -2,6 +2,9 @@
 //! `upright learn` with the built-in learning scenario reproduces it byte for byte,
 //! and with it the `attitude` indicator stays quiet on undisturbed walking at the
 //! speeds the experiments use.
+//!
+//! Both take minutes, so the README's test command skips them; `.ci/run` runs them
+//! (`cargo test --release --test shipped_model -- --ignored`).
 
 use std::path::PathBuf;
 use std::process::Command;
@@ -13,6 +16,7 @@ fn repo() -> PathBuf {
 }
 
 #[test]
+#[ignore = "long reproduction (minutes; both tests of this file about 3 min on 2 cores): run with --ignored, as .ci/run does"]
 fn upright_learn_reproduces_the_shipped_model_exactly() {
     let dir = std::env::temp_dir().join(format!("upright_shipped_{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("temp dir");
@@ -50,6 +54,7 @@ fn upright_learn_reproduces_the_shipped_model_exactly() {
 /// τ > 0.5 stays small (measured values are in the closing note of issue 4, from
 /// `cargo run --release --example attitude_quality`).
 #[test]
+#[ignore = "long reproduction (minutes): run with --ignored, as .ci/run does"]
 fn shipped_model_keeps_false_alarms_low_at_the_experiment_speeds() {
     let opts = QualityOptions {
         model: ModelChoice::Default,

@@ -1,27 +1,37 @@
 //! # upright-plugins
 //!
-//! The plugins of upright: attitude fusion, the attitude-model instability indicator,
-//! the ZMP indicator, the capture-point check, threshold baselines, and the slow-down
-//! and stop-walk reflexes. Each registers itself with the core registry.
+//! The plugins of upright, by concept: attitude fusion ([`fusion`]), the
+//! attitude-model instability indicator ([`attitude`]), the ZMP indicator and the
+//! capture-point check ([`support`]), threshold and ground-truth baselines
+//! ([`baselines`]), the reflexes ([`reflexes`]) and test doubles ([`doubles`]). Each
+//! plugin registers itself with the core registry.
+//!
+//! Every module is also reachable at the crate root (`upright_plugins::stop_walk`,
+//! as before the grouping), so code written against 0.3.0 keeps compiling.
 
-pub mod tilt_threshold;
+pub mod attitude;
+pub mod baselines;
+pub mod doubles;
+pub mod fusion;
+pub mod reflexes;
+pub mod support;
 
-pub mod attitude_detector;
-#[cfg(test)]
-mod attitude_end_to_end_tests;
-pub mod attitude_error;
-pub mod attitude_fusion;
-pub mod attitude_indicator;
-pub mod attitude_learner;
-pub mod attitude_model;
-pub mod attitude_model_file;
-pub mod case_alignment;
-pub mod complementary_filter;
-pub mod fourier_series;
-pub mod gait_period;
-pub mod instability_filter;
-pub mod speed_grid;
-pub mod symmetry;
+pub use attitude::{
+    attitude_detector, attitude_error, attitude_indicator, attitude_learner, attitude_model,
+    attitude_model_file, case_alignment, fourier_series, gait_period, instability_filter,
+    speed_grid, symmetry,
+};
+pub use baselines::{capture_point_oracle, tilt_threshold};
+pub use doubles::lipm_double;
+pub use fusion::{attitude_fusion, complementary_filter};
+pub use reflexes::{
+    capture_step, capture_step_plan, slow_down, slow_down_profile, standstill_indicator,
+    step_placement, stop_walk, stop_walk_profile,
+};
+pub use support::{
+    capture_point, com_estimator, estimation_error, ground_frame, ground_support, margin_sigmoid,
+    support_estimate, support_polygon, zmp,
+};
 
 pub use attitude_error::AttitudeError;
 pub use attitude_fusion::{AttitudeFusion, AttitudeFusionConfig, AttitudeFusionSensor};
@@ -32,24 +42,3 @@ pub use attitude_learner::{
 pub use attitude_model::{AttitudeModel, SpeedModel};
 pub use attitude_model_file::{default_model, default_model_text};
 pub use speed_grid::SpeedGrid;
-
-pub mod capture_step;
-pub mod capture_step_plan;
-pub mod slow_down;
-pub mod slow_down_profile;
-pub mod standstill_indicator;
-pub mod step_placement;
-pub mod stop_walk;
-pub mod stop_walk_profile;
-
-pub mod capture_point;
-pub mod capture_point_oracle;
-pub mod com_estimator;
-pub mod estimation_error;
-pub mod ground_frame;
-pub mod ground_support;
-pub mod lipm_double;
-pub mod margin_sigmoid;
-pub mod support_estimate;
-pub mod support_polygon;
-pub mod zmp;

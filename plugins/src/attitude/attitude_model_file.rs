@@ -65,7 +65,7 @@ pub const FORMAT_VERSION: u32 = 1;
 /// The `attitude` indicator uses it when its config names no model file.
 pub fn default_model_text(model_key: &str) -> Option<&'static str> {
     match model_key {
-        "jupp-v2" => Some(include_str!("../../robots/data/jupp_attitude_model.ron")),
+        "jupp-v2" => Some(include_str!("../../../robots/data/jupp_attitude_model.ron")),
         _ => None,
     }
 }

@@ -34,8 +34,9 @@ for tag in old new; do
         if [ -f "$out/trials.jsonl" ]; then
             sort "$out/trials.jsonl" > "$out/trials.jsonl.sorted" && rm "$out/trials.jsonl"
         fi
-        # The printed run time differs from run to run.
-        sed -i -E 's/in [0-9.]+ s \([0-9.]+ trials\/s\)/in T s (R trials\/s)/' "$work/$tag/$name.stdout"
+        # The printed run time differs from run to run, the output directory by binary.
+        sed -i -E -e 's/in [0-9.]+ s \([0-9.]+ trials\/s\)/in T s (R trials\/s)/' \
+            -e "s|$work/$tag|OUT|g" "$work/$tag/$name.stdout"
     done
 done
 if diff -r "$work/old" "$work/new"; then

@@ -40,12 +40,9 @@ use crate::leg_ik::LegInterface;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct StopParams {
-    /// Length of the last step relative to a normal step (default 1.75). Measured
-    /// with the `stop_probe` example (walking at command v_x = 0.5, stop with crouch 1
-    /// from the push on, falls out of 20): trunk_front 0.4 N·s: none 14, factor
-    /// 1.0/1.25/1.5/1.75/2.0 → 20/17/17/0/6; trunk_front 0.45: none 20, 1.5/1.75/2.0 →
-    /// 20/15/14; trunk_rear 0.45: none 7, → 11/4/3; trunk_left 0.4: none 11, no factor
-    /// below 11 (a sagittal stop cannot catch a sideways push).
+    /// Length of the last step relative to a normal step (default 1.75: at command
+    /// v_x = 0.5 it caught every 0.4 N·s front push, where 1.0–1.5 and 2.0 did not;
+    /// measurements: docs/jupp.md, "StopParams::last_step_factor").
     pub last_step_factor: f64,
     /// A swing further along than this fraction when the stop arrives finishes as a
     /// normal step and the *next* swing is the last step (default 0.5).
@@ -58,23 +55,17 @@ pub struct StopParams {
     /// Share of the crouch trunk pitch made by the trunk joint (the rest by the hips),
     /// in [0, 1] (default 0.5).
     pub crouch_waist_share: f64,
-    /// Time to crouch from depth 0 to 1 (and to stand up again), s (default 1.0).
-    /// A fast crouch throws the robot: measured with the `stop_tilt_probe` example
-    /// (walking at command v_x = 0.5, stop with crouch 1 requested at 20 gait phases,
-    /// a 10 ms push 0.1 s after the request, falls out of 20 for trunk left/right
-    /// 0.2, front/rear 0.4, left/right 0.3, front/rear 0.45 N·s and arm front/rear
-    /// 0.4 N·s): 0.4 s → 9, 11, 5, 4, 8, 10, 17, 8, 6, 6 (84 of 200, more than the
-    /// 61 of walking on without a stop); 0.7 s → front/rear 0.45: 15, 4, arm 0, 0;
-    /// 1.0 s → 0, 0, 0, 0, 6, 6, 8, 2, 0, 0 (22 of 200). The 0.4 s crouch felled
-    /// the robot from lateral pushes as small as 0.1 N·s (8 of 20), 1.0 s from none.
+    /// Time to crouch from depth 0 to 1 (and to stand up again), s (default 1.0: a
+    /// faster crouch throws the robot; at 0.4 s a stop fell more often than walking on;
+    /// measurements: docs/jupp.md, "StopParams::crouch_blend_s").
     pub crouch_blend_s: f64,
     /// Time to blend the lateral weight shift out after the stop's touchdown, s
     /// (default 0.25).
     pub shift_blend_s: f64,
     /// With a step target in the command (`MotionCommand::step_target`, a shift of
-    /// the step from the capture point's deviation): the smallest lateral distance between the sole centres the
-    /// step may make, so the legs never cross, m (default 0.07; the soles are 6 cm
-    /// wide, the hips 7.4 cm apart).
+    /// the step from the capture point's deviation): the smallest lateral distance
+    /// between the sole centres the step may make, so the legs never cross, m
+    /// (default 0.07; the soles are 6 cm wide, the hips 7.4 cm apart).
     pub min_foot_gap: f64,
     /// With a step target: the largest distance the stepping sole may land ahead of
     /// or behind the standing one, m (default 0.12; a normal step at command 0.5 is
@@ -208,8 +199,9 @@ pub struct GaitParams {
     pub start_ramp_s: f64,
     /// Ramp of stepping amplitude and speed when resuming after a stop, s.
     pub resume_ramp_s: f64,
-    /// Speeds reached at command 1 (measured, see the crate docs): m/s forward, m/s
-    /// left, rad/s turning left. Reported as `RobotInfo::max_speed`.
+    /// Speeds reached at command 1, measured over 12 s of steady walking: m/s forward,
+    /// m/s left, rad/s turning left. Reported as `RobotInfo::max_speed` (measurements:
+    /// docs/jupp.md, "Speed at full command").
     pub max_speed: [f64; 3],
     /// Largest combined normalised speed |v_x| + |v_y| + |v_θ| the gait walks at
     /// (dimensionless, each component in units of [`GaitParams::max_speed`]; default
@@ -220,23 +212,10 @@ pub struct GaitParams {
     /// speed, i.e. the speed the robot walks. In (0, 3]; 3 never limits, as each
     /// component is at most 1.
     ///
-    /// Measured undisturbed with the `corner_probe` example (trunk roll
-    /// peak-to-peak per gait period after 20 s) and `attitude_quality --minutes 10`.
-    /// Without a limit (0.5, 0.25, 1) fell after 158 s and (0.5, −0.25, −1) after
-    /// 242 s (sum 1.75), from an irregular lateral rocking (roll peak-to-peak s.d.
-    /// 1.9° and 1.5°) that grows over three steps to the fall. At full forward speed
-    /// and full turning the leg yaw (±0.2 rad, applied before the leg pitch in the
-    /// leg chain) turns the leg-pitch step (±0.105 rad) partly sideways, shifting
-    /// both feet towards the turn by up to about 5 mm, as much as the whole lateral
-    /// step at v_y = 0.25; a lateral step the same way adds to it. In 120 s runs 13
-    /// other grid speeds rocked with s.d. 0.1–0.3°, 0.5–0.65° for (0.5, 0, ±1) and
-    /// (0.25, −0.25, −1), 0.9° and 1.1° for the mirrored corners (0.5, ∓0.25, ±1),
-    /// and walked. The two falling corners scaled by 0.9 and 0.95 (the default limit
-    /// scales them by 0.914) rock with s.d. 0.6° and 1.3°, at most 6.9° and 8.6° in
-    /// 150 s (25° and 15° before the falls without a limit), and with the default
-    /// both walk 10 min. Of the support grid (v_x ∈ {−0.3, 0, 0.25, 0.5},
-    /// v_y ∈ {0, ±0.25}, v_θ ∈ {0, ±0.5, ±1}) the default limits only the four
-    /// corners (0.5, ±0.25, ±1).
+    /// Why 1.6: without a limit the support grid's corners (0.5, 0.25, 1) and
+    /// (0.5, −0.25, −1) (sum 1.75) fall from a growing lateral rocking; with it they
+    /// walk 10 min, and of the support grid it limits only the four corners
+    /// (0.5, ±0.25, ±1) (measurements: docs/jupp.md, "GaitParams::combined_speed_limit").
     pub combined_speed_limit: f64,
     /// Stop and crouch.
     pub stop: StopParams,

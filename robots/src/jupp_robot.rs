@@ -902,14 +902,13 @@ impl JuppRobot {
     }
 
     /// Smallest distance between a left-leg and a right-leg collision shape now, m
-    /// (negative: how deep they overlap; infinite without leg colliders). The simulation has no
-    /// leg-to-leg contact (rapier's multibody self-contacts are off: turned on
-    /// between the legs, their speculative contacts, about 1 cm apart in every step
-    /// of normal walking, changed every trajectory through the solver and cost 13%
-    /// of the run time), so the legs could pass through each other; the
-    /// gait keeps every placed landing `StopParams::min_foot_gap` apart, and the
-    /// run's judge can count legs that overlap after a push as a fall
-    /// (`Judge::legs_overlap_m`).
+    /// (negative: how deep they overlap; infinite without leg colliders). The
+    /// simulation has no leg-to-leg contact (rapier's multibody self-contacts are off:
+    /// turned on between the legs they changed every trajectory and slowed the run;
+    /// measurements: docs/jupp.md, "JuppRobot::legs_distance"), so the legs could pass
+    /// through each other; the gait keeps every placed landing
+    /// `StopParams::min_foot_gap` apart, and the run's judge can count legs that
+    /// overlap after a push as a fall (`Judge::legs_overlap_m`).
     fn legs_distance(&self) -> f64 {
         let mut best = f64::INFINITY;
         for &a in &self.sh.leg_colliders[0] {

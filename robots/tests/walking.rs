@@ -104,8 +104,8 @@ fn walks_through_the_twenty_minute_gait_test_sequence() {
 #[test]
 #[ignore = "18 × 20 s of simulation"]
 fn commanded_speed_maps_monotonically_to_measured_speed() {
-    // Backward only to the support grid's -0.3 (see the crate docs: full backward
-    // command is not required to walk).
+    // Backward only to the support grid's -0.3 (docs/jupp.md, "Speed at full
+    // command": the full backward command is not required to walk).
     let levels: [&[f64]; 3] = [
         &[-0.3, -0.15, 0.25, 0.5, 0.75, 1.0],
         &[-1.0, -0.5, -0.25, 0.25, 0.5, 1.0],

@@ -48,8 +48,8 @@ pub struct PlanConfig {
     /// lateral]` (default `[0.5, 0.5]`; 1 is the point-mass pendulum's deadbeat
     /// step, which on Jupp overshoots: the body's own recovery through the ankles
     /// and the gait's weight shift takes part of the deviation back after the
-    /// touchdown; measured on sideways pushes at command 0.5, 72 pushes: falls 56
-    /// with gain 1, 39 with 0.7, 14 with 0.5, 22 with 0.3, no reaction 36;
+    /// touchdown: of 72 sideways pushes at command 0.5, 14 fell at 0.5 and 56 at 1;
+    /// measurements: docs/jupp.md, "PlanConfig::gain", and
     /// examples/capture_step/README.md).
     pub gain: [f64; 2],
     /// Time a foot needs between touchdowns besides its swing (the double support),

@@ -60,28 +60,27 @@ pub struct StopWalkConfig {
     /// The standstill indicator of eqn 14.
     pub standstill: StandstillParams,
     /// Crouch depth: `Fixed(depth: 1.0)` (default) or
-    /// `Dynamic(signal: "cp.dynamic_stability", reference_distance: 0.03, min_depth: 0.2, max_depth: 1.0)`.
+    /// `Dynamic(signal: "cp.dynamic_stability", reference_distance: 0.03,
+    /// min_depth: 0.2, max_depth: 1.0)`.
     pub crouch: CrouchMode,
     /// Placement of the stop's steps from the capture point
     /// ([`crate::step_placement`]); `None` leaves it to the gait.
     pub placement: Option<StepPlacementConfig>,
     /// Do not trigger (keep walking) while the capture point is this far or more
-    /// *ahead* of its undisturbed value, m (needs `placement` and its indicator;
-    /// default `Some(0.02)`; `None`: never defer). A robot pushed forward
+    /// *ahead* of its undisturbed value, m, in [0, 1] (needs `placement` and its
+    /// indicator; default `Some(0.02)`; `None`: never defer). A robot pushed forward
     /// recovers better by walking on than by stopping; the trigger comes as soon as
     /// the deviation has dropped while τ is still above ε2. A forced stop is never
-    /// deferred. Measured on Jupp with `scenarios/demo.ron`'s pushes at 3 repetitions
-    /// (36: front and rear, 0.4 and 0.45 N·s, three support phases) with slow-down
-    /// and stop-walk, and the fusion's earlier defaults (bias gain 0.5, Euler
-    /// coupling): falls 16/36 with `None` and with `Some(0.0)`, 16/36 with
-    /// `Some(0.03)`, 13/36 with `Some(0.02)` and `Some(0.01)`; no reaction: 21/36.
+    /// deferred. 0.02 (and 0.01) fell least on Jupp of the values tried on
+    /// `scenarios/demo.ron`'s pushes (measurements: docs/jupp.md,
+    /// "StopWalkConfig::defer_forward").
     pub defer_forward: Option<f64>,
     /// While the stop is deferred because the capture point is ahead, and for this
-    /// long after, s, the reflex sets a speed floor of 1 so that a slow-down reflex
-    /// cannot take the speed the robot needs to step out of the push (default 1.0;
-    /// negative: no floor). Measured on Jupp with `scenarios/demo.ron`'s pushes at 3
-    /// repetitions (36) and slow-down + stop-walk: 13/36 falls with the floor, 25/36
-    /// without (no reaction: 21/36); 3 s and 6 s instead of 1 s changed nothing.
+    /// long after, s, in [−1, 60], the reflex sets a speed floor of 1 so that a
+    /// slow-down reflex cannot take the speed the robot needs to step out of the push
+    /// (default 1.0; negative: no floor). Without the floor Jupp fell on
+    /// `scenarios/demo.ron`'s pushes more often than with no reaction; longer holds
+    /// changed nothing (measurements: docs/jupp.md, "StopWalkConfig::forward_hold_s").
     pub forward_hold_s: f64,
 }
 

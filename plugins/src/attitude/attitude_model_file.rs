@@ -142,7 +142,7 @@ impl AttitudeModel {
              // Per support speed and sensor: Fourier coefficients [a0, a1, b1, a2, b2, ...]\n\
              // over the gait phase (rad) of the mean and std; tilts in rad, rates in rad/s.\n\
              // Speeds [v_x forward, v_y left, v_theta turning left], normalised.\n\
-             // See plugins/src/attitude_model_file.rs for the format.\n{body}\n"
+             // See plugins/src/attitude/attitude_model_file.rs for the format.\n{body}\n"
         ))
     }
 

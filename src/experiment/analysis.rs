@@ -92,8 +92,9 @@ pub struct DetectionStats {
     pub undisturbed_ticks: u64,
     /// Alarms among them.
     pub false_alarm_ticks: u64,
-    /// Their ratio.
-    pub false_alarm_rate: f64,
+    /// Their ratio; `None` without undisturbed walking to count (a set of wall
+    /// trials has none: the robot walks into the wall from the start).
+    pub false_alarm_rate: Option<f64>,
     /// Mean forewarn over trials whose tilt passed 25°, s; a missed or late alarm
     /// counts as 0.
     pub mean_forewarn_s: Option<f64>,
@@ -110,7 +111,9 @@ pub struct DetectionStats {
 }
 
 /// Detection statistics of one indicator over a set of trials. False alarms pool the
-/// undisturbed trials if there are any, otherwise every trial's undisturbed ticks.
+/// undisturbed trials if there are any, otherwise the undisturbed ticks of the pushed
+/// trials (the walking before the push); a wall trial has no undisturbed walking to
+/// count.
 pub fn detection_stats<'a>(
     results: impl Iterator<Item = &'a TrialResult> + Clone,
     indicator: &str,
@@ -125,7 +128,7 @@ pub fn detection_stats<'a>(
         let Some(d) = r.detections.iter().find(|d| d.indicator == indicator) else {
             continue;
         };
-        if !has_undisturbed || r.disturbance == "none" {
+        if r.disturbance == "none" || (!has_undisturbed && r.disturbance == "push") {
             s.undisturbed_ticks += d.undisturbed_ticks;
             s.false_alarm_ticks += d.false_alarm_ticks;
         }
@@ -145,11 +148,8 @@ pub fn detection_stats<'a>(
             forewarns.push(f);
         }
     }
-    s.false_alarm_rate = if s.undisturbed_ticks > 0 {
-        s.false_alarm_ticks as f64 / s.undisturbed_ticks as f64
-    } else {
-        0.0
-    };
+    s.false_alarm_rate =
+        (s.undisturbed_ticks > 0).then(|| s.false_alarm_ticks as f64 / s.undisturbed_ticks as f64);
     if !forewarns.is_empty() {
         s.mean_forewarn_s = Some(forewarns.iter().sum::<f64>() / forewarns.len() as f64);
         s.warned_share = Some(warned as f64 / forewarns.len() as f64);
@@ -216,14 +216,15 @@ fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String)
                 let ms =
                     |v: Option<f64>| v.map_or("–".to_string(), |x| format!("{:.0}", x * 1e3));
                 md.push_str(&format!(
-                    "| {} | {} | {} | {} | {} | {:.3}% | {} | {} |\n",
+                    "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
                     cond.name,
                     id,
                     kind,
                     fc.n,
                     fc.probability()
                         .map_or("–".into(), |p| format!("{:.1}%", 100.0 * p)),
-                    100.0 * d.false_alarm_rate,
+                    d.false_alarm_rate
+                        .map_or("–".into(), |r| format!("{:.3}%", 100.0 * r)),
                     ms(d.median_forewarn_s),
                     ms(d.median_detection_delay_s)
                 ));
@@ -474,6 +475,7 @@ fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Value {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::experiment::trial::Detection;
 
     #[test]
     fn crossing_interpolates_and_value_at_clamps() {
@@ -488,6 +490,60 @@ mod tests {
         let high = [(1.0, 0.3), (2.0, 0.8)];
         assert_eq!(crossing(&high, 0.1), None);
         assert_eq!(crossing(&high, 0.3), Some(1.0));
+    }
+
+    fn trial(disturbance: &str, undisturbed: u64, alarms: u64) -> TrialResult {
+        TrialResult {
+            trial: 0,
+            condition: "c".into(),
+            speed: [0.5, 0.0, 0.0],
+            disturbance: disturbance.into(),
+            point: String::new(),
+            impulse_ns: 0.0,
+            support_phase: String::new(),
+            wall_angle_deg: 0.0,
+            repetition: 0,
+            seed: 1,
+            valid: true,
+            invalid_reason: None,
+            fell: false,
+            fall_after_s: None,
+            push_after_s: None,
+            push_phase_rad: None,
+            max_tilt_deg: 5.0,
+            rms_trunk_rate_deg_s: 10.0,
+            mean_speed_m_s: 0.1,
+            duration_s: 3.0,
+            end: "Duration".into(),
+            detections: vec![Detection {
+                indicator: "a".into(),
+                delay_s: None,
+                forewarn_s: None,
+                undisturbed_ticks: undisturbed,
+                false_alarm_ticks: alarms,
+                max_tau: 0.0,
+            }],
+            reflexes: Vec::new(),
+        }
+    }
+
+    #[test]
+    fn false_alarms_come_from_undisturbed_walking_only() {
+        // Undisturbed trials, when there are any, are the only ones counted.
+        let set = [
+            trial("none", 100, 1),
+            trial("push", 10, 5),
+            trial("wall", 50, 40),
+        ];
+        assert_eq!(
+            detection_stats(set.iter(), "a").false_alarm_rate,
+            Some(0.01)
+        );
+        // Without them, the walking before the pushes; a wall trial has none.
+        let set = [trial("push", 10, 1), trial("wall", 50, 40)];
+        assert_eq!(detection_stats(set.iter(), "a").false_alarm_rate, Some(0.1));
+        let walls = [trial("wall", 50, 40)];
+        assert_eq!(detection_stats(walls.iter(), "a").false_alarm_rate, None);
     }
 
     #[test]

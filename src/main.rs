@@ -3,7 +3,7 @@
 //! Run `upright --help` for the verbs. Without a verb, `upright` runs the built-in
 //! default scenario.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
@@ -139,6 +139,18 @@ enum PlotCommand {
         #[arg(long, default_value_t = 6)]
         cycles: usize,
     },
+    /// An experiment's plots (falls.png, forewarn.png, wall.png, overspeed.png),
+    /// redrawn from the summary.json in its output directory, without running a
+    /// trial.
+    Experiment {
+        /// The scenario the experiment was run from.
+        scenario: PathBuf,
+        /// Its output directory (with summary.json); the plots are written there.
+        dir: PathBuf,
+        /// The experiment was run with --quick.
+        #[arg(long)]
+        quick: bool,
+    },
     /// Time series of recorded runs (tilt, τ per indicator, reflex activations),
     /// side by side.
     Run {
@@ -191,6 +203,11 @@ fn main() -> ExitCode {
         }) => cmd_merge(&scenario, &dirs, &out, quick, seed),
         Some(Command::Plot { what }) => match what {
             PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
+            PlotCommand::Experiment {
+                scenario,
+                dir,
+                quick,
+            } => cmd_plot_experiment(&scenario, &dir, quick),
             PlotCommand::Model {
                 speed,
                 model,
@@ -415,6 +432,28 @@ fn cmd_merge(
         summary["trials"],
         s.name,
         out.display()
+    );
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_plot_experiment(scenario: &Path, dir: &Path, quick: bool) -> Result<ExitCode, AppError> {
+    let s = upright_core::Scenario::from_file(scenario)?;
+    let spec = upright::experiment::experiment_of(&s, quick)?;
+    let path = dir.join("summary.json");
+    let text = std::fs::read_to_string(&path).map_err(|source| AppError::Io {
+        path: path.clone(),
+        source,
+    })?;
+    let summary: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| AppError::BadData {
+            path: path.clone(),
+            message: format!("not a summary: {e}"),
+        })?;
+    upright::experiment::plots::plot_experiment(&spec, &summary, dir)?;
+    println!(
+        "wrote the plots of {} into {}",
+        scenario.display(),
+        dir.display()
     );
     Ok(ExitCode::SUCCESS)
 }

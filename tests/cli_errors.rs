@@ -241,3 +241,29 @@ fn phase_spread_out_of_range_is_refused() {
         "{l}"
     );
 }
+
+#[test]
+fn plot_experiment_redraws_from_a_summary_and_names_a_missing_one() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let scenario = repo().join("scenarios/forewarn.ron");
+    let s = scenario.to_str().expect("utf-8 path");
+    // No summary.json: the error names the file.
+    let out = upright(&["plot", "experiment", s, "."], dir.path());
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("summary.json"), "{stderr}");
+    // The committed full run's summary redraws its figure.
+    std::fs::copy(
+        repo().join("results/forewarn/summary.json"),
+        dir.path().join("summary.json"),
+    )
+    .expect("copy");
+    let out = upright(&["plot", "experiment", s, "."], dir.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let png = std::fs::read(dir.path().join("forewarn.png")).expect("forewarn.png");
+    assert!(png.starts_with(b"\x89PNG"), "not a PNG");
+}

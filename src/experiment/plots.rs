@@ -146,6 +146,11 @@ fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
     Ok(())
 }
 
+/// Floor of the forewarn plot's false-alarm axis, %: below one alarm in the 25,000
+/// undisturbed ticks of `forewarn.ron`'s five minutes (0.004%), where a rate of zero
+/// is drawn.
+const ZERO_RATE_PCT: f64 = 0.001;
+
 fn plot_forewarn(summary: &Value, out: &Path) -> Result<(), AppError> {
     let Some(curves) = summary.get("curves").and_then(Value::as_object) else {
         return Ok(());
@@ -165,26 +170,41 @@ fn plot_forewarn(summary: &Value, out: &Path) -> Result<(), AppError> {
         }
         series.push((name.clone(), pts));
     }
+    // False alarms on a log axis, where the low-false-alarm settings are told
+    // apart; a rate of zero is drawn at the axis floor as a hollow circle.
     let root = BitMapBackend::new(out, (1000, 650)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err(out))?;
     let mut chart = ChartBuilder::on(&root)
         .caption("Forewarn time against false alarm rate", (FONT, 24))
         .margin(15)
         .x_label_area_size(45)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..xmax * 1.1, 0.0..ymax * 1.1)
+        .y_label_area_size(70)
+        .build_cartesian_2d(
+            0.0..xmax * 1.1,
+            (ZERO_RATE_PCT..(ymax * 2.0).max(ZERO_RATE_PCT * 10.0)).log_scale(),
+        )
         .map_err(draw_err(out))?;
     chart
         .configure_mesh()
         .x_desc("mean forewarn time [s]")
-        .y_desc("false alarm rate [%]")
+        .y_desc(format!(
+            "false alarm rate [%] (log; hollow: none, drawn at {ZERO_RATE_PCT}%)"
+        ))
+        .y_label_formatter(&|y| format!("{y}"))
         .label_style((FONT, 15))
         .draw()
         .map_err(draw_err(out))?;
     for (i, (name, pts)) in series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
+        let style = |p: &(f64, f64)| {
+            if p.1 > 0.0 {
+                Circle::new(*p, 5, color.filled())
+            } else {
+                Circle::new((p.0, ZERO_RATE_PCT), 5, color.stroke_width(2))
+            }
+        };
         chart
-            .draw_series(pts.iter().map(|&p| Circle::new(p, 5, color.filled())))
+            .draw_series(pts.iter().map(style))
             .map_err(draw_err(out))?
             .label(name.clone())
             .legend(move |(x, y)| Circle::new((x + 10, y), 5, color.filled()));

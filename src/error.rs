@@ -27,6 +27,9 @@ pub enum AppError {
         /// What is wrong (row, column, value).
         message: String,
     },
+    /// Standard output is closed (a pipe whose reader ended) or full.
+    #[error("writing to standard output: {0}")]
+    Stdout(std::io::Error),
     /// Anything else, with its context.
     #[error("{0}")]
     Message(String),

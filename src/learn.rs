@@ -25,6 +25,13 @@ use upright_plugins::{AttitudeLearner, AttitudeModel, LearnReport, LearnerConfig
 
 use crate::error::AppError;
 
+/// Shortest gait test sequence, s (a few gait periods: no support speed is learned
+/// from less).
+pub const MIN_SEQUENCE_S: f64 = 1.0;
+
+/// Longest gait test sequence, s (about 11.6 days of simulated walking).
+pub const MAX_SEQUENCE_S: f64 = 1e6;
+
 /// The `learn` section of a learning scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -46,7 +53,12 @@ impl Default for LearnSpec {
 
 impl Validate for LearnSpec {
     fn validate(&self) -> Result<(), FieldError> {
-        check::positive("sequence_s", self.sequence_s)?;
+        check::in_range(
+            "sequence_s",
+            self.sequence_s,
+            MIN_SEQUENCE_S,
+            MAX_SEQUENCE_S,
+        )?;
         self.learner.validate()
     }
 }
@@ -119,6 +131,12 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
         s.seed = seed;
     }
     if let Some(d) = opts.sequence_s {
+        if !(MIN_SEQUENCE_S..=MAX_SEQUENCE_S).contains(&d) {
+            return Err(AppError::Message(format!(
+                "--duration = {d}: the gait test sequence's length must be a number of \
+                 seconds in [{MIN_SEQUENCE_S}, {MAX_SEQUENCE_S:.0e}]"
+            )));
+        }
         spec.sequence_s = d;
     }
     if s.command.is_empty() {

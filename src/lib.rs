@@ -70,11 +70,26 @@ pub fn run_scenario_from_args() -> Result<bool, AppError> {
                 ..Default::default()
             },
         )?;
-        println!("{}", experiment::report::format_experiment(&o));
+        let text = format!("{}\n", experiment::report::format_experiment(&o));
+        write_stdout(&text)?;
     } else {
         let o = single_run::run_single(&s, &single_run::RunOptions::default())?;
-        print!("{}", single_run::format_summary(&o.summary));
-        println!("  wrote {}", o.out_dir.display());
+        let text = format!(
+            "{}  wrote {}\n",
+            single_run::format_summary(&o.summary),
+            o.out_dir.display()
+        );
+        write_stdout(&text)?;
     }
     Ok(true)
+}
+
+/// Writes `text` to standard output; a closed or full stdout is
+/// [`AppError::Stdout`], not a panic.
+fn write_stdout(text: &str) -> Result<(), AppError> {
+    use std::io::Write as _;
+    let mut o = std::io::stdout().lock();
+    o.write_all(text.as_bytes())
+        .and_then(|()| o.flush())
+        .map_err(AppError::Stdout)
 }

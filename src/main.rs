@@ -54,7 +54,8 @@ enum Command {
         /// Experiments: run the small version (for CI and trying it out).
         #[arg(long)]
         quick: bool,
-        /// Experiments: worker threads (default: all cores).
+        /// Experiments: worker threads (default, and 0: all cores; more than the cores
+        /// are capped to them).
         #[arg(long)]
         threads: Option<usize>,
         /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
@@ -163,6 +164,27 @@ enum PlotCommand {
     },
 }
 
+/// Exit status when standard output cannot be written (74, `EX_IOERR`).
+const STDOUT_FAILED: u8 = 74;
+
+/// `println!` that returns `AppError::Stdout` from the enclosing function instead of
+/// panicking when standard output is closed or full.
+macro_rules! outln {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        writeln!(std::io::stdout().lock(), $($arg)*).map_err(AppError::Stdout)?;
+    }};
+}
+
+/// `print!` that returns `AppError::Stdout` instead of panicking (see [`outln`]).
+macro_rules! out {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let mut o = std::io::stdout().lock();
+        write!(o, $($arg)*).and_then(|()| o.flush()).map_err(AppError::Stdout)?;
+    }};
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
@@ -223,15 +245,23 @@ fn main() -> ExitCode {
                     cycles,
                     seed: 1,
                 };
-                upright::plot::model_plot::plot_model(&opts).map(|(a, b)| {
-                    println!("wrote {} and {}", a.display(), b.display());
-                    ExitCode::SUCCESS
+                upright::plot::model_plot::plot_model(&opts).and_then(|(a, b)| {
+                    outln!("wrote {} and {}", a.display(), b.display());
+                    Ok(ExitCode::SUCCESS)
                 })
             }
         },
     };
     match result {
         Ok(code) => code,
+        // A reader that went away (`upright list | head`) ends the command quietly.
+        Err(AppError::Stdout(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+            ExitCode::from(STDOUT_FAILED)
+        }
+        Err(e @ AppError::Stdout(_)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(STDOUT_FAILED)
+        }
         Err(e) => {
             eprintln!("error: {e}");
             ExitCode::from(2)
@@ -242,17 +272,17 @@ fn main() -> ExitCode {
 fn cmd_list(configs: bool) -> Result<ExitCode, AppError> {
     let reg = registry()?;
     for kind in PluginKind::ALL {
-        println!("{kind} plugins:");
+        outln!("{kind} plugins:");
         for e in reg.entries().iter().filter(|e| e.kind == kind) {
             let oracle = if e.oracle {
                 " [oracle: reads ground truth]"
             } else {
                 ""
             };
-            println!("  {:<22} {}{oracle}", e.name, e.description);
+            outln!("  {:<22} {}{oracle}", e.name, e.description);
             if configs {
                 for line in (e.default_config)().lines() {
-                    println!("      {line}");
+                    outln!("      {line}");
                 }
             }
         }
@@ -273,7 +303,7 @@ fn cmd_check(files: &[PathBuf]) -> Result<ExitCode, AppError> {
                 upright::experiment::check_experiment(&s)
             });
         match result {
-            Ok(()) => println!("ok: {}", f.display()),
+            Ok(()) => outln!("ok: {}", f.display()),
             Err(e) => {
                 failed += 1;
                 eprintln!("error: {e}");
@@ -339,7 +369,7 @@ fn cmd_run(
             no_shortcuts,
         };
         let o = run_experiment(&s, &opts)?;
-        println!("{}", format_experiment(&o));
+        outln!("{}", format_experiment(&o));
         return Ok(ExitCode::SUCCESS);
     }
     let opts = RunOptions {
@@ -348,8 +378,8 @@ fn cmd_run(
         progress: true,
     };
     let result = run_single(&s, &opts)?;
-    print!("{}", format_summary(&result.summary));
-    println!("  wrote {}", result.out_dir.display());
+    out!("{}", format_summary(&result.summary));
+    outln!("  wrote {}", result.out_dir.display());
     Ok(ExitCode::SUCCESS)
 }
 
@@ -370,7 +400,7 @@ fn cmd_learn(
     };
     let o = upright::learn::learn(&s, &opts)?;
     let r = &o.report;
-    println!(
+    outln!(
         "learned {} support models from {} of {} gait periods ({} mirrored) in {:.1} s simulated, {:.1} s wall; learner state {} kB",
         r.models.len(),
         r.periods_used,
@@ -381,37 +411,43 @@ fn cmd_learn(
         o.learner_bytes / 1024
     );
     for (reason, n) in r.skipped.iter().filter(|(_, n)| *n > 0) {
-        println!("  skipped {n} period(s): {reason}");
+        outln!("  skipped {n} period(s): {reason}");
     }
     let meta = &o.model.learning;
     if r.unsteady_periods > 0 {
-        println!(
+        outln!(
             "  not learned {} clean period(s): speed not held for {} periods (tolerance {})",
-            r.unsteady_periods, meta.steady_periods, meta.steady_tolerance
+            r.unsteady_periods,
+            meta.steady_periods,
+            meta.steady_tolerance
         );
     }
     if meta.cases_aligned {
-        println!(
+        outln!(
             "  case alignment mirrored {} support model(s) into the common case",
             meta.realigned_models
         );
     }
     let low: Vec<_> = r.insufficient().collect();
     if !low.is_empty() {
-        println!(
+        outln!(
             "  {} support model(s) got less than {} periods' weight:",
             low.len(),
             r.min_weight
         );
         for m in low {
-            println!(
+            outln!(
                 "    ({:+.2}, {:+.2}, {:+.2}): weight {:.1}, {} periods",
-                m.speed[0], m.speed[1], m.speed[2], m.weight, m.periods
+                m.speed[0],
+                m.speed[1],
+                m.speed[2],
+                m.weight,
+                m.periods
             );
         }
     }
     let size = std::fs::metadata(&o.path).map(|m| m.len()).unwrap_or(0);
-    println!("wrote {} ({} kB)", o.path.display(), size / 1024);
+    outln!("wrote {} ({} kB)", o.path.display(), size / 1024);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -427,7 +463,7 @@ fn cmd_merge(
         s.seed = seed;
     }
     let summary = merge(&s, dirs, out, quick)?;
-    println!(
+    outln!(
         "merged {} trials of {} into {}",
         summary["trials"],
         s.name,
@@ -450,7 +486,7 @@ fn cmd_plot_experiment(scenario: &Path, dir: &Path, quick: bool) -> Result<ExitC
             message: format!("not a summary: {e}"),
         })?;
     upright::experiment::plots::plot_experiment(&spec, &summary, dir)?;
-    println!(
+    outln!(
         "wrote the plots of {} into {}",
         scenario.display(),
         dir.display()
@@ -463,6 +499,6 @@ fn cmd_plot_run(dirs: &[PathBuf], out: Option<PathBuf>) -> Result<ExitCode, AppE
     let out = out.unwrap_or_else(|| dirs[0].join("run.png"));
     let runs: Vec<_> = loaded.iter().map(|l| l.as_plot()).collect();
     upright::plot::run_plot::plot_runs(&runs, &out)?;
-    println!("wrote {}", out.display());
+    outln!("wrote {}", out.display());
     Ok(ExitCode::SUCCESS)
 }

@@ -37,6 +37,10 @@ pub fn default_out_dir(scenario: &Scenario) -> PathBuf {
     Path::new("out").join(&scenario.name)
 }
 
+/// Most memory a single run may record its signals in, bytes (4 GB: 8 bytes per
+/// signal and tick; at Jupp's 12 ms tick and about 90 signals, some 18 hours).
+pub const MAX_RECORDED_BYTES: f64 = 4e9;
+
 /// Runs a scenario once and writes its outputs.
 ///
 /// # Errors
@@ -49,6 +53,22 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
     let registry = crate::registry()?;
     let mut run = Run::from_scenario(&scenario, registry)?;
     let ticks = scenario.ticks();
+    // The run records every signal of every tick in memory (for signals.csv, the
+    // summary and the plot): refuse up front what would not fit.
+    let width =
+        1 + run.pipeline().layout().names().len() + upright_core::recorder::TRUTH_COLUMNS.len();
+    let bytes = (ticks as f64 + 1.0) * width as f64 * 8.0;
+    if bytes > MAX_RECORDED_BYTES {
+        return Err(AppError::Message(format!(
+            "{}: duration = {} s at control_dt = {} s records {} ticks × {width} signals =              {:.1} GB in memory; at most {:.0} GB: shorten the duration",
+            scenario.file.display(),
+            scenario.duration,
+            scenario.control_dt,
+            ticks + 1,
+            bytes / 1e9,
+            MAX_RECORDED_BYTES / 1e9
+        )));
+    }
     run.record(ticks as usize + 1);
     let bar = if opts.progress {
         let b = ProgressBar::new(ticks);

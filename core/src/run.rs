@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 
 use crate::command::MotionCommand;
 use crate::disturbance::{Disturbance, Push};
-use crate::error::{CoreError, RobotError, ScenarioError};
+use crate::error::{CoreError, PluginError, RobotError, ScenarioError};
 use crate::pipeline::Pipeline;
 use crate::recorder::TimeSeries;
 use crate::registry::{BuildContext, Built, PluginKind, Registry};
@@ -168,6 +168,21 @@ impl Run {
         );
         run.end_tick = scenario.ticks();
         run.pushes = pushes;
+        // Checked here too, not only when a scenario file is parsed: an experiment's
+        // conditions build their scenarios from parts.
+        if let Some(f) = &scenario.forced_reflex
+            && !scenario.reflexes.iter().any(|r| r.id == f.reflex)
+        {
+            let ids: Vec<&str> = scenario.reflexes.iter().map(|r| r.id.as_str()).collect();
+            return Err(CoreError::Plugin(PluginError::new(
+                "forced_reflex",
+                format!(
+                    "reflex = {:?}: no reflex with that id; reflexes: [{}]",
+                    f.reflex,
+                    ids.join(", ")
+                ),
+            )));
+        }
         run.forced = scenario.forced_reflex.clone();
         Ok(run)
     }
@@ -543,7 +558,7 @@ fn crossed(prev: f64, cur: f64, target: f64) -> bool {
     to_target > 0.0 && to_target <= step
 }
 
-fn locate_plugin_error(scenario: &Scenario, e: crate::error::PluginError) -> CoreError {
+fn locate_plugin_error(scenario: &Scenario, e: PluginError) -> CoreError {
     let spec = std::iter::once(&scenario.robot)
         .chain(&scenario.sensors)
         .chain(&scenario.indicators)

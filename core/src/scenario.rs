@@ -646,8 +646,19 @@ pub fn plugin_specs(
 impl Validate for Scenario {
     fn validate(&self) -> Result<(), FieldError> {
         check::positive("duration", self.duration)?;
-        check::positive("control_dt", self.control_dt)?;
-        check::positive("physics_dt", self.physics_dt)?;
+        check::in_range("control_dt", self.control_dt, MIN_CONTROL_DT, 1.0)?;
+        check::in_range("physics_dt", self.physics_dt, MIN_PHYSICS_DT, 1.0)?;
+        let ticks = self.duration / self.control_dt;
+        if ticks > MAX_TICKS {
+            return Err(FieldError::new(
+                "duration",
+                self.duration,
+                format!(
+                    "{ticks:.3e} control ticks of {} s; at most {MAX_TICKS:.0e}",
+                    self.control_dt
+                ),
+            ));
+        }
         let ratio = self.control_dt / self.physics_dt;
         if ratio < 1.0 - 1e-9 || (ratio - ratio.round()).abs() > 1e-6 {
             return Err(FieldError::new(
@@ -701,9 +712,24 @@ impl Validate for Scenario {
     }
 }
 
+/// Largest push impulse a scenario may ask for, N·s: about 300 times what fells a
+/// walking KidSize humanoid (0.2–0.5 N·s); beyond it a push is a numerical overflow
+/// of the simulation (rapier's forces are f32), not a push.
+pub const MAX_IMPULSE_NS: f64 = 100.0;
+
+/// Shortest control tick a scenario may have, s (0.1 ms: ten times faster than any
+/// humanoid's control loop; shorter ticks only make a run that cannot finish).
+pub const MIN_CONTROL_DT: f64 = 1e-4;
+
+/// Shortest physics step, s.
+pub const MIN_PHYSICS_DT: f64 = 1e-5;
+
+/// Most control ticks a run may have (about 4 months of simulated time at 12 ms).
+pub const MAX_TICKS: f64 = 1e9;
+
 fn validate_push(i: usize, p: &PushSpec) -> Result<(), FieldError> {
     let f = |name: &str| format!("disturbances[{i}].{name}");
-    check::non_negative(&f("impulse"), p.impulse)?;
+    check::in_range(&f("impulse"), p.impulse, 0.0, MAX_IMPULSE_NS)?;
     check::positive(&f("duration"), p.duration)?;
     match (p.at, p.after, p.phase) {
         (Some(at), None, None) => check::non_negative(&f("at"), at),

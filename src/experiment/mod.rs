@@ -124,6 +124,23 @@ pub fn check_experiment(scenario: &Scenario) -> Result<(), AppError> {
     Ok(())
 }
 
+/// Worker threads for `--threads`: the machine's cores for `None` or `0`, and at
+/// most that many (a sweep is bound by the CPU: more threads only add memory and
+/// switching; said once on stderr). Results do not depend on it.
+pub fn worker_threads(asked: Option<usize>) -> usize {
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    match asked {
+        None | Some(0) => cores,
+        Some(n) if n > cores => {
+            eprintln!(
+                "note: --threads {n} is more than this machine's {cores} cores; using {cores}"
+            );
+            cores
+        }
+        Some(n) => n,
+    }
+}
+
 /// The default output directory of an experiment.
 pub fn default_out_dir(scenario: &Scenario, quick: bool) -> PathBuf {
     let name = if quick {
@@ -204,7 +221,7 @@ pub fn run_experiment(
         .collect();
 
     let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(opts.threads.unwrap_or(0))
+        .num_threads(worker_threads(opts.threads))
         .build()
         .map_err(|e| AppError::Message(format!("cannot start worker threads: {e}")))?;
 

@@ -17,6 +17,7 @@
 //! )
 //! ```
 
+use std::f64::consts::TAU;
 use std::path::Path;
 
 use ron::value::RawValue;
@@ -98,15 +99,36 @@ pub enum Impulses {
     },
 }
 
+/// Most impulse levels a sweep may have (a `Range` with more is refused: each level
+/// multiplies the trials by points × phases × repetitions × conditions × speeds).
+pub const MAX_IMPULSE_LEVELS: usize = 10_000;
+
+/// Largest push impulse a sweep may ask for, N·s (the scenario's bound).
+pub use upright_core::scenario::MAX_IMPULSE_NS;
+
 impl Impulses {
-    /// The values.
+    /// The number of levels of a `Range`, `None` if its bounds or step are not
+    /// finite, the step is not positive, or there are more than
+    /// [`MAX_IMPULSE_LEVELS`].
+    fn range_levels(from: f64, to: f64, step: f64) -> Option<usize> {
+        if !(from.is_finite() && to.is_finite() && step.is_finite() && step > 0.0) {
+            return None;
+        }
+        let n = ((to - from) / step + 1e-9).floor();
+        if !n.is_finite() || n >= MAX_IMPULSE_LEVELS as f64 {
+            return None;
+        }
+        Some(if n < 0.0 { 0 } else { n as usize + 1 })
+    }
+
+    /// The values (none for a `Range` that [`Validate`] refuses).
     pub fn values(&self) -> Vec<f64> {
         match self {
             Self::List(v) => v.clone(),
-            Self::Range { from, to, step } => {
-                let n = ((to - from) / step + 1e-9).floor() as usize;
-                (0..=n).map(|i| from + i as f64 * step).collect()
-            }
+            Self::Range { from, to, step } => match Self::range_levels(*from, *to, *step) {
+                Some(n) => (0..n).map(|i| from + i as f64 * step).collect(),
+                None => Vec::new(),
+            },
         }
     }
 }
@@ -618,15 +640,34 @@ impl Validate for ExperimentSpec {
                     "give at least one push point and one phase",
                 ));
             }
+            if let Impulses::Range { from, to, step } = p.impulses {
+                check::positive("impulses.step", step)?;
+                check::non_negative("impulses.from", from)?;
+                check::non_negative("impulses.to", to)?;
+                let n = ((to - from) / step).floor() + 1.0;
+                if n > MAX_IMPULSE_LEVELS as f64 {
+                    return Err(FieldError::new(
+                        "impulses",
+                        &p.impulses,
+                        format!(
+                            "{n:.3e} impulse levels; at most {MAX_IMPULSE_LEVELS} (raise `step`)"
+                        ),
+                    ));
+                }
+            }
             let imp = p.impulses.values();
             if imp.is_empty() {
                 return Err(FieldError::new("impulses", &p.impulses, "no impulse level"));
             }
-            if let Impulses::Range { step, .. } = p.impulses {
-                check::positive("step", step)?;
-            }
             for v in imp {
-                check::non_negative("impulses", v)?;
+                check::in_range("impulses", v, 0.0, MAX_IMPULSE_NS)?;
+            }
+            for (i, ph) in p.phases.iter().enumerate() {
+                if let SupportPhase::Phase(theta) = ph {
+                    // Any finite angle is a gait phase (modulo 2π); beyond one turn
+                    // either way it is more likely a slip of the unit.
+                    check::in_range(&format!("phases[{i}]"), *theta, -TAU, TAU)?;
+                }
             }
             check::positive("duration", p.duration)?;
             check::in_range(
@@ -659,6 +700,16 @@ impl Validate for ExperimentSpec {
         }
         if let Some(s) = self.held_end {
             check::positive("held_end", s)?;
+        }
+        // Condition names key the result rows: two of one name would merge.
+        for (i, c) in self.conditions.iter().enumerate() {
+            if let Some(j) = self.conditions[..i].iter().position(|d| d.name == c.name) {
+                return Err(FieldError::new(
+                    format!("conditions[{i}].name"),
+                    &c.name,
+                    format!("conditions[{j}] has this name too; condition names must be unique"),
+                ));
+            }
         }
         if let Some(b) = &self.baseline
             && !self.conditions.iter().any(|c| &c.name == b)

@@ -1,0 +1,136 @@
+//! Bad experiment sections are refused by `upright check` with the field and the
+//! value, never a panic or an allocation that aborts, and never a sweep that runs and
+//! reports a silently wrong figure.
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+fn upright(args: &[&str], dir: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_upright"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run upright")
+}
+
+/// A Falls experiment on the physics-free double with `pushes` and `conditions`.
+fn scenario(pushes: &str, conditions: &str) -> String {
+    format!(
+        r#"Scenario(
+    name: "bad",
+    robot: (type: "synthetic"),
+    sensors: [(id: "fusion", type: "attitude_fusion")],
+    indicators: [(id: "tilt", type: "tilt_threshold")],
+    reflexes: [(id: "slow", type: "slow_down", config: (indicator: "tilt"))],
+    duration: 10.0,
+    experiment: (
+        kind: Falls,
+        conditions: {conditions},
+        speeds: [(0.5, 0.0, 0.0)],
+        pushes: {pushes},
+        repetitions: 1,
+        warmup: 2.0,
+        trial_duration: 2.0,
+    ),
+)"#
+    )
+}
+
+const PUSHES: &str = r#"(points: ["trunk_front"], impulses: List([0.3]), phases: [Double])"#;
+const CONDITIONS: &str = r#"[(name: "none", reflexes: []), (name: "slow")]"#;
+
+/// `upright check` on the text: (exit status, stderr).
+fn check(text: &str) -> (i32, String) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join("s.ron"), text).expect("write");
+    let out = upright(&["check", "s.ron"], dir.path());
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+fn refused(text: &str, says: &[&str]) {
+    let (status, err) = check(text);
+    assert_eq!(status, 1, "not refused (status {status}): {err}");
+    assert!(err.contains("s.ron"), "the file is not named: {err}");
+    for s in says {
+        assert!(err.contains(s), "{s:?} missing in: {err}");
+    }
+}
+
+#[test]
+fn the_base_scenario_passes() {
+    let (status, err) = check(&scenario(PUSHES, CONDITIONS));
+    assert_eq!(status, 0, "{err}");
+}
+
+#[test]
+fn impulse_ranges_without_a_positive_step_or_with_too_many_levels_are_refused() {
+    let p = |r: &str| format!(r#"(points: ["trunk_front"], impulses: {r}, phases: [Double])"#);
+    refused(
+        &scenario(&p("Range(from: 0.05, to: 0.9, step: 0.0)"), CONDITIONS),
+        &["impulses.step", "0"],
+    );
+    refused(
+        &scenario(&p("Range(from: 0.05, to: 0.9, step: -0.1)"), CONDITIONS),
+        &["impulses.step"],
+    );
+    refused(
+        &scenario(&p("Range(from: 0.05, to: 0.9, step: 1e-12)"), CONDITIONS),
+        &["impulse levels", "10000"],
+    );
+    refused(
+        &scenario(&p("Range(from: 0.9, to: 0.05, step: 0.1)"), CONDITIONS),
+        &["no impulse level"],
+    );
+    refused(
+        &scenario(&p("Range(from: 0.1, to: inf, step: 0.1)"), CONDITIONS),
+        &["impulses.to"],
+    );
+}
+
+#[test]
+fn absurd_impulses_and_non_finite_phases_are_refused() {
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front"], impulses: List([0.3, 1e24]), phases: [Double])"#,
+            CONDITIONS,
+        ),
+        &["impulses", "1e24"],
+    );
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front"], impulses: List([0.3]), phases: [Phase(NaN)])"#,
+            CONDITIONS,
+        ),
+        &["phases[0]", "NaN"],
+    );
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front"], impulses: List([0.3]), phases: [Phase(7.0)])"#,
+            CONDITIONS,
+        ),
+        &["phases[0]"],
+    );
+}
+
+#[test]
+fn duplicate_condition_names_are_refused() {
+    refused(
+        &scenario(PUSHES, r#"[(name: "a", reflexes: []), (name: "a")]"#),
+        &["conditions[1].name", "unique"],
+    );
+}
+
+#[test]
+fn a_forced_reflex_of_a_condition_must_exist() {
+    refused(
+        &scenario(
+            PUSHES,
+            r#"[(name: "none", reflexes: []),
+                (name: "forced", forced_reflex: (reflex: "stop", before: 0.1))]"#,
+        ),
+        &["forced_reflex", "\"stop\"", "slow"],
+    );
+}

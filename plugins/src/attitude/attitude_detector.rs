@@ -30,9 +30,11 @@
 //! A tick without a usable attitude (no estimate, NaN/∞, NaN phase) gives no evidence:
 //! τ decays with γ and `input_fault` is set.
 //!
-//! **Tilt offset** *(not in the paper; off by default)*. An accelerometer's bias
-//! wanders (Jupp's simulated one by a random walk of 0.2 mg/√s, 0.57° of tilt after
-//! 40 minutes), so the tilts measured long after learning sit off the model means by
+//! **Tilt offset** *(not in the paper; off in `DetectorParams::default()`, on in the
+//! `attitude` indicator's default config: `tilt_offset_time_constant` 30 s)*. An
+//! accelerometer's bias wanders (Jupp's simulated one by a random walk of 0.2 mg/√s,
+//! 0.57° of tilt after 40 minutes), so the tilts measured long after learning sit off
+//! the model means by
 //! an offset that no gait period explains. With `tilt_offset_gain` k > 0 (k = dt / T)
 //! the detector keeps per tilt `o ← o + k (x − μ(Θ) − o)`, updated only in ticks
 //! where the periodic model applies and the previous τ was below 0.5 (a push is not

@@ -15,19 +15,18 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
-use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot};
 use upright_core::{
-    Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError, RobotInfo,
-    SoleGeometry, Wall,
+    Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError, RobotInfo, Wall,
 };
 
 use crate::error::RobotsError;
 use crate::foot_sensors::{ContactSum, contact_sum, foot_reading};
-use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams, StepGeometry};
+use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams};
 use crate::ground_truth::{attitude, convex_hull, sole_support_part};
 use crate::imu_model::ImuModel;
-use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
-use crate::kinematics::{JuppKinematics, KinematicTree};
+use crate::jupp_build as build;
+use crate::jupp_description::JuppDescription;
+use crate::kinematics::KinematicTree;
 use crate::leg_ik::LegKinematics;
 use crate::physics_world::PhysicsWorld3;
 use crate::push::ActivePush;
@@ -79,8 +78,10 @@ impl Default for JuppOptions {
     }
 }
 
+/// What a collider is part of, for the ground contacts: a sole, a limb, or a part
+/// whose ground contact is a fall.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Part {
+pub(crate) enum Part {
     Sole,
     Limb,
     Fall,
@@ -176,15 +177,6 @@ fn rv(v: &Vector3<f64>) -> Vector {
     Vector::new(v.x as Real, v.y as Real, v.z as Real)
 }
 
-/// The leg geometry the gait places targeted steps with: hip–ankle length and the hip
-/// points' lateral positions in the pelvis frame.
-fn step_geometry(legs: &LegKinematics) -> StepGeometry {
-    StepGeometry {
-        leg_length: 0.5 * (legs.legs[0].length() + legs.legs[1].length()),
-        hip_y: [legs.legs[0].hip.y, legs.legs[1].hip.y],
-    }
-}
-
 /// Gait posture → joint goals (readings order).
 fn posture_goals(sh: &Shared, out: &GaitOutput, goals: &mut [f64]) {
     for side in 0..2 {
@@ -215,79 +207,26 @@ impl JuppRobot {
         let urdf = crate::jupp_description::parse_urdf(urdf_text, urdf_file)?;
         let tree = KinematicTree::new(&urdf, &desc, urdf_file)?;
         let legs = LegKinematics::new(&tree, &desc, urdf_file)?;
-        let idx = |role: JointRole| {
-            desc.joint_index(role).ok_or_else(|| {
-                RobotsError::field(
-                    "description",
-                    "joints",
-                    format!("no joint with role {role:?}"),
-                )
-            })
-        };
-        let lj = [
-            LegJoint::HipYaw,
-            LegJoint::HipRoll,
-            LegJoint::HipPitch,
-            LegJoint::Knee,
-            LegJoint::AnklePitch,
-            LegJoint::AnkleRoll,
-        ];
-        let aj = [
-            ArmJoint::ShoulderPitch,
-            ArmJoint::ShoulderRoll,
-            ArmJoint::Elbow,
-        ];
-        let mut leg_idx = [[0; 6]; 2];
-        let mut arm_idx = [[0; 3]; 2];
-        for k in 0..6 {
-            leg_idx[0][k] = idx(JointRole::LeftLeg(lj[k]))?;
-            leg_idx[1][k] = idx(JointRole::RightLeg(lj[k]))?;
-        }
-        for k in 0..3 {
-            arm_idx[0][k] = idx(JointRole::LeftArm(aj[k]))?;
-            arm_idx[1][k] = idx(JointRole::RightArm(aj[k]))?;
-        }
-        let trunk_idx = idx(JointRole::TrunkPitch)?;
+        let build::JointIndices {
+            leg: leg_idx,
+            arm: arm_idx,
+            trunk: trunk_idx,
+        } = build::joint_indices(&desc)?;
         let specs: Vec<ServoSpec> = desc.joints.iter().map(|j| desc.servo(j.role)).collect();
         let n = desc.joints.len();
 
         // Initial posture and the height that puts the soles on the ground.
         let mut gait = GaitEngine::new(desc.gait);
-        gait.set_geometry(step_geometry(&legs));
+        gait.set_geometry(build::step_geometry(&legs));
         let out = gait.posture();
-        let mut goals = vec![0.0; n];
-        {
-            // A temporary Shared-less computation of the goals.
-            for side in 0..2 {
-                let q = legs.leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
-                for k in 0..6 {
-                    goals[leg_idx[side][k]] = q[k];
-                }
-                for k in 0..3 {
-                    goals[arm_idx[side][k]] = out.arms[side][k];
-                }
-            }
-            goals[trunk_idx] = out.trunk_joint;
-        }
+        let goals = build::standing_goals(&legs, &out, &leg_idx, &arm_idx, trunk_idx, n);
         let mut poses = Vec::new();
         tree.link_poses(&goals, &mut poses);
         let trunk_rot = UnitQuaternion::from_euler_angles(0.0, out.lean, 0.0);
-        let (sl, sw) = desc.sole_size;
-        let mut min_z = f64::INFINITY;
-        for f in tree.feet {
-            let sole = poses[f] * tree.sole_offset;
-            for (x, y) in [
-                (sl / 2.0, sw / 2.0),
-                (-sl / 2.0, sw / 2.0),
-                (sl / 2.0, -sw / 2.0),
-                (-sl / 2.0, -sw / 2.0),
-            ] {
-                let p = trunk_rot * (sole * Point3::new(x, y, 0.0));
-                min_z = min_z.min(p.z);
-            }
-        }
-        let stand_height = -min_z + 0.0005;
+        let stand_height = build::stand_height(&tree, &desc, &poses, trunk_rot);
 
+        // The physics world: the ground, then the robot's bodies, colliders and
+        // joints (in this order: the rapier handles follow it).
         let dt = opts.physics_dt;
         desc.leg_servo
             .check_step("robot description", "leg_servo", dt)?;
@@ -295,218 +234,34 @@ impl JuppRobot {
             .check_step("robot description", "arm_servo", dt)?;
         let mut world = PhysicsWorld3::new(dt, opts.solver_iterations, opts.pgs_iterations);
         let mu = desc.sole_friction as Real;
-        let ground_half = opts.ground_half_size;
-        if !(ground_half.is_finite() && ground_half >= 1.0) {
-            return Err(RobotsError::field(
-                "JuppOptions",
-                "ground_half_size",
-                format!("must be a number of at least 1 m, got {ground_half}"),
-            ));
-        }
-        let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
-        let ground = world.colliders.insert_with_parent(
-            ColliderBuilder::cuboid(ground_half as Real, ground_half as Real, 0.5)
-                .translation(Vector::new(0.0, 0.0, -0.5))
-                .friction(mu),
-            ground_body,
-            &mut world.bodies,
-        );
-        let shift = Pose::from_parts(
-            Vector::new(0.0, 0.0, stand_height as Real),
-            Rotation::from_rotation_y(out.lean as Real),
-        );
-        let options = UrdfLoaderOptions {
-            squeeze_empty_fixed_links: false,
-            enable_joint_collisions: false,
-            shift,
-            collider_blueprint: ColliderBuilder::default().density(0.0).friction(mu),
-            ..UrdfLoaderOptions::default()
-        };
-        let urdf_robot = UrdfRobot::from_robot(&urdf, options, std::path::Path::new("."));
-        let handles = urdf_robot.insert_using_multibody_joints(
-            &mut world.bodies,
-            &mut world.colliders,
-            &mut world.multibody_joints,
-            UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
-        );
-        let urdf_err = |m: String| RobotsError::Urdf {
-            file: urdf_file.to_string(),
-            message: m,
-        };
-        // URDF link index → body handle; tree links by name.
-        let body_of = |name: &str| -> Result<RigidBodyHandle, RobotsError> {
-            let i = urdf
-                .links
-                .iter()
-                .position(|l| l.name == name)
-                .ok_or_else(|| urdf_err(format!("link `{name}` not found")))?;
-            Ok(handles.links[i].body)
-        };
-        let link_bodies = tree
-            .links
-            .iter()
-            .map(|l| body_of(&l.name))
-            .collect::<Result<Vec<_>, _>>()?;
-        // A robot never sleeps: rapier would put a still (standing, crouched) robot's
-        // bodies to sleep, and changed motor targets do not wake them, so the robot
-        // would freeze in place when the gait resumes.
-        for &h in &link_bodies {
-            if let Some(b) = world.bodies.get_mut(h) {
-                *b.activation_mut() = RigidBodyActivation::cannot_sleep();
-            }
-        }
+        let (ground_body, ground) = build::insert_ground(&mut world, opts.ground_half_size, mu)?;
+        let handles = build::insert_urdf(&mut world, &urdf, stand_height, out.lean, mu);
+        let link_bodies = build::link_bodies(&mut world, &tree, &urdf, &handles, urdf_file)?;
         let trunk_body = link_bodies[0];
         let foot_bodies = [link_bodies[tree.feet[0]], link_bodies[tree.feet[1]]];
-        let first_collider = |b: RigidBodyHandle, what: &str| {
-            world
-                .bodies
-                .get(b)
-                .and_then(|rb| rb.colliders().first().copied())
-                .ok_or_else(|| urdf_err(format!("{what} has no collision shape")))
-        };
-        let soles = [
-            first_collider(foot_bodies[0], &desc.feet.0)?,
-            first_collider(foot_bodies[1], &desc.feet.1)?,
-        ];
-        let mut parts = Vec::new();
-        let mut leg_colliders: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
-        for (i, l) in tree.links.iter().enumerate() {
-            // The legs' colliders, for measuring how close the legs come to each
-            // other (the robot does not simulate leg-to-leg contact: see
-            // `legs_distance`).
-            if let Some(side) = leg_side(&tree, i)
-                && let Some(rb) = world.bodies.get(link_bodies[i])
-            {
-                leg_colliders[side].extend(rb.colliders().iter().copied());
-            }
-            let kind = if tree.feet.contains(&i) {
-                Part::Sole
-            } else if i == 0
-                || l.name.contains("pelvis")
-                || l.name.contains("arm")
-                || l.name.contains("shoulder")
-            {
-                Part::Fall
-            } else {
-                Part::Limb
-            };
-            if let Some(rb) = world.bodies.get(link_bodies[i]) {
-                for (k, c) in rb.colliders().iter().enumerate() {
-                    let kind = if kind == Part::Sole && k > 0 {
-                        Part::Limb
-                    } else {
-                        kind
-                    };
-                    parts.push((*c, kind));
-                }
-            }
-        }
-        let mb = world
-            .multibody_joints
-            .rigid_body_link(trunk_body)
-            .map(|l| l.multibody)
-            .ok_or_else(|| urdf_err("the trunk is not part of a multibody".into()))?;
-        // Multibody link id of each joint.
-        let mut joint_links = Vec::with_capacity(n);
-        for (i, j) in desc.joints.iter().enumerate() {
-            let child = &urdf
-                .joints
-                .iter()
-                .find(|u| u.name == j.name)
-                .ok_or_else(|| urdf_err(format!("joint `{}` (joints[{i}]) not found", j.name)))?
-                .child
-                .link;
-            let b = body_of(child)?;
-            let link = world
-                .multibody_joints
-                .rigid_body_link(b)
-                .ok_or_else(|| urdf_err(format!("joint `{}` is not a multibody joint", j.name)))?;
-            joint_links.push(link.id);
-        }
-        {
-            let mbody = world
-                .multibody_joints
-                .get_multibody_mut(mb)
-                .ok_or_else(|| urdf_err("multibody missing".into()))?;
-            // Initial joint angles.
-            let mut disp: Vec<Real> = vec![0.0; mbody.ndofs()];
-            for (i, &l) in joint_links.iter().enumerate() {
-                if let Some(link) = mbody.link(l) {
-                    disp[link.assembly_id()] = goals[i] as Real;
-                }
-            }
-            mbody.apply_displacements(&disp);
-            // No default damping: the root is free, the joints have the servo's.
-            mbody.damping_mut().fill(0.0);
-            for &l in &joint_links {
-                if let Some(link) = mbody.link(l) {
-                    let k = link.assembly_id();
-                    mbody.damping_mut()[k] = desc.joint_damping as Real;
-                }
-            }
-            for (i, &l) in joint_links.iter().enumerate() {
-                if let Some(link) = mbody.link_mut(l) {
-                    let s = &specs[i];
-                    let d = &mut link.joint.data;
-                    d.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
-                    d.set_motor(
-                        JointAxis::AngX,
-                        goals[i] as Real,
-                        0.0,
-                        s.stiffness as Real,
-                        s.motor_damping(opts.physics_dt) as Real,
-                    );
-                    d.set_motor_max_force(JointAxis::AngX, s.max_torque as Real);
-                }
-            }
-            mbody.forward_kinematics(&world.bodies, true);
-            mbody.update_rigid_bodies(&mut world.bodies, true);
-        }
-        let mut push_points = Vec::new();
-        for (i, p) in desc.push_points.iter().enumerate() {
-            let link = tree.link_index(&p.link).ok_or_else(|| {
-                RobotsError::field(
-                    "description",
-                    format!("push_points[{i}].link"),
-                    format!("link `{}` not in the URDF", p.link),
-                )
-            })?;
-            let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2).normalize();
-            push_points.push((link, Point3::new(p.point.0, p.point.1, p.point.2), d));
-        }
-        let (hx, hy) = desc.sole_size;
-        let kin = JuppKinematics::new(tree.clone());
-        let com0 = {
-            let c = tree.com_from_poses(&poses);
-            stand_height + (trunk_rot * c).z
-        };
-        let info = RobotInfo {
-            name: "jupp".into(),
-            model_key: desc.model_key.clone(),
-            joint_names: desc.joints.iter().map(|j| j.name.clone()).collect(),
-            push_points: desc.push_points.iter().map(|p| p.name.clone()).collect(),
-            has_foot_forces: opts.foot_sensors,
-            sole: Some(SoleGeometry {
-                length: hx,
-                width: hy,
-            }),
-            kinematics: Some(Arc::new(kin)),
-            max_speed: desc.gait.max_speed,
-            gait_frequency: desc.gait.frequency_hz,
-            com_height: com0,
-            stepping: desc.gait.step_limits(),
-        };
+        let soles = build::sole_colliders(&world, foot_bodies, &desc, urdf_file)?;
+        let (parts, leg_colliders) = build::collider_parts(&world, &tree, &link_bodies);
+        let mb = build::trunk_multibody(&world, trunk_body, urdf_file)?;
+        let joint_links = build::joint_links(&world, &desc, &urdf, &handles, urdf_file)?;
+        build::pose_multibody(
+            &mut world,
+            mb,
+            &joint_links,
+            &goals,
+            &specs,
+            desc.joint_damping,
+            opts.physics_dt,
+            urdf_file,
+        )?;
+
+        // Push points, the robot's info, sensors and servos.
+        let push_points = build::push_points(&desc, &tree)?;
+        let info = build::robot_info(&desc, &opts, &tree, &poses, stand_height, trunk_rot);
         let substeps = ((opts.control_dt / opts.physics_dt).round() as u32).max(1);
         let imu = ImuModel::new(desc.imu, opts.noise, opts.seed);
         let imu_pose = desc.imu_pose();
         let sole_offset = tree.sole_offset;
-        let servos = goals
-            .iter()
-            .map(|&g| ServoState {
-                setpoint: g,
-                setpoint_vel: 0.0,
-            })
-            .collect();
+        let servos = build::servo_states(&goals);
         let sh = Shared {
             desc,
             legs,
@@ -1102,28 +857,6 @@ impl Robot for JuppRobot {
     fn reseed(&mut self, seed: u64) {
         self.imu.reseed(seed);
     }
-}
-
-/// The leg (0 left, 1 right) link `i` of `tree` belongs to: a link on the chain
-/// from the trunk to one foot but not the other's (so the pelvis and trunk belong to
-/// neither), or a link below a foot; `None` for every other link.
-fn leg_side(tree: &KinematicTree, i: usize) -> Option<usize> {
-    let chain = |mut k: usize| {
-        let mut v = vec![k];
-        while let Some(p) = tree.links[k].parent {
-            v.push(p);
-            k = p;
-        }
-        v
-    };
-    let feet = [chain(tree.feet[0]), chain(tree.feet[1])];
-    for side in 0..2 {
-        if feet[side].contains(&i) && !feet[1 - side].contains(&i) {
-            return Some(side);
-        }
-    }
-    let up = chain(i);
-    (0..2).find(|&side| up.contains(&tree.feet[side]))
 }
 
 #[cfg(test)]

@@ -37,6 +37,7 @@ pub mod foot_sensors;
 pub mod gait_engine;
 pub mod ground_truth;
 pub mod imu_model;
+mod jupp_build;
 pub mod jupp_description;
 pub mod jupp_robot;
 pub mod kinematics;

@@ -1,0 +1,512 @@
+//! The parts of [`JuppRobot::new`](crate::jupp_robot::JuppRobot::new): the joint
+//! indices, the standing pose, the ground, the URDF's bodies, colliders and joints
+//! in the physics world, the servos, the push points and the robot's info.
+//!
+//! Each builder does what `new` did at its place, in the same order: the order in
+//! which bodies, colliders and joints go into the world (the rapier handles) is part
+//! of the simulation's determinism.
+
+use std::sync::Arc;
+
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use rapier3d::prelude::*;
+use rapier3d_urdf::urdf_rs;
+use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, UrdfRobotHandles};
+use upright_core::{RobotInfo, SoleGeometry};
+
+use crate::error::RobotsError;
+use crate::gait_engine::{GaitOutput, StepGeometry};
+use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
+use crate::jupp_robot::{JuppOptions, Part};
+use crate::kinematics::{JuppKinematics, KinematicTree};
+use crate::leg_ik::LegKinematics;
+use crate::physics_world::PhysicsWorld3;
+use crate::servo::{ServoSpec, ServoState};
+
+/// The handles of the URDF robot inserted with multibody joints.
+pub(crate) type UrdfHandles = UrdfRobotHandles<Option<MultibodyJointHandle>>;
+
+/// A push point: tree link index, point in the link frame, unit direction.
+pub(crate) type PushPoint = (usize, Point3<f64>, Vector3<f64>);
+
+/// The error for the URDF file `urdf_file` with message `m`.
+fn urdf_err(urdf_file: &str, m: String) -> RobotsError {
+    RobotsError::Urdf {
+        file: urdf_file.to_string(),
+        message: m,
+    }
+}
+
+/// The readings-order index of each joint by its role.
+pub(crate) struct JointIndices {
+    /// Leg joints `[left, right][hip yaw, hip roll, hip pitch, knee, ankle pitch,
+    /// ankle roll]`.
+    pub(crate) leg: [[usize; 6]; 2],
+    /// Arm joints `[left, right][shoulder pitch, shoulder roll, elbow]`.
+    pub(crate) arm: [[usize; 3]; 2],
+    /// The trunk pitch joint.
+    pub(crate) trunk: usize,
+}
+
+/// The readings-order index of each leg, arm and trunk joint of `desc`.
+pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, RobotsError> {
+    let idx = |role: JointRole| {
+        desc.joint_index(role).ok_or_else(|| {
+            RobotsError::field(
+                "description",
+                "joints",
+                format!("no joint with role {role:?}"),
+            )
+        })
+    };
+    let lj = [
+        LegJoint::HipYaw,
+        LegJoint::HipRoll,
+        LegJoint::HipPitch,
+        LegJoint::Knee,
+        LegJoint::AnklePitch,
+        LegJoint::AnkleRoll,
+    ];
+    let aj = [
+        ArmJoint::ShoulderPitch,
+        ArmJoint::ShoulderRoll,
+        ArmJoint::Elbow,
+    ];
+    let mut leg_idx = [[0; 6]; 2];
+    let mut arm_idx = [[0; 3]; 2];
+    for k in 0..6 {
+        leg_idx[0][k] = idx(JointRole::LeftLeg(lj[k]))?;
+        leg_idx[1][k] = idx(JointRole::RightLeg(lj[k]))?;
+    }
+    for k in 0..3 {
+        arm_idx[0][k] = idx(JointRole::LeftArm(aj[k]))?;
+        arm_idx[1][k] = idx(JointRole::RightArm(aj[k]))?;
+    }
+    let trunk_idx = idx(JointRole::TrunkPitch)?;
+    Ok(JointIndices {
+        leg: leg_idx,
+        arm: arm_idx,
+        trunk: trunk_idx,
+    })
+}
+
+/// The leg geometry the gait places targeted steps with: hip–ankle length and the hip
+/// points' lateral positions in the pelvis frame.
+pub(crate) fn step_geometry(legs: &LegKinematics) -> StepGeometry {
+    StepGeometry {
+        leg_length: 0.5 * (legs.legs[0].length() + legs.legs[1].length()),
+        hip_y: [legs.legs[0].hip.y, legs.legs[1].hip.y],
+    }
+}
+
+/// The `n` joint goals (readings order) of the gait posture `out`, before the
+/// robot's `Shared` exists.
+pub(crate) fn standing_goals(
+    legs: &LegKinematics,
+    out: &GaitOutput,
+    leg_idx: &[[usize; 6]; 2],
+    arm_idx: &[[usize; 3]; 2],
+    trunk_idx: usize,
+    n: usize,
+) -> Vec<f64> {
+    // The same as `posture_goals`, without a `Shared`.
+    let mut goals = vec![0.0; n];
+    for side in 0..2 {
+        let q = legs.leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
+        for k in 0..6 {
+            goals[leg_idx[side][k]] = q[k];
+        }
+        for k in 0..3 {
+            goals[arm_idx[side][k]] = out.arms[side][k];
+        }
+    }
+    goals[trunk_idx] = out.trunk_joint;
+    goals
+}
+
+/// The trunk height that puts the soles on the ground (the lowest sole corner
+/// 0.5 mm above it) with the links at `poses` and the trunk rotated by `trunk_rot`.
+pub(crate) fn stand_height(
+    tree: &KinematicTree,
+    desc: &JuppDescription,
+    poses: &[Isometry3<f64>],
+    trunk_rot: UnitQuaternion<f64>,
+) -> f64 {
+    let (sl, sw) = desc.sole_size;
+    let mut min_z = f64::INFINITY;
+    for f in tree.feet {
+        let sole = poses[f] * tree.sole_offset;
+        for (x, y) in [
+            (sl / 2.0, sw / 2.0),
+            (-sl / 2.0, sw / 2.0),
+            (sl / 2.0, -sw / 2.0),
+            (-sl / 2.0, -sw / 2.0),
+        ] {
+            let p = trunk_rot * (sole * Point3::new(x, y, 0.0));
+            min_z = min_z.min(p.z);
+        }
+    }
+    -min_z + 0.0005
+}
+
+/// Checks `ground_half` (half the ground tile's side, m) and inserts the fixed
+/// ground body and its collider with friction `mu`; returns their handles.
+pub(crate) fn insert_ground(
+    world: &mut PhysicsWorld3,
+    ground_half: f64,
+    mu: Real,
+) -> Result<(RigidBodyHandle, ColliderHandle), RobotsError> {
+    if !(ground_half.is_finite() && ground_half >= 1.0) {
+        return Err(RobotsError::field(
+            "JuppOptions",
+            "ground_half_size",
+            format!("must be a number of at least 1 m, got {ground_half}"),
+        ));
+    }
+    let ground_body = world.bodies.insert(RigidBodyBuilder::fixed());
+    let ground = world.colliders.insert_with_parent(
+        ColliderBuilder::cuboid(ground_half as Real, ground_half as Real, 0.5)
+            .translation(Vector::new(0.0, 0.0, -0.5))
+            .friction(mu),
+        ground_body,
+        &mut world.bodies,
+    );
+    Ok((ground_body, ground))
+}
+
+/// Inserts the URDF robot's bodies, colliders (friction `mu`) and multibody joints,
+/// the trunk at height `stand_height` pitched by `lean`; returns their handles.
+pub(crate) fn insert_urdf(
+    world: &mut PhysicsWorld3,
+    urdf: &urdf_rs::Robot,
+    stand_height: f64,
+    lean: f64,
+    mu: Real,
+) -> UrdfHandles {
+    let shift = Pose::from_parts(
+        Vector::new(0.0, 0.0, stand_height as Real),
+        Rotation::from_rotation_y(lean as Real),
+    );
+    let options = UrdfLoaderOptions {
+        squeeze_empty_fixed_links: false,
+        enable_joint_collisions: false,
+        shift,
+        collider_blueprint: ColliderBuilder::default().density(0.0).friction(mu),
+        ..UrdfLoaderOptions::default()
+    };
+    let urdf_robot = UrdfRobot::from_robot(urdf, options, std::path::Path::new("."));
+    urdf_robot.insert_using_multibody_joints(
+        &mut world.bodies,
+        &mut world.colliders,
+        &mut world.multibody_joints,
+        UrdfMultibodyOptions::DISABLE_SELF_CONTACTS,
+    )
+}
+
+/// The body handle of the URDF link named `name`.
+fn body_of(
+    urdf: &urdf_rs::Robot,
+    handles: &UrdfHandles,
+    urdf_file: &str,
+    name: &str,
+) -> Result<RigidBodyHandle, RobotsError> {
+    let i = urdf
+        .links
+        .iter()
+        .position(|l| l.name == name)
+        .ok_or_else(|| urdf_err(urdf_file, format!("link `{name}` not found")))?;
+    Ok(handles.links[i].body)
+}
+
+/// The body handle of each link of `tree` (tree order), every one set never to
+/// sleep.
+pub(crate) fn link_bodies(
+    world: &mut PhysicsWorld3,
+    tree: &KinematicTree,
+    urdf: &urdf_rs::Robot,
+    handles: &UrdfHandles,
+    urdf_file: &str,
+) -> Result<Vec<RigidBodyHandle>, RobotsError> {
+    // URDF link index → body handle; tree links by name.
+    let link_bodies = tree
+        .links
+        .iter()
+        .map(|l| body_of(urdf, handles, urdf_file, &l.name))
+        .collect::<Result<Vec<_>, _>>()?;
+    // A robot never sleeps: rapier would put a still (standing, crouched) robot's
+    // bodies to sleep, and changed motor targets do not wake them, so the robot
+    // would freeze in place when the gait resumes.
+    for &h in &link_bodies {
+        if let Some(b) = world.bodies.get_mut(h) {
+            *b.activation_mut() = RigidBodyActivation::cannot_sleep();
+        }
+    }
+    Ok(link_bodies)
+}
+
+/// The sole colliders `[left, right]`: the first collider of each foot body.
+pub(crate) fn sole_colliders(
+    world: &PhysicsWorld3,
+    foot_bodies: [RigidBodyHandle; 2],
+    desc: &JuppDescription,
+    urdf_file: &str,
+) -> Result<[ColliderHandle; 2], RobotsError> {
+    let first_collider = |b: RigidBodyHandle, what: &str| {
+        world
+            .bodies
+            .get(b)
+            .and_then(|rb| rb.colliders().first().copied())
+            .ok_or_else(|| urdf_err(urdf_file, format!("{what} has no collision shape")))
+    };
+    Ok([
+        first_collider(foot_bodies[0], &desc.feet.0)?,
+        first_collider(foot_bodies[1], &desc.feet.1)?,
+    ])
+}
+
+/// Every collider of the robot with the part it belongs to (sole, limb, or a part
+/// whose ground contact is a fall), and the colliders of the left `[0]` and right
+/// `[1]` leg.
+pub(crate) fn collider_parts(
+    world: &PhysicsWorld3,
+    tree: &KinematicTree,
+    link_bodies: &[RigidBodyHandle],
+) -> (Vec<(ColliderHandle, Part)>, [Vec<ColliderHandle>; 2]) {
+    let mut parts = Vec::new();
+    let mut leg_colliders: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
+    for (i, l) in tree.links.iter().enumerate() {
+        // The legs' colliders, for measuring how close the legs come to each
+        // other (the robot does not simulate leg-to-leg contact: see
+        // `legs_distance`).
+        if let Some(side) = leg_side(tree, i)
+            && let Some(rb) = world.bodies.get(link_bodies[i])
+        {
+            leg_colliders[side].extend(rb.colliders().iter().copied());
+        }
+        let kind = if tree.feet.contains(&i) {
+            Part::Sole
+        } else if i == 0
+            || l.name.contains("pelvis")
+            || l.name.contains("arm")
+            || l.name.contains("shoulder")
+        {
+            Part::Fall
+        } else {
+            Part::Limb
+        };
+        if let Some(rb) = world.bodies.get(link_bodies[i]) {
+            for (k, c) in rb.colliders().iter().enumerate() {
+                let kind = if kind == Part::Sole && k > 0 {
+                    Part::Limb
+                } else {
+                    kind
+                };
+                parts.push((*c, kind));
+            }
+        }
+    }
+    (parts, leg_colliders)
+}
+
+/// The leg (0 left, 1 right) link `i` of `tree` belongs to: a link on the chain
+/// from the trunk to one foot but not the other's (so the pelvis and trunk belong to
+/// neither), or a link below a foot; `None` for every other link.
+fn leg_side(tree: &KinematicTree, i: usize) -> Option<usize> {
+    let chain = |mut k: usize| {
+        let mut v = vec![k];
+        while let Some(p) = tree.links[k].parent {
+            v.push(p);
+            k = p;
+        }
+        v
+    };
+    let feet = [chain(tree.feet[0]), chain(tree.feet[1])];
+    for side in 0..2 {
+        if feet[side].contains(&i) && !feet[1 - side].contains(&i) {
+            return Some(side);
+        }
+    }
+    let up = chain(i);
+    (0..2).find(|&side| up.contains(&tree.feet[side]))
+}
+
+/// The multibody the trunk body `trunk_body` belongs to.
+pub(crate) fn trunk_multibody(
+    world: &PhysicsWorld3,
+    trunk_body: RigidBodyHandle,
+    urdf_file: &str,
+) -> Result<MultibodyIndex, RobotsError> {
+    world
+        .multibody_joints
+        .rigid_body_link(trunk_body)
+        .map(|l| l.multibody)
+        .ok_or_else(|| urdf_err(urdf_file, "the trunk is not part of a multibody".into()))
+}
+
+/// The multibody link id of each joint of `desc` (readings order).
+pub(crate) fn joint_links(
+    world: &PhysicsWorld3,
+    desc: &JuppDescription,
+    urdf: &urdf_rs::Robot,
+    handles: &UrdfHandles,
+    urdf_file: &str,
+) -> Result<Vec<usize>, RobotsError> {
+    // Multibody link id of each joint.
+    let mut joint_links = Vec::with_capacity(desc.joints.len());
+    for (i, j) in desc.joints.iter().enumerate() {
+        let child = &urdf
+            .joints
+            .iter()
+            .find(|u| u.name == j.name)
+            .ok_or_else(|| {
+                urdf_err(
+                    urdf_file,
+                    format!("joint `{}` (joints[{i}]) not found", j.name),
+                )
+            })?
+            .child
+            .link;
+        let b = body_of(urdf, handles, urdf_file, child)?;
+        let link = world.multibody_joints.rigid_body_link(b).ok_or_else(|| {
+            urdf_err(
+                urdf_file,
+                format!("joint `{}` is not a multibody joint", j.name),
+            )
+        })?;
+        joint_links.push(link.id);
+    }
+    Ok(joint_links)
+}
+
+/// Puts the multibody `mb` at the joint angles `goals` (readings order, joint `i` at
+/// link `joint_links[i]`) with the description's joint damping and the servos'
+/// motors (`specs`, at physics step `physics_dt`) holding them, and moves its bodies
+/// there.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pose_multibody(
+    world: &mut PhysicsWorld3,
+    mb: MultibodyIndex,
+    joint_links: &[usize],
+    goals: &[f64],
+    specs: &[ServoSpec],
+    joint_damping: f64,
+    physics_dt: f64,
+    urdf_file: &str,
+) -> Result<(), RobotsError> {
+    let mbody = world
+        .multibody_joints
+        .get_multibody_mut(mb)
+        .ok_or_else(|| urdf_err(urdf_file, "multibody missing".into()))?;
+    // Initial joint angles.
+    let mut disp: Vec<Real> = vec![0.0; mbody.ndofs()];
+    for (i, &l) in joint_links.iter().enumerate() {
+        if let Some(link) = mbody.link(l) {
+            disp[link.assembly_id()] = goals[i] as Real;
+        }
+    }
+    mbody.apply_displacements(&disp);
+    // No default damping: the root is free, the joints have the servo's.
+    mbody.damping_mut().fill(0.0);
+    for &l in joint_links {
+        if let Some(link) = mbody.link(l) {
+            let k = link.assembly_id();
+            mbody.damping_mut()[k] = joint_damping as Real;
+        }
+    }
+    set_servo_motors(mbody, joint_links, goals, specs, physics_dt);
+    mbody.forward_kinematics(&world.bodies, true);
+    mbody.update_rigid_bodies(&mut world.bodies, true);
+    Ok(())
+}
+
+/// Sets each joint's motor to the servo's PD law (`specs`, at physics step
+/// `physics_dt`) towards its goal in `goals`.
+fn set_servo_motors(
+    mbody: &mut Multibody,
+    joint_links: &[usize],
+    goals: &[f64],
+    specs: &[ServoSpec],
+    physics_dt: f64,
+) {
+    for (i, &l) in joint_links.iter().enumerate() {
+        if let Some(link) = mbody.link_mut(l) {
+            let s = &specs[i];
+            let d = &mut link.joint.data;
+            d.set_motor_model(JointAxis::AngX, MotorModel::ForceBased);
+            d.set_motor(
+                JointAxis::AngX,
+                goals[i] as Real,
+                0.0,
+                s.stiffness as Real,
+                s.motor_damping(physics_dt) as Real,
+            );
+            d.set_motor_max_force(JointAxis::AngX, s.max_torque as Real);
+        }
+    }
+}
+
+/// The description's push points, each as its tree link, point in the link frame
+/// and unit direction.
+pub(crate) fn push_points(
+    desc: &JuppDescription,
+    tree: &KinematicTree,
+) -> Result<Vec<PushPoint>, RobotsError> {
+    let mut push_points = Vec::new();
+    for (i, p) in desc.push_points.iter().enumerate() {
+        let link = tree.link_index(&p.link).ok_or_else(|| {
+            RobotsError::field(
+                "description",
+                format!("push_points[{i}].link"),
+                format!("link `{}` not in the URDF", p.link),
+            )
+        })?;
+        let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2).normalize();
+        push_points.push((link, Point3::new(p.point.0, p.point.1, p.point.2), d));
+    }
+    Ok(push_points)
+}
+
+/// The robot's [`RobotInfo`], with the standing centre-of-mass height from the link
+/// poses `poses`, the trunk at `stand_height` rotated by `trunk_rot`.
+pub(crate) fn robot_info(
+    desc: &JuppDescription,
+    opts: &JuppOptions,
+    tree: &KinematicTree,
+    poses: &[Isometry3<f64>],
+    stand_height: f64,
+    trunk_rot: UnitQuaternion<f64>,
+) -> RobotInfo {
+    let (hx, hy) = desc.sole_size;
+    let kin = JuppKinematics::new(tree.clone());
+    let com0 = {
+        let c = tree.com_from_poses(poses);
+        stand_height + (trunk_rot * c).z
+    };
+    RobotInfo {
+        name: "jupp".into(),
+        model_key: desc.model_key.clone(),
+        joint_names: desc.joints.iter().map(|j| j.name.clone()).collect(),
+        push_points: desc.push_points.iter().map(|p| p.name.clone()).collect(),
+        has_foot_forces: opts.foot_sensors,
+        sole: Some(SoleGeometry {
+            length: hx,
+            width: hy,
+        }),
+        kinematics: Some(Arc::new(kin)),
+        max_speed: desc.gait.max_speed,
+        gait_frequency: desc.gait.frequency_hz,
+        com_height: com0,
+        stepping: desc.gait.step_limits(),
+    }
+}
+
+/// The servos' states, each at rest at its goal in `goals`.
+pub(crate) fn servo_states(goals: &[f64]) -> Vec<ServoState> {
+    goals
+        .iter()
+        .map(|&g| ServoState {
+            setpoint: g,
+            setpoint_vel: 0.0,
+        })
+        .collect()
+}

@@ -89,15 +89,17 @@ fn learn_refuses_a_sequence_length_that_is_not_a_length() {
 
 #[test]
 fn a_closed_or_full_stdout_ends_quietly_without_a_panic() {
-    // A reader that has gone away.
-    let mut child = Command::new(env!("CARGO_BIN_EXE_upright"))
+    // A reader that has gone away: the pipe's read end is closed before the
+    // command starts, so its first write fails (as in `upright list | head` once
+    // `head` has exited).
+    let (reader, writer) = std::io::pipe().expect("pipe");
+    drop(reader);
+    let out = Command::new(env!("CARGO_BIN_EXE_upright"))
         .args(["list", "--configs"])
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
-        .expect("spawn");
-    drop(child.stdout.take());
-    let out = child.wait_with_output().expect("wait");
+        .output()
+        .expect("run");
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(74), "{err}");
     assert!(!err.contains("panicked"), "{err}");

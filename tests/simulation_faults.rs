@@ -142,17 +142,25 @@ fn diverged_trials_are_invalid_and_not_counted() {
 
 #[test]
 fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
-    let s = Scenario::from_str_at(
-        r#"Scenario(
+    let huge = |impulse: &str| {
+        Scenario::from_str_at(
+            &format!(
+                r#"Scenario(
     name: "huge",
     robot: (type: "jupp"),
     command: [(t: 0.0, target: (0.0, 0.0, 0.0)), (t: 1.0, target: (0.5, 0.0, 0.0))],
-    disturbances: [Push(at: 1.5, point: "trunk_front", impulse: 1e7, duration: 0.001)],
+    disturbances: [Push(at: 1.5, point: "trunk_front", impulse: {impulse}, duration: 0.001)],
     duration: 3.0,
-)"#,
-        Path::new("huge.ron"),
-    )
-    .expect("scenario");
+)"#
+            ),
+            Path::new("huge.ron"),
+        )
+    };
+    // Beyond the scenario's bound (MAX_IMPULSE_NS) a push is refused with its field.
+    let e = huge("1e7").expect_err("a 10 MN·s push is refused");
+    assert!(e.to_string().contains("disturbances[0].impulse"), "{e}");
+    // The largest allowed push, 100 N·s in 1 ms, diverges or fells the robot.
+    let s = huge("100.0").expect("scenario");
     let mut run = Run::from_scenario(&s, upright::registry().expect("registry")).expect("run");
     let summary = run.run_to_end();
     match run.end() {
@@ -162,7 +170,7 @@ fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
             assert!(!summary.valid);
         }
         RunEnd::Fell => assert!(summary.valid, "a fall is a valid outcome"),
-        other => panic!("a 10 MN·s push neither diverged nor felled the robot: {other:?}"),
+        other => panic!("a 100 N·s push neither diverged nor felled the robot: {other:?}"),
     }
 }
 

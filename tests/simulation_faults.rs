@@ -180,6 +180,7 @@ fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
 struct ShortLived {
     inner: SyntheticRobot,
     diverge: bool,
+    nan_state: bool,
 }
 
 impl Robot for ShortLived {
@@ -191,6 +192,10 @@ impl Robot for ShortLived {
     }
     fn ground_truth(&self) -> GroundTruth {
         let mut g = self.inner.ground_truth();
+        if self.nan_state && self.inner.readings().t > 0.5 {
+            g.com[0] = f64::NAN;
+            return g;
+        }
         if !self.diverge && self.inner.readings().t > 0.5 {
             g.fallen = true;
             g.tilt = 1.5;
@@ -215,6 +220,8 @@ impl Robot for ShortLived {
 #[serde(deny_unknown_fields)]
 struct ShortLivedConfig {
     diverge: bool,
+    #[serde(default)]
+    nan_state: bool,
 }
 impl Validate for ShortLivedConfig {}
 
@@ -228,6 +235,7 @@ impl PluginFactory for ShortLivedFactory {
         Ok(Box::new(ShortLived {
             inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
             diverge: c.diverge,
+            nan_state: c.nan_state,
         }))
     }
 }
@@ -279,4 +287,27 @@ fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
             );
         }
     }
+}
+
+#[test]
+fn a_state_that_turns_non_finite_makes_the_run_invalid_never_a_valid_non_fall() {
+    let s = Scenario::from_str_at(
+        r#"Scenario(
+    name: "nan",
+    robot: (type: "short_lived_test_robot", config: (diverge: false, nan_state: true)),
+    indicators: [(id: "tilt", type: "tilt_threshold")],
+    duration: 2.0,
+)"#,
+        Path::new("nan.ron"),
+    )
+    .expect("scenario");
+    let mut run = Run::from_scenario(&s, upright::registry().expect("registry")).expect("run");
+    let summary = run.run_to_end();
+    assert_eq!(run.end(), &RunEnd::Invalid);
+    assert!(!summary.valid);
+    let reason = summary.invalid_reason.expect("reason");
+    assert!(
+        reason.contains("non-finite") && reason.contains("t = 0.5"),
+        "{reason}"
+    );
 }

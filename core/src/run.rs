@@ -73,6 +73,9 @@ pub struct Run {
     end_tick: u64,
     end: RunEnd,
     invalid: Option<String>,
+    /// Whether the ground truth's centre of mass and trunk position were finite at
+    /// the first tick (a simulation's are; a replayed log has none), `None` before it.
+    truth_finite: Option<bool>,
     prev_phase: f64,
     last_push_t: Option<f64>,
     stable_since: Option<f64>,
@@ -219,6 +222,7 @@ impl Run {
             end_tick: u64::MAX,
             end: RunEnd::Running,
             invalid: None,
+            truth_finite: None,
             prev_phase,
             last_push_t: None,
             stable_since: None,
@@ -355,6 +359,22 @@ impl Run {
         let walking = raw.gait.walking;
         let target = target_at(&self.command, t);
         let mut truth = self.robot.ground_truth();
+        // A simulated state that turns non-finite is a broken simulation, whatever
+        // the robot's own checks caught: the run is invalid, never a valid non-fall.
+        let finite = truth
+            .com
+            .iter()
+            .chain(&truth.trunk_position)
+            .all(|v| v.is_finite());
+        if *self.truth_finite.get_or_insert(finite) && !finite {
+            self.invalid = Some(format!(
+                "simulation state became non-finite at t = {t:.3} s (centre of mass {:?}, \
+                 trunk at {:?})",
+                truth.com, truth.trunk_position
+            ));
+            self.end = RunEnd::Invalid;
+            return false;
+        }
         if let Some(depth) = self.judge.config().legs_overlap_m
             && truth.legs_distance < -depth
             && self.last_push_t.is_some()

@@ -1,7 +1,7 @@
 //! The trial journal: one JSON line per finished trial, appended and flushed as each
 //! trial finishes, so a killed sweep loses no finished work and resumes where it
 //! stopped. The first line is a header identifying the experiment; a journal of
-//! another experiment (another scenario text, `--quick` or shard) is refused.
+//! another experiment (another parsed scenario, `--quick`, shard or version) is refused.
 
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
@@ -21,7 +21,9 @@ pub const JOURNAL: &str = "trials.jsonl";
 pub struct JournalHeader {
     /// Format tag.
     pub format: String,
-    /// Hash of the scenario text, the quick flag and the upright version.
+    /// Hash of the parsed scenario (its file path left out), the experiment as run
+    /// (`--quick` applied) and the upright version: comments and formatting of the
+    /// scenario file do not change it.
     pub experiment: String,
     /// Scenario name.
     pub scenario: String,

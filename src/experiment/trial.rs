@@ -356,7 +356,7 @@ pub fn warm_up_failure(warm: &Run) -> String {
 }
 
 /// Runs one trial from a warm state (or from standstill when `warm` is a fresh run
-/// and `spec.branch` is false).
+/// and the experiment runs with `ExperimentOptions::no_shortcuts`).
 pub fn run_trial(
     warm: &Run,
     scenario: &Scenario,

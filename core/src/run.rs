@@ -171,20 +171,8 @@ impl Run {
         );
         run.end_tick = scenario.ticks();
         run.pushes = pushes;
-        // Checked here too, not only when a scenario file is parsed: an experiment's
-        // conditions build their scenarios from parts.
-        if let Some(f) = &scenario.forced_reflex
-            && !scenario.reflexes.iter().any(|r| r.id == f.reflex)
-        {
-            let ids: Vec<&str> = scenario.reflexes.iter().map(|r| r.id.as_str()).collect();
-            return Err(CoreError::Plugin(PluginError::new(
-                "forced_reflex",
-                format!(
-                    "reflex = {:?}: no reflex with that id; reflexes: [{}]",
-                    f.reflex,
-                    ids.join(", ")
-                ),
-            )));
+        if let Some(why) = scenario.unknown_forced_reflex() {
+            return Err(CoreError::Plugin(PluginError::new("forced_reflex", why)));
         }
         run.forced = scenario.forced_reflex.clone();
         Ok(run)

@@ -454,23 +454,25 @@ impl Scenario {
                 ));
             }
         }
-        if let Some(f) = &self.forced_reflex
-            && !self.reflexes.iter().any(|r| r.id == f.reflex)
-        {
-            return Err((
-                whole.locate_field("reflex"),
-                format!(
-                    "forced_reflex.reflex = {:?}: no reflex with that id; reflexes: [{}]",
-                    f.reflex,
-                    self.reflexes
-                        .iter()
-                        .map(|r| r.id.as_str())
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                ),
-            ));
+        if let Some(why) = self.unknown_forced_reflex() {
+            return Err((whole.locate_field("reflex"), format!("forced_reflex.{why}")));
         }
         Ok(())
+    }
+
+    /// Why `forced_reflex` names no reflex of this scenario (`None` if it does, or
+    /// there is none): checked when a file is parsed and again when a run is built,
+    /// since an experiment's conditions assemble their scenarios from parts.
+    pub fn unknown_forced_reflex(&self) -> Option<String> {
+        let f = self.forced_reflex.as_ref()?;
+        let ids: Vec<&str> = self.reflexes.iter().map(|r| r.id.as_str()).collect();
+        (!ids.contains(&f.reflex.as_str())).then(|| {
+            format!(
+                "reflex = {:?}: no reflex with that id; reflexes: [{}]",
+                f.reflex,
+                ids.join(", ")
+            )
+        })
     }
 
     /// The gait target at time `t` (see [`CommandKey`]).

@@ -55,12 +55,12 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
     let ticks = scenario.ticks();
     // The run records every signal of every tick in memory (for signals.csv, the
     // summary and the plot): refuse up front what would not fit.
-    let width =
-        1 + run.pipeline().layout().names().len() + upright_core::recorder::TRUTH_COLUMNS.len();
+    let width = TimeSeries::width_for(run.pipeline().layout().names().len());
     let bytes = (ticks as f64 + 1.0) * width as f64 * 8.0;
     if bytes > MAX_RECORDED_BYTES {
         return Err(AppError::Message(format!(
-            "{}: duration = {} s at control_dt = {} s records {} ticks × {width} signals =              {:.1} GB in memory; at most {:.0} GB: shorten the duration",
+            "{}: duration = {} s at control_dt = {} s records {} ticks × {width} columns = \
+             {:.1} GB in memory; at most {:.0} GB: shorten the duration",
             scenario.file.display(),
             scenario.duration,
             scenario.control_dt,

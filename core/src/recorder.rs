@@ -37,7 +37,7 @@ pub struct TimeSeries {
 impl TimeSeries {
     /// An empty series with columns `t`, then `signals`, then [`TRUTH_COLUMNS`].
     pub fn new(signals: &[String], capacity_rows: usize) -> Self {
-        let mut columns = Vec::with_capacity(1 + signals.len() + TRUTH_COLUMNS.len());
+        let mut columns = Vec::with_capacity(Self::width_for(signals.len()));
         columns.push("t".to_string());
         columns.extend(signals.iter().cloned());
         columns.extend(TRUTH_COLUMNS.iter().map(|s| s.to_string()));
@@ -46,6 +46,11 @@ impl TimeSeries {
             columns,
             values: Vec::with_capacity(width * capacity_rows),
         }
+    }
+
+    /// Columns of a series of `signals` signals: `t`, the signals and the truth.
+    pub fn width_for(signals: usize) -> usize {
+        1 + signals + TRUTH_COLUMNS.len()
     }
 
     /// Number of rows.

@@ -107,28 +107,25 @@ pub const MAX_IMPULSE_LEVELS: usize = 10_000;
 pub use upright_core::scenario::MAX_IMPULSE_NS;
 
 impl Impulses {
-    /// The number of levels of a `Range`, `None` if its bounds or step are not
-    /// finite, the step is not positive, or there are more than
-    /// [`MAX_IMPULSE_LEVELS`].
-    fn range_levels(from: f64, to: f64, step: f64) -> Option<usize> {
-        if !(from.is_finite() && to.is_finite() && step.is_finite() && step > 0.0) {
-            return None;
-        }
-        let n = ((to - from) / step + 1e-9).floor();
-        if !n.is_finite() || n >= MAX_IMPULSE_LEVELS as f64 {
-            return None;
-        }
-        Some(if n < 0.0 { 0 } else { n as usize + 1 })
+    /// The number of levels of a `Range` from `from` to `to` (included within
+    /// rounding) by `step`, as a float so that an absurd count can be reported (0
+    /// for an empty range or bounds that are not numbers).
+    fn range_count(from: f64, to: f64, step: f64) -> f64 {
+        (((to - from) / step + 1e-9).floor() + 1.0).max(0.0)
     }
 
     /// The values (none for a `Range` that [`Validate`] refuses).
     pub fn values(&self) -> Vec<f64> {
         match self {
             Self::List(v) => v.clone(),
-            Self::Range { from, to, step } => match Self::range_levels(*from, *to, *step) {
-                Some(n) => (0..n).map(|i| from + i as f64 * step).collect(),
-                None => Vec::new(),
-            },
+            Self::Range { from, to, step } => {
+                let n = Self::range_count(*from, *to, *step);
+                if *step > 0.0 && n <= MAX_IMPULSE_LEVELS as f64 {
+                    (0..n as usize).map(|i| from + i as f64 * step).collect()
+                } else {
+                    Vec::new()
+                }
+            }
         }
     }
 }
@@ -644,7 +641,7 @@ impl Validate for ExperimentSpec {
                 check::positive("impulses.step", step)?;
                 check::non_negative("impulses.from", from)?;
                 check::non_negative("impulses.to", to)?;
-                let n = ((to - from) / step).floor() + 1.0;
+                let n = Impulses::range_count(from, to, step);
                 if n > MAX_IMPULSE_LEVELS as f64 {
                     return Err(FieldError::new(
                         "impulses",

@@ -84,9 +84,9 @@ pub fn run_scenario_from_args() -> Result<bool, AppError> {
     Ok(true)
 }
 
-/// Writes `text` to standard output; a closed or full stdout is
-/// [`AppError::Stdout`], not a panic.
-fn write_stdout(text: &str) -> Result<(), AppError> {
+/// Writes `text` to standard output and flushes it; a closed or full stdout is
+/// [`AppError::Stdout`], not a panic (the command line prints through this only).
+pub fn write_stdout(text: &str) -> Result<(), AppError> {
     use std::io::Write as _;
     let mut o = std::io::stdout().lock();
     o.write_all(text.as_bytes())

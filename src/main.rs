@@ -167,22 +167,19 @@ enum PlotCommand {
 /// Exit status when standard output cannot be written (74, `EX_IOERR`).
 const STDOUT_FAILED: u8 = 74;
 
-/// `println!` that returns `AppError::Stdout` from the enclosing function instead of
-/// panicking when standard output is closed or full.
+/// `println!` through [`upright::write_stdout`]: returns `AppError::Stdout` from the
+/// enclosing function instead of panicking when standard output is closed or full.
 macro_rules! outln {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        writeln!(std::io::stdout().lock(), $($arg)*).map_err(AppError::Stdout)?;
-    }};
+    ($($arg:tt)*) => {
+        upright::write_stdout(&format!("{}\n", format_args!($($arg)*)))?
+    };
 }
 
-/// `print!` that returns `AppError::Stdout` instead of panicking (see [`outln`]).
+/// `print!` through [`upright::write_stdout`] (see [`outln`]).
 macro_rules! out {
-    ($($arg:tt)*) => {{
-        use std::io::Write as _;
-        let mut o = std::io::stdout().lock();
-        write!(o, $($arg)*).and_then(|()| o.flush()).map_err(AppError::Stdout)?;
-    }};
+    ($($arg:tt)*) => {
+        upright::write_stdout(&format!($($arg)*))?
+    };
 }
 
 fn main() -> ExitCode {

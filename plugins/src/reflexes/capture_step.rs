@@ -33,7 +33,7 @@ use upright_core::{
 };
 
 use crate::capture_step_plan::{Plan, PlanConfig, StepSituation, plan_step};
-use crate::step_placement::CaptureDeviation;
+use crate::step_placement::{CaptureDeviation, running_mean};
 
 /// Config of `capture_step`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -292,12 +292,12 @@ impl Reflex for CaptureStep {
                 self.active = None;
             } else if finite && undisturbed {
                 let rel = [soles[i][0] - soles[o][0], soles[i][1] - soles[o][1]];
-                let c = self.landing_count[i];
-                let w = (1.0 / f64::from(c + 1)).max(self.cfg.learn_rate);
-                for (m, r) in self.landing[i].iter_mut().zip(rel) {
-                    *m += w * (r - *m);
-                }
-                self.landing_count[i] = c.saturating_add(1);
+                running_mean(
+                    &mut self.landing[i],
+                    &mut self.landing_count[i],
+                    self.cfg.learn_rate,
+                    rel,
+                );
             }
         }
         self.swing_before = swing;

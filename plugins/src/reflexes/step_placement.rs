@@ -112,13 +112,7 @@ impl CaptureDeviation {
             return;
         }
         let b = self.bin(phase);
-        let c = self.count[b];
-        // Plain mean for the first samples, then an exponential running mean.
-        let w = (1.0 / f64::from(c + 1)).max(self.rate);
-        for (m, r) in self.mean[b].iter_mut().zip(rel) {
-            *m += w * (r - *m);
-        }
-        self.count[b] = c.saturating_add(1);
+        running_mean(&mut self.mean[b], &mut self.count[b], self.rate, rel);
     }
 
     /// The learned mean at `phase`, if its bin has enough samples.
@@ -138,6 +132,16 @@ impl CaptureDeviation {
             _ => [0.0; 2],
         }
     }
+}
+
+/// Adds `sample` to a running mean of `count` samples: the plain mean for the first
+/// `1 / rate` samples, then an exponential running mean of weight `rate`.
+pub fn running_mean(mean: &mut [f64; 2], count: &mut u32, rate: f64, sample: [f64; 2]) {
+    let w = (1.0 / f64::from(*count + 1)).max(rate);
+    for (m, r) in mean.iter_mut().zip(sample) {
+        *m += w * (r - *m);
+    }
+    *count = count.saturating_add(1);
 }
 
 /// The shift asked of the stop's step for a capture-point deviation: `gain ∘ dev`,

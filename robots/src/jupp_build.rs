@@ -59,19 +59,7 @@ pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, Robo
             )
         })
     };
-    let lj = [
-        LegJoint::HipYaw,
-        LegJoint::HipRoll,
-        LegJoint::HipPitch,
-        LegJoint::Knee,
-        LegJoint::AnklePitch,
-        LegJoint::AnkleRoll,
-    ];
-    let aj = [
-        ArmJoint::ShoulderPitch,
-        ArmJoint::ShoulderRoll,
-        ArmJoint::Elbow,
-    ];
+    let (lj, aj) = (LegJoint::ALL, ArmJoint::ALL);
     let mut leg_idx = [[0; 6]; 2];
     let mut arm_idx = [[0; 3]; 2];
     for k in 0..6 {

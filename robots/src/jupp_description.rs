@@ -36,6 +36,16 @@ pub enum LegJoint {
 }
 
 impl LegJoint {
+    /// The six, in kinematic order from the hip (`ALL[j.index()] == j`).
+    pub const ALL: [LegJoint; 6] = [
+        LegJoint::HipYaw,
+        LegJoint::HipRoll,
+        LegJoint::HipPitch,
+        LegJoint::Knee,
+        LegJoint::AnklePitch,
+        LegJoint::AnkleRoll,
+    ];
+
     /// Index 0..6 in kinematic order.
     pub fn index(self) -> usize {
         self as usize
@@ -54,6 +64,13 @@ pub enum ArmJoint {
 }
 
 impl ArmJoint {
+    /// The three (`ALL[j.index()] == j`).
+    pub const ALL: [ArmJoint; 3] = [
+        ArmJoint::ShoulderPitch,
+        ArmJoint::ShoulderRoll,
+        ArmJoint::Elbow,
+    ];
+
     /// Index 0..3.
     pub fn index(self) -> usize {
         self as usize
@@ -275,4 +292,19 @@ pub fn parse_urdf(text: &str, file: &str) -> Result<rapier3d_urdf::urdf_rs::Robo
         file: file.to_string(),
         message: e.to_string(),
     })
+}
+
+#[cfg(test)]
+mod joint_order_tests {
+    use super::*;
+
+    #[test]
+    fn all_joints_are_listed_at_their_index() {
+        for (k, j) in LegJoint::ALL.iter().enumerate() {
+            assert_eq!(j.index(), k);
+        }
+        for (k, j) in ArmJoint::ALL.iter().enumerate() {
+            assert_eq!(j.index(), k);
+        }
+    }
 }

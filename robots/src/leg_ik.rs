@@ -121,16 +121,8 @@ impl LegKinematics {
                     JointRole::RightLeg(j)
                 }
             };
-            let joints = [
-                LegJoint::HipYaw,
-                LegJoint::HipRoll,
-                LegJoint::HipPitch,
-                LegJoint::Knee,
-                LegJoint::AnklePitch,
-                LegJoint::AnkleRoll,
-            ];
             let mut ids = [0; 6];
-            for (k, j) in joints.iter().enumerate() {
+            for (k, j) in LegJoint::ALL.iter().enumerate() {
                 ids[k] = link_of(role(*j))?;
                 let l = &tree.links[ids[k]];
                 if (l.axis.into_inner() - axes[k]).norm() > 1e-6 || l.origin.rotation.angle() > 1e-9

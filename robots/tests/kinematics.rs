@@ -46,15 +46,7 @@ fn ik_then_fk_reaches_the_leg_interface_target() {
             let (lean, trunk) = (0.05 * k as f64, 0.1 * k as f64);
             let q6 = legs.leg_joints(side, li, lean, trunk);
             let mut q = vec![0.0; desc.joints.len()];
-            let roles = [
-                LegJoint::HipYaw,
-                LegJoint::HipRoll,
-                LegJoint::HipPitch,
-                LegJoint::Knee,
-                LegJoint::AnklePitch,
-                LegJoint::AnkleRoll,
-            ];
-            for (j, role) in roles.iter().enumerate() {
+            for (j, role) in LegJoint::ALL.iter().enumerate() {
                 let r = if side == 0 {
                     JointRole::LeftLeg(*role)
                 } else {

@@ -2,16 +2,11 @@
 //! front with the figure at fault, or handled without a panic (exit status 101) or an
 //! abort (134); a closed or full standard output ends the command quietly.
 
-use std::path::Path;
-use std::process::{Command, Output, Stdio};
+mod common;
 
-fn upright(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run upright")
-}
+use std::process::{Command, Stdio};
+
+use common::{check_text, upright};
 
 fn single_run(settings: &str) -> String {
     format!(
@@ -24,20 +19,9 @@ fn single_run(settings: &str) -> String {
     )
 }
 
-/// `upright check` on the text: (exit status, stderr).
-fn check(text: &str) -> (i32, String) {
-    let dir = tempfile::tempdir().expect("tempdir");
-    std::fs::write(dir.path().join("s.ron"), text).expect("write");
-    let out = upright(&["check", "s.ron"], dir.path());
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).to_string(),
-    )
-}
-
 #[test]
 fn control_ticks_that_cannot_finish_are_refused() {
-    let (status, err) = check(&single_run(
+    let (status, err) = check_text(&single_run(
         "duration: 2.0, control_dt: 1e-300, physics_dt: 1e-300,",
     ));
     assert_eq!(status, 1, "{err}");
@@ -45,7 +29,7 @@ fn control_ticks_that_cannot_finish_are_refused() {
         err.contains("control_dt") && err.contains("1e-300"),
         "{err}"
     );
-    let (status, err) = check(&single_run(
+    let (status, err) = check_text(&single_run(
         "duration: 1e12, control_dt: 0.012, physics_dt: 0.001,",
     ));
     assert_eq!(status, 1, "{err}");
@@ -68,7 +52,7 @@ fn a_run_whose_recording_would_not_fit_in_memory_is_refused_with_the_figure() {
 
 #[test]
 fn an_absurd_push_is_refused() {
-    let (status, err) = check(&single_run(
+    let (status, err) = check_text(&single_run(
         r#"disturbances: [Push(at: 1.0, point: "trunk_front", impulse: 1e24)], duration: 2.0,"#,
     ));
     assert_eq!(status, 1, "{err}");

@@ -2,16 +2,9 @@
 //! value, never a panic or an allocation that aborts, and never a sweep that runs and
 //! reports a silently wrong figure.
 
-use std::path::Path;
-use std::process::{Command, Output};
+mod common;
 
-fn upright(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run upright")
-}
+use common::check_text;
 
 /// A Falls experiment on the physics-free double with `pushes` and `conditions`.
 fn scenario(pushes: &str, conditions: &str) -> String {
@@ -39,19 +32,8 @@ fn scenario(pushes: &str, conditions: &str) -> String {
 const PUSHES: &str = r#"(points: ["trunk_front"], impulses: List([0.3]), phases: [Double])"#;
 const CONDITIONS: &str = r#"[(name: "none", reflexes: []), (name: "slow")]"#;
 
-/// `upright check` on the text: (exit status, stderr).
-fn check(text: &str) -> (i32, String) {
-    let dir = tempfile::tempdir().expect("tempdir");
-    std::fs::write(dir.path().join("s.ron"), text).expect("write");
-    let out = upright(&["check", "s.ron"], dir.path());
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stderr).to_string(),
-    )
-}
-
 fn refused(text: &str, says: &[&str]) {
-    let (status, err) = check(text);
+    let (status, err) = check_text(text);
     assert_eq!(status, 1, "not refused (status {status}): {err}");
     assert!(err.contains("s.ron"), "the file is not named: {err}");
     for s in says {
@@ -61,7 +43,7 @@ fn refused(text: &str, says: &[&str]) {
 
 #[test]
 fn the_base_scenario_passes() {
-    let (status, err) = check(&scenario(PUSHES, CONDITIONS));
+    let (status, err) = check_text(&scenario(PUSHES, CONDITIONS));
     assert_eq!(status, 0, "{err}");
 }
 

@@ -2,19 +2,15 @@
 //! row and column), the field and the value, a non-zero exit status, and no output
 //! files: broken attitude-model files and broken CSV logs.
 
+mod common;
+
 use std::path::Path;
-use std::process::{Command, Output};
+use std::process::Output;
+
+use common::upright;
 
 use upright_core::{Run, Scenario};
 use upright_plugins::{AttitudeLearner, LearnerConfig};
-
-fn upright(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run upright")
-}
 
 fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).to_string()

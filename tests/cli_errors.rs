@@ -1,16 +1,11 @@
 //! The command line reports bad scenarios with one located line and a non-zero exit
 //! status; good scenarios pass `upright check`.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn upright(args: &[&str], dir: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run upright")
-}
+use std::path::PathBuf;
+
+use common::{check_text, upright};
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -24,16 +19,6 @@ const GOOD: &str = r#"Scenario(
     duration: 2.0,
 )
 "#;
-
-/// Writes `text` to a scenario file and runs `upright check` on it.
-fn check_text(text: &str) -> (i32, String) {
-    let dir = tempfile::tempdir().expect("tempdir");
-    let f = dir.path().join("s.ron");
-    std::fs::write(&f, text).expect("write");
-    let out = upright(&["check", "s.ron"], dir.path());
-    let stderr = String::from_utf8_lossy(&out.stderr).to_string();
-    (out.status.code().unwrap_or(-1), stderr)
-}
 
 /// The first stderr line, which must name the file, line and column.
 fn first_line(stderr: &str) -> &str {

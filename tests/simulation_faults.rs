@@ -1,4 +1,5 @@
-//! A diverging simulation ends its trial as invalid with the reason; invalid trials
+//! A diverging simulation, a state that turns non-finite or a warm-up that falls ends
+//! the trials concerned as invalid with the reason; invalid trials
 //! are counted and reported, never counted as falls or non-falls.
 
 use std::path::Path;
@@ -12,14 +13,29 @@ use upright_core::{
     RawReadings, Robot, RobotError, RobotInfo, Run, RunEnd, Scenario,
 };
 
-/// The synthetic double, except that a push of more than 2 N·s makes it diverge.
+/// What goes wrong with the test robot.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+enum Fault {
+    /// A push of more than 2 N·s makes the simulation diverge.
+    #[default]
+    DivergesAfterBigPush,
+    /// The robot has fallen from 0.5 s on.
+    Falls,
+    /// The simulation diverges after 1 s.
+    Diverges,
+    /// The centre of mass is NaN from 0.5 s on.
+    NanState,
+}
+
+/// The synthetic double with a fault.
 #[derive(Clone)]
-struct Fragile {
+struct Faulty {
     inner: SyntheticRobot,
+    fault: Fault,
     doomed: bool,
 }
 
-impl Robot for Fragile {
+impl Robot for Faulty {
     fn info(&self) -> &RobotInfo {
         self.inner.info()
     }
@@ -27,44 +43,65 @@ impl Robot for Fragile {
         self.inner.readings()
     }
     fn ground_truth(&self) -> GroundTruth {
-        self.inner.ground_truth()
+        let mut g = self.inner.ground_truth();
+        if self.inner.readings().t > 0.5 {
+            match self.fault {
+                Fault::Falls => {
+                    g.fallen = true;
+                    g.tilt = 1.5;
+                }
+                Fault::NanState => g.com[0] = f64::NAN,
+                _ => {}
+            }
+        }
+        g
     }
     fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        let t = self.inner.readings().t;
         if self.doomed {
             return Err(RobotError::Diverged {
-                t: self.inner.readings().t,
+                t,
                 reason: "trunk velocity 1e9 m/s".into(),
+            });
+        }
+        if self.fault == Fault::Diverges && t > 1.0 {
+            return Err(RobotError::Diverged {
+                t,
+                reason: "gave out while walking undisturbed".into(),
             });
         }
         self.inner.step(cmd)
     }
     fn apply(&mut self, d: &Disturbance) -> Result<(), RobotError> {
         if let Disturbance::Push(p) = d {
-            self.doomed |= p.impulse > 2.0;
+            self.doomed |= self.fault == Fault::DivergesAfterBigPush && p.impulse > 2.0;
         }
         self.inner.apply(d)
     }
 }
 
 #[derive(Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct NoConfig {}
-impl Validate for NoConfig {}
+#[serde(deny_unknown_fields, default)]
+struct FaultyConfig {
+    fault: Fault,
+}
+impl Validate for FaultyConfig {}
 
-struct FragileFactory;
-impl PluginFactory for FragileFactory {
-    const NAME: &'static str = "fragile_test_robot";
-    const DESCRIPTION: &'static str = "test: diverges after a push above 2 N·s";
-    type Config = NoConfig;
+struct FaultyFactory;
+impl PluginFactory for FaultyFactory {
+    const NAME: &'static str = "faulty_test_robot";
+    const DESCRIPTION: &'static str = "test: the synthetic double with a fault (see `Fault`)";
+    type Config = FaultyConfig;
     type Output = Box<dyn Robot>;
-    fn build(_: NoConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
-        Ok(Box::new(Fragile {
+    fn build(c: FaultyConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(Faulty {
             inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
+            fault: c.fault,
             doomed: false,
         }))
     }
 }
-inventory::submit!(PluginRegistration::of::<FragileFactory>());
+inventory::submit!(PluginRegistration::of::<FaultyFactory>());
 
 #[test]
 fn diverged_trials_are_invalid_and_not_counted() {
@@ -74,7 +111,7 @@ fn diverged_trials_are_invalid_and_not_counted() {
         &path,
         r#"Scenario(
     name: "fragile",
-    robot: (type: "fragile_test_robot"),
+    robot: (type: "faulty_test_robot", config: (fault: DivergesAfterBigPush)),
     indicators: [(id: "tilt", type: "tilt_threshold")],
     duration: 10.0,
     experiment: (
@@ -174,76 +211,12 @@ fn a_huge_push_on_jupp_ends_the_run_without_a_panic() {
     }
 }
 
-/// The synthetic double, falling after 0.5 s (or, with `diverge`, diverging after 1 s) of its
-/// warm-up.
-#[derive(Clone)]
-struct ShortLived {
-    inner: SyntheticRobot,
-    diverge: bool,
-    nan_state: bool,
-}
-
-impl Robot for ShortLived {
-    fn info(&self) -> &RobotInfo {
-        self.inner.info()
-    }
-    fn readings(&self) -> &RawReadings {
-        self.inner.readings()
-    }
-    fn ground_truth(&self) -> GroundTruth {
-        let mut g = self.inner.ground_truth();
-        if self.nan_state && self.inner.readings().t > 0.5 {
-            g.com[0] = f64::NAN;
-            return g;
-        }
-        if !self.diverge && self.inner.readings().t > 0.5 {
-            g.fallen = true;
-            g.tilt = 1.5;
-        }
-        g
-    }
-    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
-        if self.diverge && self.inner.readings().t > 1.0 {
-            return Err(RobotError::Diverged {
-                t: self.inner.readings().t,
-                reason: "gave out while walking undisturbed".into(),
-            });
-        }
-        self.inner.step(cmd)
-    }
-    fn apply(&mut self, d: &Disturbance) -> Result<(), RobotError> {
-        self.inner.apply(d)
-    }
-}
-
-#[derive(Default, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ShortLivedConfig {
-    diverge: bool,
-    #[serde(default)]
-    nan_state: bool,
-}
-impl Validate for ShortLivedConfig {}
-
-struct ShortLivedFactory;
-impl PluginFactory for ShortLivedFactory {
-    const NAME: &'static str = "short_lived_test_robot";
-    const DESCRIPTION: &'static str = "test: falls (or diverges) after 1 s";
-    type Config = ShortLivedConfig;
-    type Output = Box<dyn Robot>;
-    fn build(c: ShortLivedConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
-        Ok(Box::new(ShortLived {
-            inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
-            diverge: c.diverge,
-            nan_state: c.nan_state,
-        }))
-    }
-}
-inventory::submit!(PluginRegistration::of::<ShortLivedFactory>());
-
 #[test]
 fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
-    for (diverge, says) in [(false, "fell during the warm-up"), (true, "gave out")] {
+    for (fault, says) in [
+        ("Falls", "fell during the warm-up"),
+        ("Diverges", "gave out"),
+    ] {
         let dir = tempfile::tempdir().expect("tempdir");
         let path = dir.path().join("short.ron");
         std::fs::write(
@@ -251,7 +224,7 @@ fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
             format!(
                 r#"Scenario(
     name: "short",
-    robot: (type: "short_lived_test_robot", config: (diverge: {diverge})),
+    robot: (type: "faulty_test_robot", config: (fault: {fault})),
     indicators: [(id: "tilt", type: "tilt_threshold")],
     duration: 10.0,
     experiment: (
@@ -277,7 +250,7 @@ fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
         )
         .expect("experiment");
         assert_eq!(o.summary["trials"], 4);
-        assert_eq!(o.summary["valid_trials"], 0, "diverge {diverge}");
+        assert_eq!(o.summary["valid_trials"], 0, "{fault}");
         for r in &o.results {
             assert!(!r.valid, "{r:?}");
             let reason = r.invalid_reason.as_deref().unwrap_or_default();
@@ -294,7 +267,7 @@ fn a_state_that_turns_non_finite_makes_the_run_invalid_never_a_valid_non_fall() 
     let s = Scenario::from_str_at(
         r#"Scenario(
     name: "nan",
-    robot: (type: "short_lived_test_robot", config: (diverge: false, nan_state: true)),
+    robot: (type: "faulty_test_robot", config: (fault: NanState)),
     indicators: [(id: "tilt", type: "tilt_threshold")],
     duration: 2.0,
 )"#,

@@ -25,8 +25,8 @@ use upright_plugins::{AttitudeLearner, AttitudeModel, LearnReport, LearnerConfig
 
 use crate::error::AppError;
 
-/// Shortest gait test sequence, s (a few gait periods: no support speed is learned
-/// from less).
+/// Shortest gait test sequence, s (under two gait periods of Jupp; a bound against
+/// a zero, negative or mistyped length, not a length that learns a usable model).
 pub const MIN_SEQUENCE_S: f64 = 1.0;
 
 /// Longest gait test sequence, s (about 11.6 days of simulated walking).

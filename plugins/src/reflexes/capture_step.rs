@@ -13,7 +13,10 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It never stops the robot; with `stop_walk` in the scenario a stop waits until the
+//! While the deviation stays beyond the trigger with no capture step planned it asks
+//! for the undisturbed step (landing where undisturbed walking lands), so the robot
+//! walks back to the gait's own step width and a stop waits until it is back on
+//! course. It never stops the robot; with `stop_walk` in the scenario a stop waits until the
 //! capture steps have landed (on Jupp it then makes the gait's own step, see
 //! `GaitParams::steps`). It needs a robot that honours step requests
 //! (`RobotInfo::stepping`); on another robot `init` fails and says so.
@@ -21,7 +24,9 @@
 //! Signals: `dev_x`, `dev_y` (the deviation now, m), `pred_x`, `pred_y` (predicted at
 //! the planned touchdown, m), `landing_x`, `landing_y` (asked landing relative to the
 //! standing sole, m), `leg` (0 left, 1 right; NaN idle), `steps` (capture steps
-//! asked for since the start).
+//! asked for since the start). Phase: 1–3 the [`crate::capture_step_plan::PlanKind`]
+//! of the planned capture step, [`WALKING_ON_PHASE`] while it asks for the
+//! undisturbed step, 0 idle.
 
 use std::f64::consts::{FRAC_PI_2, TAU};
 
@@ -34,6 +39,11 @@ use upright_core::{
 
 use crate::capture_step_plan::{Plan, PlanConfig, StepSituation, plan_step};
 use crate::step_placement::{CaptureDeviation, running_mean};
+
+/// The reflex's `phase` while it asks for the undisturbed step
+/// ([`CaptureStepConfig::walk_on`]); 1–3 are the [`crate::capture_step_plan::PlanKind`]s
+/// of a capture step.
+pub const WALKING_ON_PHASE: u8 = 4;
 
 /// Config of `capture_step`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,8 +100,28 @@ pub struct CaptureStepConfig {
     /// planning at once, 14 at 0.12 s, 36 without reaction;
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
+    /// A push towards the swinging leg rolls the body onto it, and its foot touches
+    /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
+    /// sideways push of 0.4 N·s at command 0.5, the trunk rolled by 0.14 rad): such a
+    /// step is planned as soon as the push is found, not `decide_before_s` before the
+    /// gait's touchdown, which comes after the real one (default false: on the 144
+    /// sideways pushes of `scenarios/lateral.ron` it prevents the early falls of the
+    /// large pushes but makes the small ones fall, and falls as often in all;
+    /// examples/capture_step/README.md, "What still falls").
+    pub outward_at_once: bool,
+    /// While the capture point's deviation is beyond `trigger` and no capture step is
+    /// planned, ask for the next step at its undisturbed landing relative to the
+    /// standing sole (default true): it brings the feet back to the gait's own width
+    /// after a capture step, and a stop (which begins only when no step is asked
+    /// for) waits until the robot is back on its course instead of freezing the gait
+    /// while the body still rocks from side to side (default false: no better on
+    /// `scenarios/lateral.ron`; examples/capture_step/README.md).
+    pub walk_on: bool,
     /// Capture steps per disturbance (steps asked for with less than
-    /// `relearn_after_s` between them count as one disturbance; default 4).
+    /// `relearn_after_s` between them count as one disturbance; default 4). After a
+    /// large push the body rocks from side to side for several steps and this
+    /// bound ends the capture steps before the rocking ends; a larger one is
+    /// measured in examples/capture_step/README.md.
     pub max_steps: u32,
 }
 
@@ -108,6 +138,8 @@ impl Default for CaptureStepConfig {
             relearn_after_s: 2.0,
             min_replan_s: 0.06,
             max_steps: 4,
+            outward_at_once: false,
+            walk_on: false,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,
@@ -360,7 +392,10 @@ impl Reflex for CaptureStep {
             && pushed
             && let Some((own, early)) = self.touchdown_times(theta, next)
             && own >= self.cfg.min_replan_s
-            && own <= self.cfg.decide_before_s
+            && (own <= self.cfg.decide_before_s
+                || (self.cfg.outward_at_once
+                    && swing == Some(next)
+                    && dev[1] * next.side_sign() > 0.0))
         {
             let s = StepSituation {
                 leg: next,
@@ -383,15 +418,27 @@ impl Reflex for CaptureStep {
                 });
             }
         }
-        self.since_active = if self.active.is_some() {
+        let mut request = self.active.map(|a| StepRequest {
+            touchdown_in: a.deadline.map(|d| (d - obs.t).max(0.0)),
+            ..a.plan.request
+        });
+        let walking_on =
+            request.is_none() && self.cfg.walk_on && walking && learned && pushed;
+        if walking_on {
+            // Off course with no capture step planned: the undisturbed step.
+            request = Some(StepRequest {
+                leg: next,
+                landing: self.landing[next.index()],
+                touchdown_in: None,
+                following: None,
+            });
+        }
+        // Off course is not undisturbed walking: learning waits for it too.
+        self.since_active = if request.is_some() {
             0.0
         } else {
             self.since_active + obs.dt
         };
-        let request = self.active.map(|a| StepRequest {
-            touchdown_in: a.deadline.map(|d| (d - obs.t).max(0.0)),
-            ..a.plan.request
-        });
         let pred = self.active.map_or([f64::NAN; 2], |a| a.plan.predicted);
         let landing = request.map_or([f64::NAN; 2], |r| r.landing);
         out[0] = dev[0];
@@ -404,7 +451,11 @@ impl Reflex for CaptureStep {
         out[7] = self.steps as f64;
         ReflexOutput {
             activation: if request.is_some() { 1.0 } else { 0.0 },
-            phase: self.active.map_or(0, |a| a.plan.kind as u8),
+            phase: match self.active {
+                Some(a) => a.plan.kind as u8,
+                None if walking_on => WALKING_ON_PHASE,
+                None => 0,
+            },
             step: request,
             ..ReflexOutput::IDLE
         }

@@ -314,7 +314,36 @@ pub fn summarise(
     Ok(s)
 }
 
+/// The fall figures of a `Falls` or `Matrix` experiment, pooled over its gait
+/// speeds; with more than one speed also `per_speed`: the same figures for the
+/// trials at each speed alone (its own working point), in the order of `speeds`.
 fn falls_summary(
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+    obj: &mut serde_json::Map<String, Value>,
+) {
+    fall_figures(spec, results, obj);
+    if spec.speeds.len() > 1 {
+        let per_speed: Vec<Value> = spec
+            .speeds
+            .iter()
+            .map(|v| {
+                let at: Vec<TrialResult> =
+                    results.iter().filter(|r| &r.speed == v).cloned().collect();
+                let mut m = serde_json::Map::new();
+                m.insert("speed".into(), json!(v));
+                fall_figures(spec, &at, &mut m);
+                Value::Object(m)
+            })
+            .collect();
+        obj.insert("per_speed".into(), Value::Array(per_speed));
+    }
+}
+
+/// The working point (where the baseline condition falls 10% of the time), the fall
+/// probabilities there, the share the headline condition prevents, and per
+/// condition the curve over the impulse, of `results`.
+fn fall_figures(
     spec: &ExperimentSpec,
     results: &[TrialResult],
     obj: &mut serde_json::Map<String, Value>,
@@ -544,6 +573,47 @@ mod tests {
         assert_eq!(detection_stats(set.iter(), "a").false_alarm_rate, Some(0.1));
         let walls = [trial("wall", 50, 40)];
         assert_eq!(detection_stats(walls.iter(), "a").false_alarm_rate, None);
+    }
+
+    #[test]
+    fn a_sweep_over_several_speeds_has_each_speeds_own_working_point() {
+        let scenario = crate::load_scenario(Some(std::path::Path::new("scenarios/lateral.ron")))
+            .expect("lateral.ron");
+        let spec = crate::experiment::experiment_of(&scenario, false).expect("spec");
+        assert!(spec.speeds.len() == 3);
+        // The baseline falls from 0.3 N·s at the first speed and from 0.4 at the
+        // others; 10 trials per level, 2 falls at the first falling level.
+        let mut results = Vec::new();
+        for (si, v) in spec.speeds.iter().enumerate() {
+            for (k, x) in [0.25, 0.3, 0.4, 0.5].into_iter().enumerate() {
+                let first = if si == 0 { 1 } else { 2 };
+                let falls = match k.cmp(&first) {
+                    std::cmp::Ordering::Less => 0,
+                    std::cmp::Ordering::Equal => 2,
+                    std::cmp::Ordering::Greater => 8,
+                };
+                for n in 0..10 {
+                    let mut r = trial("push", 10, 0);
+                    r.condition = spec.conditions[spec.baseline_index()].name.clone();
+                    r.speed = *v;
+                    r.impulse_ns = x;
+                    r.fell = n < falls;
+                    results.push(r);
+                }
+            }
+        }
+        let mut obj = serde_json::Map::new();
+        falls_summary(&spec, &results, &mut obj);
+        let per = obj["per_speed"].as_array().expect("per_speed");
+        assert_eq!(per.len(), 3);
+        let wp = |v: &Value| v["working_point_impulse_ns"].as_f64().expect("wp");
+        // 10% is half way to the first level's 20%.
+        assert!((wp(&per[0]) - 0.275).abs() < 1e-9, "{}", per[0]);
+        assert!((wp(&per[1]) - 0.35).abs() < 1e-9, "{}", per[1]);
+        assert_eq!(per[2]["speed"], json!(spec.speeds[2]));
+        // Pooled: between the two.
+        let pooled = obj["working_point_impulse_ns"].as_f64().expect("pooled wp");
+        assert!(pooled > wp(&per[0]) && pooled < wp(&per[1]), "{pooled}");
     }
 
     #[test]

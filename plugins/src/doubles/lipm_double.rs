@@ -24,7 +24,7 @@ use upright_core::angle::wrap_angle;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector2, Vector3};
 use upright_core::{
     Disturbance, FootForceReading, GaitReading, GroundTruth, ImuReading, Kinematics, MotionCommand,
-    RawReadings, Robot, RobotError, RobotInfo, SoleGeometry,
+    RawReadings, Robot, RobotError, RobotInfo, SoleGeometry, StepLimits,
 };
 
 use crate::support_polygon::{SupportPolygon, sole_part_below};
@@ -69,6 +69,17 @@ pub struct LipmParams {
     pub substeps: usize,
     /// Noise seed.
     pub seed: u64,
+    /// The double's own stepping controller re-plans the landing during the first
+    /// 80% of each step, so it reacts to a push at once (default true). False: the
+    /// landing is planned once, when the step begins, like a gait that does not react
+    /// within a step; a push is then caught by the next step, or by a step request.
+    pub replan_during_step: bool,
+    /// Honour step requests ([`MotionCommand::step`]): the swing foot lands where a
+    /// request for it asks, relative to the standing sole in the heading frame, and
+    /// a request's following step is the next landing (default false). The step time
+    /// is fixed: `RobotInfo::stepping` gives `step_time` as the shortest and longest
+    /// step, so a reflex asks for no other timing.
+    pub step_requests: bool,
 }
 
 impl Default for LipmParams {
@@ -95,6 +106,8 @@ impl Default for LipmParams {
             control_dt: 0.012,
             substeps: 12,
             seed: 1,
+            replan_during_step: true,
+            step_requests: false,
         }
     }
 }
@@ -155,6 +168,10 @@ pub struct LipmDouble {
     trunk_hist: [Vector3<f64>; 3],
     /// A push in progress: acceleration (world, m/s²) and time left (s).
     push: (Vector2<f64>, f64),
+    /// A requested landing of the swing foot (relative to the standing sole, heading
+    /// frame), and one asked for the step after it.
+    requested: Option<Vector2<f64>>,
+    following: Option<Vector2<f64>>,
     rng: u64,
     readings: RawReadings,
 }
@@ -175,7 +192,15 @@ impl LipmDouble {
             max_speed: [p.max_speed, 0.0, p.max_turn],
             gait_frequency: 0.5 / p.step_time,
             com_height: p.com_height,
-            stepping: None,
+            stepping: p.step_requests.then_some(StepLimits {
+                max_length: p.max_step,
+                // The soles (`sole.width` wide) must not touch.
+                min_width: p.sole.width + 0.01,
+                max_width: p.max_step,
+                min_step_time: p.step_time,
+                max_step_time: p.step_time,
+                swing_share: 1.0,
+            }),
         };
         let w = (9.81 / p.com_height).sqrt();
         let e = (w * p.step_time).exp();
@@ -206,6 +231,8 @@ impl LipmDouble {
             fallen: false,
             trunk_hist: [Vector3::zeros(); 3],
             push: (Vector2::zeros(), 0.0),
+            requested: None,
+            following: None,
             rng: p.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             readings: RawReadings::default(),
             p,
@@ -233,8 +260,23 @@ impl LipmDouble {
         wrap_angle(th)
     }
 
-    /// Where the swing foot lands: from the DCM at the end of this step.
+    /// Where the swing foot lands: where a step request asks, else from the DCM at
+    /// the end of this step.
     fn plan_step(&self) -> (Vector2<f64>, f64) {
+        if let Some(r) = self.requested {
+            let (cos, sin) = (self.heading.cos(), self.heading.sin());
+            let p = self.feet[self.stance].0;
+            return (
+                p + Vector2::new(cos * r.x - sin * r.y, sin * r.x + cos * r.y),
+                self.heading,
+            );
+        }
+        self.dcm_step()
+    }
+
+    /// The double's own stepping controller: the landing from the DCM at the end of
+    /// this step.
+    fn dcm_step(&self) -> (Vector2<f64>, f64) {
         let w = self.omega();
         let tp = self.p.step_time;
         let e = (w * tp).exp();
@@ -401,8 +443,11 @@ impl LipmDouble {
                 self.period += 1;
             }
             self.swing_from = self.feet[1 - self.stance];
+            self.requested = self.following.take();
             self.swing_to = self.plan_step();
-        } else if self.step_t < 0.8 * self.p.step_time {
+        } else if self.step_t < 0.8 * self.p.step_time
+            && (self.p.replan_during_step || self.requested.is_some())
+        {
             // Re-plan during the step (reacts to pushes).
             self.swing_to = self.plan_step();
         }
@@ -480,6 +525,13 @@ impl Robot for LipmDouble {
         };
         self.speed = speed;
         self.turn = turn;
+        if self.p.step_requests
+            && let Some(r) = cmd.step.filter(|r| r.is_valid())
+            && r.leg.index() == 1 - self.stance
+        {
+            self.requested = Some(Vector2::new(r.landing[0], r.landing[1]));
+            self.following = r.following.map(|f| Vector2::new(f[0], f[1]));
+        }
         let h = self.p.control_dt / self.p.substeps as f64;
         for _ in 0..self.p.substeps {
             self.substep(h);

@@ -1,0 +1,239 @@
+//! The capture step on the point-mass pendulum double, against the theory: the
+//! double's centre of mass follows the linear inverted pendulum exactly with its
+//! centre of pressure at the stance sole's centre, so a step that lands shifted by
+//! the capture point's deviation at the touchdown puts the capture point back where
+//! undisturbed walking has it relative to the new stance foot (one-step
+//! capturability), and a push whose step would be beyond reach needs a second step.
+//!
+//! The double plans its own steps only when each step begins (it does not react
+//! within a step) and honours step requests; the reflex sees only what the double's
+//! sensors give (IMU, joint encoding, foot forces) through the attitude fusion and
+//! the `capture_point` indicator. The capture point of the truth, ξ = c + ċ/ω, is
+//! compared at every touchdown with its undisturbed value on the same stance side.
+
+use std::path::Path;
+
+use upright_core::config::ConfigSource;
+use upright_core::scenario::{CommandKey, Judge};
+use upright_core::{
+    BuildContext, Built, Pipeline, PluginKind, Push, PushTiming, Robot, RobotInfo, Run,
+};
+use upright_plugins::lipm_double::{LipmDouble, LipmParams};
+
+const DT: f64 = 0.012;
+
+fn params() -> LipmParams {
+    LipmParams {
+        replan_during_step: false,
+        step_requests: true,
+        yaw_sway: 0.0,
+        ..LipmParams::default()
+    }
+}
+
+fn build(kind: PluginKind, name: &str, config: &str) -> Built {
+    let reg = upright::registry().expect("registry");
+    let ctx = BuildContext {
+        seed: 0,
+        control_dt: DT,
+        physics_dt: 0.001,
+        base_dir: Path::new("."),
+    };
+    (reg.find(kind, name).expect("plugin").build)(&ConfigSource::inline(config), &ctx)
+        .expect("build")
+}
+
+/// The pipeline: fusion, the capture-point indicator and (with `reflex`) the capture
+/// step with the pendulum's deadbeat gain (1: the double's foot is a point, so no
+/// share of the deviation is taken back by the ankles as on Jupp).
+fn pipeline(info: &RobotInfo, reflex: bool) -> Pipeline {
+    let Built::Sensor(fusion) = build(PluginKind::Sensor, "attitude_fusion", "") else {
+        unreachable!()
+    };
+    let Built::Indicator(cp) = build(PluginKind::Indicator, "capture_point", "") else {
+        unreachable!()
+    };
+    let mut reflexes = Vec::new();
+    if reflex {
+        let Built::Reflex(step) = build(
+            PluginKind::Reflex,
+            "capture_step",
+            "(plan: (gain: (1.0, 1.0)))",
+        ) else {
+            unreachable!()
+        };
+        reflexes.push(("step".to_string(), step));
+    }
+    Pipeline::new(
+        info,
+        DT,
+        Path::new("."),
+        vec![("fusion".into(), fusion)],
+        vec![("cp".into(), cp)],
+        reflexes,
+    )
+    .expect("pipeline")
+}
+
+/// One touchdown: time, the new stance foot (CoP), and the truth's capture point
+/// relative to it, m (world; the double walks along x).
+#[derive(Clone, Copy, Debug)]
+struct Touchdown {
+    t: f64,
+    rel: [f64; 2],
+}
+
+struct Outcome {
+    touchdowns: Vec<Touchdown>,
+    /// Capture steps the reflex asked for (its `steps` signal at the end).
+    steps: f64,
+    fell: bool,
+    /// When the push came, s.
+    push_t: f64,
+}
+
+/// Walks the double at command 0.5 forward for 10 s, pushes it at `point` with
+/// `impulse` at gait phase `phase` (rad), and walks on for 3 s.
+fn walk(reflex: bool, point: &str, impulse: f64, phase: f64) -> Outcome {
+    let double = LipmDouble::new(params());
+    let omega = (9.81 / params().com_height).sqrt();
+    let pipe = pipeline(double.info(), reflex);
+    let mut run = Run::new(
+        "capture_step_lipm",
+        1,
+        DT,
+        Box::new(double),
+        pipe,
+        vec![CommandKey {
+            t: 0.0,
+            target: [0.5, 0.0, 0.0],
+        }],
+        Judge::default(),
+    );
+    run.set_duration(13.0);
+    run.schedule_push(
+        PushTiming::Phase { after: 10.0, phase },
+        Push {
+            point: point.into(),
+            impulse,
+            duration: 0.01,
+        },
+    );
+    let steps_id = run
+        .pipeline()
+        .layout()
+        .names()
+        .iter()
+        .position(|n| n == "step.steps");
+    let mut touchdowns = Vec::new();
+    let mut cop = run.robot().ground_truth().cop.expect("cop");
+    let mut fell = false;
+    while run.step() {
+        let g = run.robot().ground_truth();
+        fell |= g.fallen;
+        let now = g.cop.expect("cop");
+        if now != cop {
+            let xi = [
+                g.com[0] + g.com_velocity[0] / omega,
+                g.com[1] + g.com_velocity[1] / omega,
+            ];
+            touchdowns.push(Touchdown {
+                t: g.t,
+                rel: [xi[0] - now[0], xi[1] - now[1]],
+            });
+            cop = now;
+        }
+    }
+    let steps = steps_id.map_or(0.0, |i| run.pipeline().signals()[i]);
+    let push_t = run.summary().pushes.first().expect("pushed").t_s;
+    Outcome {
+        touchdowns,
+        steps,
+        fell,
+        push_t,
+    }
+}
+
+/// The undisturbed capture point relative to the stance foot, for the stance side
+/// of touchdown `k` (touchdowns alternate sides): the mean of the touchdowns of the
+/// same side between 6 and 10 s.
+fn undisturbed(o: &Outcome, k: usize) -> [f64; 2] {
+    let same: Vec<_> = o
+        .touchdowns
+        .iter()
+        .enumerate()
+        .filter(|(i, d)| i % 2 == k % 2 && d.t > 6.0 && d.t < 10.0)
+        .map(|(_, d)| d.rel)
+        .collect();
+    assert!(same.len() >= 4, "{} undisturbed touchdowns", same.len());
+    let n = same.len() as f64;
+    [
+        same.iter().map(|r| r[0]).sum::<f64>() / n,
+        same.iter().map(|r| r[1]).sum::<f64>() / n,
+    ]
+}
+
+/// Deviation of touchdown `k` from the undisturbed capture point, m.
+fn deviation(o: &Outcome, k: usize) -> f64 {
+    let u = undisturbed(o, k);
+    let r = o.touchdowns[k].rel;
+    (r[0] - u[0]).hypot(r[1] - u[1])
+}
+
+/// Index of the first touchdown after the push.
+fn first_after_push(o: &Outcome) -> usize {
+    o.touchdowns
+        .iter()
+        .position(|d| d.t > o.push_t)
+        .expect("a touchdown after the push")
+}
+
+#[test]
+fn one_step_captures_a_push_the_theory_says_one_step_captures() {
+    // Sideways towards the swinging left leg, 0.125 s before its touchdown: the
+    // capture point jumps by J/(m·ω) = 2.1 cm and grows to about 4 cm at the
+    // touchdown, within the 5 cm the step can widen.
+    let (point, impulse, phase) = ("trunk_right", 0.3, 0.0);
+    let with = walk(true, point, impulse, phase);
+    let without = walk(false, point, impulse, phase);
+    assert!(!with.fell && !without.fell);
+    let k = first_after_push(&with);
+    assert_eq!(first_after_push(&without), k);
+    let (d_with, d_without) = (deviation(&with, k), deviation(&without, k));
+    // Without the reflex the double's own step, planned before the push, lands
+    // where undisturbed walking lands: the deviation has grown.
+    assert!(d_without > 0.03, "without: {d_without}");
+    // With it the foot lands under the capture point's new course.
+    assert!(
+        d_with < 0.2 * d_without,
+        "with: {d_with}, without: {d_without}"
+    );
+    // One capture step, and the next touchdowns are undisturbed ones.
+    assert_eq!(with.steps, 1.0);
+    for j in k + 1..k + 4 {
+        assert!(deviation(&with, j) < 0.2 * d_without, "touchdown {j}");
+    }
+}
+
+#[test]
+fn a_push_beyond_one_steps_reach_is_captured_in_two() {
+    // From behind at 0.9 N·s, 0.125 s before the touchdown: the capture point jumps
+    // by J/(m·ω) = 6.3 cm and is 14 cm beyond its course at the touchdown, a step
+    // of about 17 cm where the double makes at most 15. The rest, about 2 cm at the
+    // touchdown, grows by e^{ωT} = 4.8 over the next step, which can still take it
+    // (with more than about 2.5 cm left no second step could; at 0.8 N·s the
+    // longest step just suffices).
+    let (point, impulse, phase) = ("trunk_rear", 0.9, 0.0);
+    let with = walk(true, point, impulse, phase);
+    assert!(!with.fell);
+    let k = first_after_push(&with);
+    let without = walk(false, point, impulse, phase);
+    let d0 = deviation(&without, k);
+    // The first step, at its longest, leaves part of the deviation…
+    let d1 = deviation(&with, k);
+    assert!(d1 > 0.01 && d1 < d0, "after one step: {d1} (without: {d0})");
+    // …which the second step takes.
+    let d2 = deviation(&with, k + 1);
+    assert!(d2 < 0.2 * d1, "after two steps: {d2} (after one: {d1})");
+    assert_eq!(with.steps, 2.0);
+}

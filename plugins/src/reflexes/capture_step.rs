@@ -422,8 +422,7 @@ impl Reflex for CaptureStep {
             touchdown_in: a.deadline.map(|d| (d - obs.t).max(0.0)),
             ..a.plan.request
         });
-        let walking_on =
-            request.is_none() && self.cfg.walk_on && walking && learned && pushed;
+        let walking_on = request.is_none() && self.cfg.walk_on && walking && learned && pushed;
         if walking_on {
             // Off course with no capture step planned: the undisturbed step.
             request = Some(StepRequest {

@@ -116,3 +116,66 @@ fn a_forced_reflex_of_a_condition_must_exist() {
         &["forced_reflex", "\"stop\"", "slow"],
     );
 }
+
+#[test]
+fn a_factor_level_given_twice_is_refused() {
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front", "trunk_left", "trunk_front"], impulses: List([0.3]), phases: [Double])"#,
+            CONDITIONS,
+        ),
+        &["points[2]", "points[0]", "trunk_front", "merge"],
+    );
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front"], impulses: List([0.3, 0.4, 0.3]), phases: [Double])"#,
+            CONDITIONS,
+        ),
+        &["impulses[2]", "0.3"],
+    );
+    refused(
+        &scenario(
+            r#"(points: ["trunk_front"], impulses: List([0.3]), phases: [Double, SingleLeft, Double])"#,
+            CONDITIONS,
+        ),
+        &["phases[2]", "Double"],
+    );
+    let two_speeds = scenario(PUSHES, CONDITIONS).replace(
+        "speeds: [(0.5, 0.0, 0.0)]",
+        "speeds: [(0.5, 0.0, 0.0), (0.5, 0.0, 0.0)]",
+    );
+    refused(&two_speeds, &["speeds[1]"]);
+    // The small version is checked as well.
+    let quick = scenario(PUSHES, CONDITIONS).replace(
+        "trial_duration: 2.0,",
+        r#"trial_duration: 2.0, quick: (points: ["trunk_left", "trunk_left"]),"#,
+    );
+    refused(&quick, &["quick.points[1]"]);
+}
+
+#[test]
+fn sweep_variants_must_not_take_another_plugins_id() {
+    let sweep = |base: &str| {
+        scenario(PUSHES, CONDITIONS).replace(
+            "kind: Falls,",
+            &format!(
+                r#"kind: Falls, indicator_sweeps: [(base: (id: "{base}", type: "tilt_threshold"), vary: [("tilt_limit_deg", [10.0, 20.0])])],"#
+            ),
+        )
+    };
+    let (status, err) = check_text(&sweep("t"));
+    assert_eq!(status, 0, "{err}");
+    // Its variants are `tilt-0`, `tilt-1`: the scenario's indicator `tilt` is not one
+    // of them, but a plugin named like a variant is.
+    let clash = sweep("tilt").replace(
+        r#"reflexes: [(id: "slow""#,
+        r#"reflexes: [(id: "tilt-1", type: "stop_walk", config: (indicator: "tilt")), (id: "slow""#,
+    );
+    refused(&clash, &["\"tilt-1\"", "already used"]);
+    // Two sweeps of one id would name their variants alike.
+    let twice = sweep("t").replace(
+        "indicator_sweeps: [",
+        r#"indicator_sweeps: [(base: (id: "t", type: "tilt_threshold"), vary: [("gyro_limit", [1.0])]), "#,
+    );
+    refused(&twice, &["indicator_sweeps.id[1]", "\"t\""]);
+}

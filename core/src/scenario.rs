@@ -475,6 +475,27 @@ impl Scenario {
         })
     }
 
+    /// Two plugins of this scenario with one id (`None` if every id is unique): a
+    /// message naming both. Checked when a file is parsed (with its place) and
+    /// again where an experiment assembles a condition's scenario from parts (its
+    /// reflexes, its indicators and the sweep variants, `<id>-<k>`), since the ids
+    /// key the signals and the results.
+    pub fn id_clash(&self) -> Option<String> {
+        let all: Vec<&PluginSpec> = std::iter::once(&self.robot)
+            .chain(&self.sensors)
+            .chain(&self.indicators)
+            .chain(&self.reflexes)
+            .collect();
+        all.iter().enumerate().find_map(|(i, a)| {
+            all[..i].iter().find(|b| b.id == a.id).map(|b| {
+                format!(
+                    "{}: id \"{}\" is already used by {}; give one of them another `id`",
+                    a.section, a.id, b.section
+                )
+            })
+        })
+    }
+
     /// The gait target at time `t` (see [`CommandKey`]).
     pub fn target_at(&self, t: f64) -> GaitTarget {
         target_at(&self.command, t)

@@ -504,6 +504,13 @@ impl ExperimentSpec {
         };
         spec.validate()
             .map_err(|f| err_at(src.locate_field(&f.field), f.to_string()))?;
+        if spec.quick.is_some() {
+            // The small version is a sweep of its own: the same checks.
+            spec.quick().validate().map_err(|mut f| {
+                f.field = format!("quick.{}", f.field);
+                err_at(src.locate_field(&f.field), f.to_string())
+            })?;
+        }
         Ok(spec)
     }
 
@@ -611,6 +618,24 @@ fn matrix_condition(
     })
 }
 
+/// Refuses a factor list in which a level appears twice: the levels key the rows of
+/// the results, so the trials of both would merge into one row (and, with the same
+/// push seeds, count the same pushes twice).
+fn unique<T: PartialEq + std::fmt::Debug>(field: &str, items: &[T]) -> Result<(), FieldError> {
+    for (i, x) in items.iter().enumerate() {
+        if let Some(j) = items[..i].iter().position(|y| y == x) {
+            return Err(FieldError::new(
+                format!("{field}[{i}]"),
+                x,
+                format!(
+                    "{field}[{j}] has this value too; give each level once (the results of the two would merge)"
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
 impl Validate for ExperimentSpec {
     fn validate(&self) -> Result<(), FieldError> {
         if self.speeds.is_empty() {
@@ -620,6 +645,7 @@ impl Validate for ExperimentSpec {
                 "give at least one gait speed",
             ));
         }
+        unique("speeds", &self.speeds)?;
         for (i, v) in self.speeds.iter().enumerate() {
             if v.iter().any(|x| !x.is_finite() || x.abs() > 1.5) {
                 return Err(FieldError::new(
@@ -636,6 +662,11 @@ impl Validate for ExperimentSpec {
                     &p.points,
                     "give at least one push point and one phase",
                 ));
+            }
+            unique("points", &p.points)?;
+            unique("phases", &p.phases)?;
+            if let Impulses::List(v) = &p.impulses {
+                unique("impulses", v)?;
             }
             if let Impulses::Range { from, to, step } = p.impulses {
                 check::positive("impulses.step", step)?;
@@ -681,6 +712,7 @@ impl Validate for ExperimentSpec {
             )?;
         }
         if let Some(w) = &self.walls {
+            unique("angles_deg", &w.angles_deg)?;
             for a in &w.angles_deg {
                 check::in_range("angles_deg", *a, -90.0, 90.0)?;
             }
@@ -713,6 +745,10 @@ impl Validate for ExperimentSpec {
         {
             return Err(FieldError::new("baseline", b, "no condition has this name"));
         }
+        // A sweep's variants are named `<id>-<k>`: two sweeps of one indicator id
+        // would give their variants the same names, and their results would merge.
+        let ids: Vec<&str> = self.sweeps.iter().map(|s| s.base.id.as_str()).collect();
+        unique("indicator_sweeps.id", &ids)?;
         for s in &self.sweeps {
             for (field, values) in &s.vary {
                 if values.is_empty() {

@@ -179,7 +179,8 @@ pub fn enumerate(spec: &ExperimentSpec, seed: u64) -> Vec<TrialSpec> {
 /// in over `ramp` seconds).
 ///
 /// # Errors
-/// If a sweep patch does not apply to its base config.
+/// If a sweep patch does not apply to its base config, or two plugins of the
+/// assembled scenario have one id.
 pub fn condition_scenario(
     scenario: &Scenario,
     spec: &ExperimentSpec,
@@ -197,6 +198,13 @@ pub fn condition_scenario(
         s.reflexes = r.clone();
     }
     s.forced_reflex = c.forced_reflex.clone();
+    if let Some(why) = s.id_clash() {
+        return Err(AppError::Message(format!(
+            "{}: experiment condition {:?}: {why}",
+            scenario.file.display(),
+            c.name
+        )));
+    }
     s.disturbances.clear();
     s.command = vec![
         CommandKey {

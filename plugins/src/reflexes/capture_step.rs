@@ -100,6 +100,14 @@ pub struct CaptureStepConfig {
     /// planning at once, 14 at 0.12 s, 36 without reaction;
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
+    /// Step for sagittal deviations too (default false: lateral ones only). On
+    /// falls.ron's pushes (1,620 of them, every fourth), stepping for both had pushes
+    /// from behind at up to 0.45 N·s fall 47 times of 135 against 4 with slow down +
+    /// stop walk (dynamic crouch), and from the front 30 against 0: Jupp's long feet
+    /// hold much of a sagittal push, and the stop, which steps on for a robot pushed
+    /// ahead, takes the rest, while a capture step asked for defers that stop
+    /// (examples/capture_step/README.md, "On falls.ron's pushes").
+    pub sagittal: bool,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
     /// sideways push of 0.4 N·s at command 0.5, the trunk rolled by 0.14 rad): such a
@@ -140,6 +148,7 @@ impl Default for CaptureStepConfig {
             max_steps: 4,
             outward_at_once: false,
             walk_on: false,
+            sagittal: false,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,
@@ -377,6 +386,13 @@ impl Reflex for CaptureStep {
             }
             _ => [f64::NAN; 2],
         };
+        let measured = dev;
+        let (mut dev, mut rate) = (dev, rate);
+        if !self.cfg.sagittal && dev[0].is_finite() {
+            // Sagittal deviations are left to the gait and the stop.
+            dev[0] = 0.0;
+            rate[0] = 0.0;
+        }
         let pushed = (dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1])
             && rate.iter().all(|r| r.is_finite());
         let replanning = self.cfg.replan
@@ -440,8 +456,8 @@ impl Reflex for CaptureStep {
         };
         let pred = self.active.map_or([f64::NAN; 2], |a| a.plan.predicted);
         let landing = request.map_or([f64::NAN; 2], |r| r.landing);
-        out[0] = dev[0];
-        out[1] = dev[1];
+        out[0] = measured[0];
+        out[1] = measured[1];
         out[2] = pred[0];
         out[3] = pred[1];
         out[4] = landing[0];

@@ -25,6 +25,9 @@ enum Fault {
     Diverges,
     /// The centre of mass is NaN from 0.5 s on.
     NanState,
+    /// The simulated state stops changing at 0.5 s while the gait walks on (a
+    /// stalled solver).
+    Frozen,
 }
 
 /// The synthetic double with a fault.
@@ -33,6 +36,8 @@ struct Faulty {
     inner: SyntheticRobot,
     fault: Fault,
     doomed: bool,
+    /// The state a frozen simulation keeps reporting.
+    frozen: Option<GroundTruth>,
 }
 
 impl Robot for Faulty {
@@ -43,6 +48,12 @@ impl Robot for Faulty {
         self.inner.readings()
     }
     fn ground_truth(&self) -> GroundTruth {
+        if let Some(f) = &self.frozen {
+            return GroundTruth {
+                t: self.inner.readings().t,
+                ..f.clone()
+            };
+        }
         let mut g = self.inner.ground_truth();
         if self.inner.readings().t > 0.5 {
             match self.fault {
@@ -69,6 +80,9 @@ impl Robot for Faulty {
                 t,
                 reason: "gave out while walking undisturbed".into(),
             });
+        }
+        if self.fault == Fault::Frozen && t > 0.5 && self.frozen.is_none() {
+            self.frozen = Some(self.inner.ground_truth());
         }
         self.inner.step(cmd)
     }
@@ -98,6 +112,7 @@ impl PluginFactory for FaultyFactory {
             inner: SyntheticRobot::new(SyntheticConfig::default(), ctx.control_dt),
             fault: c.fault,
             doomed: false,
+            frozen: None,
         }))
     }
 }
@@ -283,4 +298,38 @@ fn a_state_that_turns_non_finite_makes_the_run_invalid_never_a_valid_non_fall() 
         reason.contains("non-finite") && reason.contains("t = 0.5"),
         "{reason}"
     );
+}
+
+#[test]
+fn a_simulation_that_freezes_while_walking_is_invalid() {
+    let text = |fault: &str| {
+        format!(
+            r#"Scenario(
+    name: "frozen",
+    robot: (type: "faulty_test_robot", config: (fault: {fault})),
+    indicators: [(id: "tilt", type: "tilt_threshold")],
+    command: [(t: 0.0, target: (0.5, 0.0, 0.0))],
+    duration: 3.0,
+)"#
+        )
+    };
+    let s = Scenario::from_str_at(&text("Frozen"), Path::new("frozen.ron")).expect("scenario");
+    let mut run = Run::from_scenario(&s, upright::registry().expect("registry")).expect("run");
+    let summary = run.run_to_end();
+    assert_eq!(run.end(), &RunEnd::Invalid);
+    let reason = summary.invalid_reason.expect("reason");
+    assert!(
+        reason.contains("froze") && reason.contains("t = 0.5"),
+        "{reason}"
+    );
+    // The same robot without the fault walks its 3 s.
+    let plain = text("Frozen").replace(
+        r#"(type: "faulty_test_robot", config: (fault: Frozen))"#,
+        r#"(type: "synthetic")"#,
+    );
+    let s = Scenario::from_str_at(&plain, Path::new("ok.ron")).expect("scenario");
+    let mut run = Run::from_scenario(&s, upright::registry().expect("registry")).expect("run");
+    let summary = run.run_to_end();
+    assert!(summary.valid, "{:?}", summary.invalid_reason);
+    assert_eq!(run.end(), &RunEnd::Duration);
 }

@@ -28,6 +28,36 @@ pub enum PushTiming {
     },
 }
 
+/// How long the simulated state may stand still while the gait walks before the run
+/// is invalid, s (half a second: two steps of Jupp's gait).
+pub const FROZEN_AFTER_S: f64 = 0.5;
+
+/// Since when the simulated state (centre of mass, trunk position) has stood bit for
+/// bit still while `moving` (the gait walks and the robot has not fallen), if that
+/// has lasted [`FROZEN_AFTER_S`]: a walking body always moves, so a state that does
+/// not is a simulation that stopped (a stalled solver, a robot that no longer steps
+/// its physics), and a trial of it would count as a robot that stayed up. A robot
+/// without ground truth reports NaN, which never compares equal.
+fn frozen(
+    last: &mut Option<[f64; 6]>,
+    since: &mut Option<f64>,
+    t: f64,
+    moving: bool,
+    truth: &crate::GroundTruth,
+) -> Option<f64> {
+    let c = truth.com;
+    let p = truth.trunk_position;
+    let state = [c[0], c[1], c[2], p[0], p[1], p[2]];
+    let still = moving && last.is_some_and(|s| s == state);
+    *last = Some(state);
+    if !still {
+        *since = None;
+        return None;
+    }
+    let from = *since.get_or_insert(t);
+    (t - from >= FROZEN_AFTER_S).then_some(from)
+}
+
 #[derive(Clone, Debug)]
 struct PendingPush {
     timing: PushTiming,
@@ -76,6 +106,10 @@ pub struct Run {
     /// Whether the ground truth's centre of mass and trunk position were finite at
     /// the first tick (a simulation's are; a replayed log has none), `None` before it.
     truth_finite: Option<bool>,
+    /// The simulated state (centre of mass, trunk position) last tick, and since when
+    /// it has not changed while the gait walks, s.
+    last_state: Option<[f64; 6]>,
+    frozen_since: Option<f64>,
     prev_phase: f64,
     last_push_t: Option<f64>,
     stable_since: Option<f64>,
@@ -211,6 +245,8 @@ impl Run {
             end: RunEnd::Running,
             invalid: None,
             truth_finite: None,
+            last_state: None,
+            frozen_since: None,
             prev_phase,
             last_push_t: None,
             stable_since: None,
@@ -358,6 +394,22 @@ impl Run {
             self.invalid = Some(format!(
                 "simulation state became non-finite at t = {t:.3} s (centre of mass {:?}, \
                  trunk at {:?})",
+                truth.com, truth.trunk_position
+            ));
+            self.end = RunEnd::Invalid;
+            return false;
+        }
+        let moving = walking && self.judge.fall_time().is_none();
+        if let Some(since) = frozen(
+            &mut self.last_state,
+            &mut self.frozen_since,
+            t,
+            moving,
+            &truth,
+        ) {
+            self.invalid = Some(format!(
+                "simulation froze: the state (centre of mass {:?}, trunk at {:?}) has not \
+                 changed since t = {since:.3} s while the gait walks",
                 truth.com, truth.trunk_position
             ));
             self.end = RunEnd::Invalid;

@@ -16,7 +16,8 @@ use std::path::Path;
 use upright_core::config::ConfigSource;
 use upright_core::scenario::{CommandKey, Judge};
 use upright_core::{
-    BuildContext, Built, Pipeline, PluginKind, Push, PushTiming, Robot, RobotInfo, Run,
+    BuildContext, Built, Disturbance, GroundTruth, MotionCommand, Pipeline, PluginKind, Push,
+    PushTiming, RawReadings, Robot, RobotError, RobotInfo, Run,
 };
 use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 
@@ -45,7 +46,8 @@ fn build(kind: PluginKind, name: &str, config: &str) -> Built {
 
 /// The pipeline: fusion, the capture-point indicator and (with `reflex`) the capture
 /// step with the pendulum's deadbeat gain (1: the double's foot is a point, so no
-/// share of the deviation is taken back by the ankles as on Jupp).
+/// share of the deviation is taken back by the ankles as on Jupp), stepping for
+/// sagittal deviations too (a point foot holds none of a sagittal push either).
 fn pipeline(info: &RobotInfo, reflex: bool) -> Pipeline {
     let Built::Sensor(fusion) = build(PluginKind::Sensor, "attitude_fusion", "") else {
         unreachable!()
@@ -58,7 +60,7 @@ fn pipeline(info: &RobotInfo, reflex: bool) -> Pipeline {
         let Built::Reflex(step) = build(
             PluginKind::Reflex,
             "capture_step",
-            "(plan: (gain: (1.0, 1.0)))",
+            "(plan: (gain: (1.0, 1.0)), sagittal: true)",
         ) else {
             unreachable!()
         };
@@ -92,10 +94,73 @@ struct Outcome {
     push_t: f64,
 }
 
+/// The double with its sensors broken (every IMU value and joint reading NaN, the
+/// foot forces gone) from `from` to `to` s.
+#[derive(Clone)]
+struct Broken {
+    inner: LipmDouble,
+    from: f64,
+    to: f64,
+    readings: RawReadings,
+}
+
+impl Robot for Broken {
+    fn info(&self) -> &RobotInfo {
+        self.inner.info()
+    }
+    fn readings(&self) -> &RawReadings {
+        &self.readings
+    }
+    fn ground_truth(&self) -> GroundTruth {
+        self.inner.ground_truth()
+    }
+    fn support_polygon(&self) -> Vec<[f64; 2]> {
+        self.inner.support_polygon()
+    }
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        self.inner.step(cmd)?;
+        self.readings = self.inner.readings().clone();
+        let t = self.readings.t;
+        if t >= self.from && t < self.to {
+            let imu = &mut self.readings.imu;
+            imu.accel_x = f64::NAN;
+            imu.accel_y = f64::NAN;
+            imu.accel_z = Some(f64::NAN);
+            imu.gyro_roll = f64::NAN;
+            imu.gyro_pitch = f64::NAN;
+            self.readings.joint_positions.fill(f64::NAN);
+            self.readings.feet = None;
+        }
+        Ok(())
+    }
+    fn apply(&mut self, d: &Disturbance) -> Result<(), RobotError> {
+        self.inner.apply(d)
+    }
+}
+
 /// Walks the double at command 0.5 forward for 10 s, pushes it at `point` with
 /// `impulse` at gait phase `phase` (rad), and walks on for 3 s.
 fn walk(reflex: bool, point: &str, impulse: f64, phase: f64) -> Outcome {
-    let double = LipmDouble::new(params());
+    walk_broken(
+        reflex,
+        point,
+        impulse,
+        phase,
+        (f64::INFINITY, f64::INFINITY),
+    )
+}
+
+/// [`walk`] with the sensors broken from `broken.0` to `broken.1` s; no step is
+/// asked for while they are.
+fn walk_broken(reflex: bool, point: &str, impulse: f64, phase: f64, broken: (f64, f64)) -> Outcome {
+    let inner = LipmDouble::new(params());
+    let readings = inner.readings().clone();
+    let double = Broken {
+        inner,
+        from: broken.0,
+        to: broken.1,
+        readings,
+    };
     let omega = (9.81 / params().com_height).sqrt();
     let pipe = pipeline(double.info(), reflex);
     let mut run = Run::new(
@@ -129,6 +194,14 @@ fn walk(reflex: bool, point: &str, impulse: f64, phase: f64) -> Outcome {
     let mut cop = run.robot().ground_truth().cop.expect("cop");
     let mut fell = false;
     while run.step() {
+        let t = run.robot().readings().t;
+        if t >= broken.0 && t < broken.1 {
+            assert_eq!(
+                run.last_command().step,
+                None,
+                "a step asked at t = {t} on broken sensors"
+            );
+        }
         let g = run.robot().ground_truth();
         fell |= g.fallen;
         let now = g.cop.expect("cop");
@@ -236,4 +309,19 @@ fn a_push_beyond_one_steps_reach_is_captured_in_two() {
     let d2 = deviation(&with, k + 1);
     assert!(d2 < 0.2 * d1, "after two steps: {d2} (after one: {d1})");
     assert_eq!(with.steps, 2.0);
+}
+
+#[test]
+fn after_a_burst_of_broken_readings_the_capture_step_works_again() {
+    // Half a second of NaN readings at 6 s: no step is asked for on them (checked
+    // every tick in `walk_broken`); the push at 10 s is caught as without the burst.
+    let (point, impulse, phase) = ("trunk_right", 0.3, 0.0);
+    let clean = walk(true, point, impulse, phase);
+    let with = walk_broken(true, point, impulse, phase, (6.0, 6.5));
+    let without = walk(false, point, impulse, phase);
+    assert!(!with.fell);
+    let k = first_after_push(&with);
+    let d = deviation(&with, k);
+    assert!(d < 0.2 * deviation(&without, k), "after the burst: {d}");
+    assert_eq!(with.steps, clean.steps);
 }

@@ -1,7 +1,8 @@
 //! Faults in the signal path (NaN or ∞ readings, a frozen IMU, a saturated gyro,
 //! dropped ticks, garbage joint angles and foot forces): every indicator and reflex
-//! of the default pipeline stays finite and bounded — τ and activations in [0, 1],
-//! the slow-down speed scale in [0.5, 1] — and the faults are reported as signals.
+//! of the default pipeline and the capture step stays finite and bounded — τ and
+//! activations in [0, 1], the slow-down speed scale in [0.5, 1], step requests finite
+//! and within the robot's reach — and the faults are reported as signals.
 //! Property tests over random input streams.
 
 use std::path::Path;
@@ -53,7 +54,12 @@ fn model_path() -> &'static Path {
 /// The robot info of a double with kinematics, soles and foot sensors, claiming the
 /// synthetic robot's model key so the learned model is accepted.
 fn robot_info() -> RobotInfo {
-    let mut info = LipmDouble::new(LipmParams::default()).info().clone();
+    let mut info = LipmDouble::new(LipmParams {
+        step_requests: true,
+        ..LipmParams::default()
+    })
+    .info()
+    .clone();
     info.model_key = "synthetic-v1".into();
     info
 }
@@ -97,6 +103,7 @@ fn pipeline(info: &RobotInfo) -> Pipeline {
         ],
         vec![
             ("slow".into(), refl("slow_down", "")),
+            ("step".into(), refl("capture_step", "")),
             (
                 "stop".into(),
                 refl(
@@ -239,14 +246,33 @@ fn check_stream(ticks: &[Tick]) -> Result<(), TestCaseError> {
                 "tick {i}: τ[{j}] = {tau}"
             );
         }
+        let limits = info.stepping.expect("the double honours step requests");
         for o in p.reflex_outputs() {
             prop_assert!(o.activation.is_finite() && (0.0..=1.0).contains(&o.activation));
+            if let Some(r) = o.step {
+                // A step request is finite and within the robot's reach.
+                prop_assert!(r.is_valid(), "tick {i}: {r:?}");
+                prop_assert!(
+                    r.landing[0].abs() <= limits.max_length + 1e-9,
+                    "tick {i}: {r:?}"
+                );
+                let side = r.leg.side_sign() * r.landing[1];
+                prop_assert!(
+                    side >= limits.min_width - 1e-9 && side <= limits.max_width + 1e-9,
+                    "tick {i}: {r:?}"
+                );
+            }
             prop_assert!((0.0..=1.0).contains(&o.speed_scale) && (0.0..=1.0).contains(&o.crouch));
         }
         let s = p.signals()[slow_scale];
         prop_assert!((0.5..=1.0).contains(&s), "tick {i}: slow-down scale {s}");
         prop_assert!((0.0..=1.0).contains(&cmd.speed_scale) && (0.0..=1.0).contains(&cmd.crouch));
         prop_assert!(cmd.target.iter().all(|v| v.is_finite() && v.abs() <= 1.0));
+        prop_assert!(
+            cmd.step.is_none_or(|r| r.is_valid()),
+            "tick {i}: {:?}",
+            cmd.step
+        );
         let non_finite = t.imu.iter().any(|v| !v.is_finite()) && !t.frozen && !t.saturated;
         if non_finite {
             let f = p.signals()[fusion_fault];

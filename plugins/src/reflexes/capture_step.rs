@@ -184,8 +184,9 @@ struct Active {
 pub struct CaptureStep {
     cfg: CaptureStepConfig,
     limits: StepLimits,
-    /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y, com_height`.
-    ids: [SignalId; 7],
+    /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y, com_height,
+    /// tau_prime`.
+    ids: [SignalId; 8],
     nominal_height: f64,
     gait_frequency: f64,
     /// The undisturbed capture point relative to the standing sole, per standing
@@ -223,7 +224,7 @@ impl CaptureStep {
                 max_step_time: 0.1,
                 swing_share: 1.0,
             },
-            ids: [SignalId(0); 7],
+            ids: [SignalId(0); 8],
             nominal_height: f64::NAN,
             gait_frequency: 1.0,
             landing: [[0.0; 2]; 2],
@@ -297,6 +298,7 @@ impl Reflex for CaptureStep {
             "sole_r_x",
             "sole_r_y",
             "com_height",
+            "tau_prime",
         ];
         for (id, n) in self.ids.iter_mut().zip(names) {
             *id = ctx.signal(&format!("{}.{n}", self.cfg.indicator))?;
@@ -311,7 +313,10 @@ impl Reflex for CaptureStep {
         let theta = obs.raw.gait.phase;
         let walking = obs.raw.gait.walking;
         let soles = [[v[2], v[3]], [v[4], v[5]]];
-        let finite = v[..6].iter().all(|x| x.is_finite()) && theta.is_finite();
+        // On a tick whose readings the indicator could not use, its `tau_prime` is
+        // NaN and its capture point and soles are the last good tick's: nothing to
+        // plan a step on.
+        let finite = v[..6].iter().all(|x| x.is_finite()) && v[7].is_finite() && theta.is_finite();
         let swing = self.limits.swing_at(theta).map(|s| s.0);
         self.steady = if obs.raw.gait.speed == self.speed {
             self.steady + obs.dt

@@ -24,9 +24,14 @@ pub use attitude::{
 pub use baselines::{capture_point_oracle, tilt_threshold};
 pub use doubles::lipm_double;
 pub use fusion::{attitude_fusion, complementary_filter};
+/// The standstill detector's module under its former name.
+#[deprecated(
+    note = "renamed `standstill` (it holds the stop-walk reflex's standstill detector, not an instability indicator)"
+)]
+pub use reflexes::standstill as standstill_indicator;
 pub use reflexes::{
-    capture_step, capture_step_plan, slow_down, slow_down_profile, standstill_indicator,
-    step_placement, stop_walk, stop_walk_profile,
+    capture_step, capture_step_plan, slow_down, slow_down_profile, standstill, step_placement,
+    stop_walk, stop_walk_profile,
 };
 pub use support::{
     capture_point, com_estimator, estimation_error, ground_frame, ground_support, margin_sigmoid,

@@ -6,7 +6,7 @@ pub mod capture_step;
 pub mod capture_step_plan;
 pub mod slow_down;
 pub mod slow_down_profile;
-pub mod standstill_indicator;
+pub mod standstill;
 pub mod step_placement;
 pub mod stop_walk;
 pub mod stop_walk_profile;

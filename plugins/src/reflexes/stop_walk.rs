@@ -17,7 +17,7 @@ use upright_core::{
     PluginRegistration, Reflex, ReflexOutput, SignalId, StepTarget,
 };
 
-use crate::standstill_indicator::{StandstillIndicator, StandstillParams};
+use crate::standstill::{StandstillDetector, StandstillParams};
 use crate::step_placement::{CaptureDeviation, StepPlacementConfig, step_shift};
 use crate::stop_walk_profile::{StopWalkParams, StopWalkPhase, StopWalkProfile};
 
@@ -132,7 +132,7 @@ pub struct StopWalk {
     indicator: usize,
     margin: Option<SignalId>,
     profile: StopWalkProfile,
-    standstill: StandstillIndicator,
+    standstill: StandstillDetector,
     depth: f64,
     /// Signals `cp_x, cp_y, sole_l_x, sole_l_y, sole_r_x, sole_r_y` of the placement.
     cp: Option<[SignalId; 6]>,
@@ -146,7 +146,7 @@ impl StopWalk {
     pub fn new(cfg: StopWalkConfig) -> Self {
         Self {
             profile: StopWalkProfile::new(cfg.profile.clone()),
-            standstill: StandstillIndicator::new(cfg.standstill.clone()),
+            standstill: StandstillDetector::new(cfg.standstill.clone()),
             depth: match cfg.crouch {
                 CrouchMode::Fixed { depth } => depth,
                 CrouchMode::Dynamic { min_depth, .. } => min_depth,

@@ -1,4 +1,5 @@
-//! The standstill indicator of the stop-walk reflex (docs/method.md eqn 14):
+//! The paper's standstill indicator `I_st` (docs/method.md eqn 14), a detector inside
+//! the stop-walk reflex (not an `InstabilityIndicator` plugin):
 //!
 //! `I_st,t = γ · sig(|(φ̇_l, φ̇_s)|) + (1 − γ) · I_st,t−1`
 //!
@@ -45,12 +46,12 @@ impl Validate for StandstillParams {
 
 /// The standstill indicator's state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct StandstillIndicator {
+pub struct StandstillDetector {
     params: StandstillParams,
     value: f64,
 }
 
-impl StandstillIndicator {
+impl StandstillDetector {
     /// A new indicator starting at 0 (moving).
     pub fn new(params: StandstillParams) -> Self {
         Self { params, value: 0.0 }
@@ -90,7 +91,7 @@ mod tests {
 
     #[test]
     fn still_trunk_approaches_one_moving_trunk_stays_low() {
-        let mut s = StandstillIndicator::new(StandstillParams::default());
+        let mut s = StandstillDetector::new(StandstillParams::default());
         for _ in 0..100 {
             s.update(0.8, 0.3, 0.012);
         }

@@ -124,7 +124,9 @@ impl TimeSeries {
         out.flush()
     }
 
-    /// Reads a series written by [`TimeSeries::write_csv`].
+    /// Reads a series written by [`TimeSeries::write_csv`]. Values may be non-finite,
+    /// except those of a `t` column (a written series' times always are finite; an
+    /// infinite time would make the time axis of a plot endless).
     ///
     /// # Errors
     /// A message naming the row and column of the first malformed cell.
@@ -132,6 +134,7 @@ impl TimeSeries {
         let mut lines = text.lines();
         let header = lines.next().ok_or("empty file: no header row")?;
         let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
+        let t_column = columns.iter().position(|c| c == "t");
         let mut values = Vec::new();
         for (r, line) in lines.enumerate() {
             if line.trim().is_empty() {
@@ -155,6 +158,12 @@ impl TimeSeries {
                         cell
                     )
                 })?;
+                if t_column == Some(c) && !v.is_finite() {
+                    return Err(format!(
+                        "row {}, column `t`: {cell:?} is not a finite time",
+                        r + 2
+                    ));
+                }
                 values.push(v);
             }
         }

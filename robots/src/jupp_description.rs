@@ -283,15 +283,231 @@ pub fn urdf_pose(p: &rapier3d_urdf::urdf_rs::Pose) -> Isometry3<f64> {
     )
 }
 
+/// Deepest nesting of XML elements a URDF file may have. A URDF is a few levels deep
+/// (`robot`, `link`, `collision`, `geometry`, `box`); the URDF reader recurses once per
+/// level, so a file nested many thousand levels deep would overflow the stack (an
+/// abort, not an error): such files are refused before they are parsed.
+pub const MAX_URDF_DEPTH: usize = 64;
+
+/// The 1-based line of the first element nested deeper than [`MAX_URDF_DEPTH`], if
+/// any. Comments, CDATA sections, processing instructions and declarations are
+/// skipped, and quoted attribute values may hold `>` and `/`; malformed markup is left
+/// to the XML parser to report.
+fn too_deep_at(text: &str) -> Option<usize> {
+    let b = text.as_bytes();
+    let skip_past = |from: usize, end: &str| text[from..].find(end).map(|k| from + k + end.len());
+    let mut depth = 0usize;
+    let mut i = 0;
+    while let Some(k) = text[i..].find('<') {
+        let p = i + k;
+        let rest = &text[p..];
+        i = if rest.starts_with("<!--") {
+            skip_past(p + 4, "-->")?
+        } else if rest.starts_with("<![CDATA[") {
+            skip_past(p + 9, "]]>")?
+        } else if rest.starts_with("<?") {
+            skip_past(p + 2, "?>")?
+        } else if rest.starts_with("<!") {
+            skip_past(p + 2, ">")?
+        } else if rest.starts_with("</") {
+            depth = depth.saturating_sub(1);
+            skip_past(p + 2, ">")?
+        } else {
+            // An opening tag: find its end outside quoted attribute values.
+            let mut q = p + 1;
+            let mut quote = None;
+            while q < b.len() {
+                match (quote, b[q]) {
+                    (None, b'"' | b'\'') => quote = Some(b[q]),
+                    (Some(c), x) if x == c => quote = None,
+                    (None, b'>') => break,
+                    _ => {}
+                }
+                q += 1;
+            }
+            if q >= b.len() {
+                return None;
+            }
+            if b[q - 1] != b'/' {
+                depth += 1;
+                if depth > MAX_URDF_DEPTH {
+                    return Some(text[..p].matches('\n').count() + 1);
+                }
+            }
+            q + 1
+        };
+    }
+    None
+}
+
 /// Parses URDF text; `file` names it in errors.
 ///
 /// # Errors
-/// [`RobotsError::Urdf`].
+/// [`RobotsError::Urdf`], also for elements nested deeper than [`MAX_URDF_DEPTH`], for
+/// a joint whose parent or child is not a link of the file, and for numbers the
+/// physics would not survive (see `check_urdf_numbers`).
 pub fn parse_urdf(text: &str, file: &str) -> Result<rapier3d_urdf::urdf_rs::Robot, RobotsError> {
-    rapier3d_urdf::urdf_rs::read_from_string(text).map_err(|e| RobotsError::Urdf {
+    let err = |message: String| RobotsError::Urdf {
         file: file.to_string(),
-        message: e.to_string(),
-    })
+        message,
+    };
+    if let Some(line) = too_deep_at(text) {
+        return Err(err(format!(
+            "line {line}: elements nested more than {MAX_URDF_DEPTH} levels deep; \
+             a URDF needs a few"
+        )));
+    }
+    let robot = rapier3d_urdf::urdf_rs::read_from_string(text).map_err(|e| err(e.to_string()))?;
+    let links: std::collections::HashSet<&str> =
+        robot.links.iter().map(|l| l.name.as_str()).collect();
+    for j in &robot.joints {
+        for (end, link) in [("parent", &j.parent.link), ("child", &j.child.link)] {
+            if !links.contains(link.as_str()) {
+                return Err(err(format!(
+                    "joint `{}`: its {end} link `{link}` is not a link of the file",
+                    j.name
+                )));
+            }
+        }
+    }
+    check_urdf_numbers(&robot).map_err(err)?;
+    Ok(robot)
+}
+
+/// Largest length a URDF may give, m (joint and shape origins, shape sizes): the
+/// simulated ground is 100 m across, and the physics, which runs in `f32`, panics in
+/// its contact queries on shapes of 1e23 m.
+pub const MAX_URDF_LENGTH_M: f64 = 100.0;
+/// Largest link mass (kg) and inertia entry (kg·m²) a URDF may give.
+pub const MAX_URDF_MASS: f64 = 1e4;
+/// Largest joint limit (rad or m), axis component, effort, speed, damping and friction
+/// a URDF may give (so that the physics' `f32` arithmetic on them stays finite).
+pub const MAX_URDF_JOINT_VALUE: f64 = 1e6;
+
+/// Checks the numbers of a parsed URDF that the physics takes: every one finite and
+/// within the bounds above, shapes of positive size, masses not negative, and the
+/// limits of each revolute or prismatic joint in order (the physics clamps the joint's
+/// speed between them, and panics on a NaN or on `lower > upper`).
+fn check_urdf_numbers(robot: &rapier3d_urdf::urdf_rs::Robot) -> Result<(), String> {
+    use rapier3d_urdf::urdf_rs::{Geometry, JointType, Pose};
+    const L: f64 = MAX_URDF_LENGTH_M;
+    const J: f64 = MAX_URDF_JOINT_VALUE;
+    let within = |what: &str, names: &[&str], values: &[f64], lo: f64, hi: f64| match names
+        .iter()
+        .zip(values)
+        .find(|(_, v)| !(v.is_finite() && (lo..=hi).contains(*v)))
+    {
+        Some((n, v)) => Err(format!("{what} {n} = {v}: must lie in [{lo}, {hi}]")),
+        None => Ok(()),
+    };
+    let positive = |what: &str, names: &[&str], values: &[f64]| {
+        within(what, names, values, 0.0, L)?;
+        match names.iter().zip(values).find(|(_, v)| **v <= 0.0) {
+            Some((n, v)) => Err(format!("{what} {n} = {v}: must be > 0")),
+            None => Ok(()),
+        }
+    };
+    let pose = |what: &str, p: &Pose| {
+        within(what, &["origin xyz"; 3], &p.xyz[..], -L, L)?;
+        within(what, &["origin rpy"; 3], &p.rpy[..], -J, J)
+    };
+    let geometry = |what: &str, g: &Geometry| match g {
+        Geometry::Box { size } => positive(what, &["box size"; 3], &size[..]),
+        Geometry::Cylinder { radius, length } => positive(
+            what,
+            &["cylinder radius", "cylinder length"],
+            &[*radius, *length],
+        ),
+        Geometry::Capsule { radius, length } => {
+            positive(what, &["capsule radius"], &[*radius])?;
+            within(what, &["capsule length"], &[*length], 0.0, L)
+        }
+        Geometry::Sphere { radius } => positive(what, &["sphere radius"], &[*radius]),
+        Geometry::Mesh { scale, .. } => scale
+            .as_ref()
+            .map_or(Ok(()), |s| within(what, &["mesh scale"; 3], &s[..], -J, J)),
+    };
+    for l in &robot.links {
+        let what = format!("link `{}`:", l.name);
+        let i = &l.inertial;
+        pose(&format!("{what} inertial"), &i.origin)?;
+        within(&what, &["mass"], &[i.mass.value], 0.0, MAX_URDF_MASS)?;
+        let t = &i.inertia;
+        within(
+            &what,
+            &["inertia ixx", "ixy", "ixz", "iyy", "iyz", "izz"],
+            &[t.ixx, t.ixy, t.ixz, t.iyy, t.iyz, t.izz],
+            -MAX_URDF_MASS,
+            MAX_URDF_MASS,
+        )?;
+        for (k, v) in l.visual.iter().enumerate() {
+            pose(&format!("{what} visual[{k}]"), &v.origin)?;
+            geometry(&format!("{what} visual[{k}]"), &v.geometry)?;
+        }
+        for (k, c) in l.collision.iter().enumerate() {
+            pose(&format!("{what} collision[{k}]"), &c.origin)?;
+            geometry(&format!("{what} collision[{k}]"), &c.geometry)?;
+        }
+    }
+    for j in &robot.joints {
+        let what = format!("joint `{}`:", j.name);
+        pose(&what, &j.origin)?;
+        within(&what, &["axis"; 3], &j.axis.xyz[..], -J, J)?;
+        let l = &j.limit;
+        within(
+            &what,
+            &["limit lower", "limit upper"],
+            &[l.lower, l.upper],
+            -J,
+            J,
+        )?;
+        within(
+            &what,
+            &["limit effort", "limit velocity"],
+            &[l.effort, l.velocity],
+            0.0,
+            J,
+        )?;
+        if matches!(j.joint_type, JointType::Revolute | JointType::Prismatic) && l.lower > l.upper {
+            return Err(format!(
+                "{what} limit lower = {} is above limit upper = {}",
+                l.lower, l.upper
+            ));
+        }
+        if let Some(d) = &j.dynamics {
+            within(
+                &what,
+                &["damping", "friction"],
+                &[d.damping, d.friction],
+                0.0,
+                J,
+            )?;
+        }
+        if let Some(m) = &j.mimic {
+            let values = [m.multiplier.unwrap_or(1.0), m.offset.unwrap_or(0.0)];
+            within(&what, &["mimic multiplier", "mimic offset"], &values, -J, J)?;
+        }
+        if let Some(c) = &j.safety_controller {
+            within(
+                &what,
+                &[
+                    "soft_lower_limit",
+                    "soft_upper_limit",
+                    "k_position",
+                    "k_velocity",
+                ],
+                &[
+                    c.soft_lower_limit,
+                    c.soft_upper_limit,
+                    c.k_position,
+                    c.k_velocity,
+                ],
+                -J,
+                J,
+            )?;
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

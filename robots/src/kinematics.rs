@@ -176,12 +176,22 @@ impl KinematicTree {
             com: c,
             origin_rotated: false,
         });
+        // Links already in the tree: a joint leading to one of them again (a loop, or
+        // a link with two parents) is refused, else the walk below would never end.
+        let mut in_tree = std::collections::HashSet::from([root.name.as_str()]);
         let mut frontier = 0;
         while frontier < links.len() {
             let parent_name = links[frontier].name.clone();
             for j in urdf.joints.iter().filter(|j| j.parent.link == parent_name) {
                 let child = find_link(&j.child.link)
                     .ok_or_else(|| err(format!("link `{}` not found", j.child.link)))?;
+                if !in_tree.insert(child.name.as_str()) {
+                    return Err(err(format!(
+                        "joint `{}` leads to link `{}`, which is already in the tree below `{}`: \
+                         the joints form a loop or give a link two parents",
+                        j.name, child.name, desc.trunk_link
+                    )));
+                }
                 let axis = Vector3::new(j.axis.xyz[0], j.axis.xyz[1], j.axis.xyz[2]);
                 let axis = Unit::try_new(axis, 1e-9).unwrap_or(Vector3::x_axis());
                 let joint = desc.joints.iter().position(|s| s.name == j.name);

@@ -32,6 +32,13 @@ pub struct LegInterface {
     pub foot_pitch: f64,
 }
 
+/// Shortest thigh or shank a leg may have, m: the closed-form IK keeps the
+/// hip–ankle distance within `[|thigh − shank| + 1 µm, thigh + shank − 1 nm]`, an empty
+/// range (a panic) for a segment shorter than about 0.5 µm.
+pub const MIN_LEG_SEGMENT_M: f64 = 1e-3;
+/// Longest thigh or shank a leg may have, m.
+pub const MAX_LEG_SEGMENT_M: f64 = 10.0;
+
 /// Geometry of one leg, read from the URDF.
 #[derive(Clone, Copy, Debug)]
 pub struct LegGeometry {
@@ -149,10 +156,22 @@ impl LegKinematics {
             if knee.x.abs() + knee.y.abs() + ankle.x.abs() + ankle.y.abs() > 1e-9 {
                 return Err(err("knee and ankle must lie straight below the hip".into()));
             }
+            let (thigh, shank) = (-knee.z, -ankle.z);
+            for (what, v) in [("hip to knee", thigh), ("knee to ankle", shank)] {
+                if !(v.is_finite() && (MIN_LEG_SEGMENT_M..=MAX_LEG_SEGMENT_M).contains(&v)) {
+                    return Err(err(format!(
+                        "the {} leg measures {v} m from {what} (link `{}`); the knee must \
+                         lie below the hip and the ankle below the knee, by \
+                         {MIN_LEG_SEGMENT_M} to {MAX_LEG_SEGMENT_M} m",
+                        ["left", "right"][side],
+                        tree.links[ids[if what == "hip to knee" { 3 } else { 4 }]].name
+                    )));
+                }
+            }
             *leg = LegGeometry {
                 hip: tree.links[ids[0]].origin.translation.vector,
-                thigh: -knee.z,
-                shank: -ankle.z,
+                thigh,
+                shank,
             };
         }
         Ok(Self {

@@ -41,6 +41,13 @@ use crate::gait_period::{PeriodLimits, PeriodTracker, SkipReason};
 use crate::speed_grid::SpeedGrid;
 use crate::symmetry::{SymmetryFilter, case_evidence, mirror_all, mirror_into};
 
+/// Most support speeds a learner's grid may have (the product of its three axes'
+/// lengths): 1000, a 10 × 10 × 10 grid, about 17 times the paper's 60. The learner
+/// keeps per support speed 8 sums of `bins` values (up to 256 KB at 4096 bins) and the
+/// test sequence walks every support speed, so a grid of a million speeds would only
+/// exhaust the memory (an abort) before learning anything.
+pub const MAX_SUPPORT_SPEEDS: usize = 1000;
+
 /// Configuration of the learner (also the `learning` section a scenario for
 /// `upright learn` may carry).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -104,6 +111,15 @@ impl Validate for LearnerConfig {
             }
             other => FieldError::new("grid", &self.grid, other.to_string()),
         })?;
+        let [nx, ny, nt] = self.grid.axes().map(<[f64]>::len);
+        let speeds = nx.saturating_mul(ny).saturating_mul(nt);
+        if speeds > MAX_SUPPORT_SPEEDS {
+            return Err(FieldError::new(
+                "grid",
+                speeds,
+                format!("{nx} × {ny} × {nt} support speeds; at most {MAX_SUPPORT_SPEEDS} in all"),
+            ));
+        }
         let mut highest = 0;
         for (i, name) in SENSOR_NAMES.iter().enumerate() {
             let o = self.orders.get(i);

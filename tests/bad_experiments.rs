@@ -179,3 +179,24 @@ fn sweep_variants_must_not_take_another_plugins_id() {
     );
     refused(&twice, &["indicator_sweeps.id[1]", "\"t\""]);
 }
+
+#[test]
+fn experiments_too_large_to_run_are_refused_with_the_figure() {
+    refused(
+        &scenario(PUSHES, CONDITIONS).replace("repetitions: 1,", "repetitions: 4000000000,"),
+        &["repetitions", "8.000e9 trials", "at most 1e7"],
+    );
+    refused(
+        &scenario(PUSHES, CONDITIONS).replace("trial_duration: 2.0,", "trial_duration: 1e300,"),
+        &["trial_duration", "1e300"],
+    );
+    let values: Vec<String> = (0..101).map(|k| format!("{}.0", 10 + k)).collect();
+    let values = values.join(", ");
+    let sweep = scenario(PUSHES, CONDITIONS).replace(
+        "kind: Falls,",
+        &format!(
+            r#"kind: Falls, indicator_sweeps: [(base: (id: "t", type: "tilt_threshold"), vary: [("tilt_limit_deg", [{values}]), ("gyro_limit", [{values}])])],"#
+        ),
+    );
+    refused(&sweep, &["1.020e4 variants", "at most 10000"]);
+}

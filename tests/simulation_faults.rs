@@ -48,10 +48,10 @@ impl Robot for Faulty {
         self.inner.readings()
     }
     fn ground_truth(&self) -> GroundTruth {
-        if let Some(f) = &self.frozen {
+        if let Some(f) = self.frozen {
             return GroundTruth {
                 t: self.inner.readings().t,
-                ..f.clone()
+                ..f
             };
         }
         let mut g = self.inner.ground_truth();

@@ -103,6 +103,18 @@ pub enum Impulses {
 /// multiplies the trials by points × phases × repetitions × conditions × speeds).
 pub const MAX_IMPULSE_LEVELS: usize = 10_000;
 
+/// Most trials an experiment may have (ten million: about a month of a two-core
+/// machine at Jupp's quarter second per trial, and some 10 GB of journal); beyond it
+/// the trial list alone would not fit in memory.
+pub const MAX_TRIALS: f64 = 1e7;
+
+/// Most variants one indicator sweep may make (the product of its value lists).
+pub const MAX_SWEEP_VARIANTS: f64 = 10_000.0;
+
+/// Longest warm-up, trial and undisturbed walk of an experiment, s (a million
+/// seconds, as for a single run's `learn --duration`): longer cannot finish.
+pub const MAX_TRIAL_S: f64 = 1e6;
+
 /// Largest push impulse a sweep may ask for, N·s (the scenario's bound).
 pub use upright_core::scenario::MAX_IMPULSE_NS;
 
@@ -618,6 +630,37 @@ fn matrix_condition(
     })
 }
 
+impl ExperimentSpec {
+    /// How many trials the experiment has, as [`crate::experiment::trial::enumerate`]
+    /// makes them (in floating point, so a sweep too large to enumerate is counted
+    /// without overflow).
+    pub fn trial_count(&self) -> f64 {
+        let reps = f64::from(self.repetitions);
+        let mut per_group = if self.undisturbed > 0.0 { 1.0 } else { 0.0 };
+        let pushes = matches!(
+            self.kind,
+            ExperimentKind::Falls | ExperimentKind::Forewarn | ExperimentKind::Matrix
+        );
+        if pushes && let Some(p) = &self.pushes {
+            let levels = match &p.impulses {
+                Impulses::List(v) => v.len() as f64,
+                Impulses::Range { from, to, step } => Impulses::range_count(*from, *to, *step),
+            };
+            per_group += p.points.len() as f64 * levels * p.phases.len() as f64 * reps;
+        }
+        match self.kind {
+            ExperimentKind::Wall | ExperimentKind::Matrix => {
+                if let Some(w) = &self.walls {
+                    per_group += w.angles_deg.len() as f64 * reps;
+                }
+            }
+            ExperimentKind::Overspeed => per_group += reps,
+            _ => {}
+        }
+        self.conditions.len() as f64 * self.speeds.len() as f64 * per_group
+    }
+}
+
 /// Refuses a factor list in which a level appears twice: the levels key the rows of
 /// the results, so the trials of both would merge into one row (and, with the same
 /// push seeds, count the same pushes twice).
@@ -721,9 +764,10 @@ impl Validate for ExperimentSpec {
         if self.repetitions == 0 {
             return Err(FieldError::new("repetitions", 0, "must be at least 1"));
         }
-        check::non_negative("warmup", self.warmup)?;
+        check::in_range("warmup", self.warmup, 0.0, MAX_TRIAL_S)?;
         check::positive("trial_duration", self.trial_duration)?;
-        check::non_negative("undisturbed", self.undisturbed)?;
+        check::in_range("trial_duration", self.trial_duration, 0.0, MAX_TRIAL_S)?;
+        check::in_range("undisturbed", self.undisturbed, 0.0, MAX_TRIAL_S)?;
         if let Some(s) = self.stable_end {
             check::positive("stable_end", s)?;
         }
@@ -750,11 +794,37 @@ impl Validate for ExperimentSpec {
         let ids: Vec<&str> = self.sweeps.iter().map(|s| s.base.id.as_str()).collect();
         unique("indicator_sweeps.id", &ids)?;
         for s in &self.sweeps {
+            let fields: Vec<&str> = s.vary.iter().map(|(f, _)| f.as_str()).collect();
+            unique("vary", &fields)?;
+            let mut variants = 1.0_f64;
             for (field, values) in &s.vary {
                 if values.is_empty() {
                     return Err(FieldError::new("vary", field, "give at least one value"));
                 }
+                variants *= values.len() as f64;
             }
+            if variants > MAX_SWEEP_VARIANTS {
+                return Err(FieldError::new(
+                    "vary",
+                    &fields,
+                    format!(
+                        "{variants:.3e} variants of indicator {:?} (the product of the value \
+                         lists); at most {MAX_SWEEP_VARIANTS}",
+                        s.base.id
+                    ),
+                ));
+            }
+        }
+        let trials = self.trial_count();
+        if trials > MAX_TRIALS {
+            return Err(FieldError::new(
+                "repetitions",
+                self.repetitions,
+                format!(
+                    "{trials:.3e} trials (conditions × speeds × factor levels × repetitions); \
+                     at most {MAX_TRIALS:.0e}"
+                ),
+            ));
         }
         let needs_push = matches!(self.kind, ExperimentKind::Falls | ExperimentKind::Forewarn);
         if needs_push && self.pushes.is_none() {

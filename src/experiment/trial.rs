@@ -517,6 +517,27 @@ mod tests {
     use super::*;
 
     #[test]
+    fn the_counted_trials_are_the_enumerated_ones() {
+        for name in [
+            "falls",
+            "forewarn",
+            "wall",
+            "matrix",
+            "overspeed",
+            "lateral",
+            "demo",
+        ] {
+            let path = format!("scenarios/{name}.ron");
+            let s = crate::load_scenario(Some(std::path::Path::new(&path))).expect("scenario");
+            for quick in [false, true] {
+                let spec = crate::experiment::experiment_of(&s, quick).expect("spec");
+                let n = enumerate(&spec, 1).len();
+                assert_eq!(spec.trial_count(), n as f64, "{name}, quick {quick}");
+            }
+        }
+    }
+
+    #[test]
     fn seeds_differ_and_are_stable() {
         assert_eq!(mix_seed(1, 0), mix_seed(1, 0));
         assert_ne!(mix_seed(1, 0), mix_seed(1, 1));

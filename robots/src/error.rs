@@ -6,7 +6,7 @@ use thiserror::Error;
 
 /// Errors raised while loading a robot description or building a simulated robot.
 #[derive(Debug, Error)]
-pub enum RobotsError {
+pub enum RobotBuildError {
     /// A description file could not be read.
     #[error("{}: cannot read: {source}", path.display())]
     Io {
@@ -47,7 +47,7 @@ pub enum RobotsError {
     },
 }
 
-impl RobotsError {
+impl RobotBuildError {
     /// A field error.
     pub fn field(file: &str, field: impl Into<String>, message: impl Into<String>) -> Self {
         Self::Field {

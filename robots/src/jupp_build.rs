@@ -14,7 +14,7 @@ use rapier3d_urdf::urdf_rs;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, UrdfRobotHandles};
 use upright_core::{RobotInfo, SoleGeometry};
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 use crate::gait_engine::{GaitOutput, StepGeometry};
 use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
 use crate::jupp_robot::{JuppOptions, Part};
@@ -30,8 +30,8 @@ pub(crate) type UrdfHandles = UrdfRobotHandles<Option<MultibodyJointHandle>>;
 pub(crate) type PushPoint = (usize, Point3<f64>, Vector3<f64>);
 
 /// The error for the URDF file `urdf_file` with message `m`.
-fn urdf_err(urdf_file: &str, m: String) -> RobotsError {
-    RobotsError::Urdf {
+fn urdf_err(urdf_file: &str, m: String) -> RobotBuildError {
+    RobotBuildError::Urdf {
         file: urdf_file.to_string(),
         message: m,
     }
@@ -49,10 +49,10 @@ pub(crate) struct JointIndices {
 }
 
 /// The readings-order index of each leg, arm and trunk joint of `desc`.
-pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, RobotsError> {
+pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, RobotBuildError> {
     let idx = |role: JointRole| {
         desc.joint_index(role).ok_or_else(|| {
-            RobotsError::field(
+            RobotBuildError::field(
                 "description",
                 "joints",
                 format!("no joint with role {role:?}"),
@@ -143,9 +143,9 @@ pub(crate) fn insert_ground(
     world: &mut PhysicsWorld3,
     ground_half: f64,
     mu: Real,
-) -> Result<(RigidBodyHandle, ColliderHandle), RobotsError> {
+) -> Result<(RigidBodyHandle, ColliderHandle), RobotBuildError> {
     if !(ground_half.is_finite() && ground_half >= 1.0) {
-        return Err(RobotsError::field(
+        return Err(RobotBuildError::field(
             "JuppOptions",
             "ground_half_size",
             format!("must be a number of at least 1 m, got {ground_half}"),
@@ -197,7 +197,7 @@ fn body_of(
     handles: &UrdfHandles,
     urdf_file: &str,
     name: &str,
-) -> Result<RigidBodyHandle, RobotsError> {
+) -> Result<RigidBodyHandle, RobotBuildError> {
     let i = urdf
         .links
         .iter()
@@ -214,7 +214,7 @@ pub(crate) fn link_bodies(
     urdf: &urdf_rs::Robot,
     handles: &UrdfHandles,
     urdf_file: &str,
-) -> Result<Vec<RigidBodyHandle>, RobotsError> {
+) -> Result<Vec<RigidBodyHandle>, RobotBuildError> {
     // URDF link index → body handle; tree links by name.
     let link_bodies = tree
         .links
@@ -238,7 +238,7 @@ pub(crate) fn sole_colliders(
     foot_bodies: [RigidBodyHandle; 2],
     desc: &JuppDescription,
     urdf_file: &str,
-) -> Result<[ColliderHandle; 2], RobotsError> {
+) -> Result<[ColliderHandle; 2], RobotBuildError> {
     let first_collider = |b: RigidBodyHandle, what: &str| {
         world
             .bodies
@@ -323,7 +323,7 @@ pub(crate) fn trunk_multibody(
     world: &PhysicsWorld3,
     trunk_body: RigidBodyHandle,
     urdf_file: &str,
-) -> Result<MultibodyIndex, RobotsError> {
+) -> Result<MultibodyIndex, RobotBuildError> {
     world
         .multibody_joints
         .rigid_body_link(trunk_body)
@@ -338,7 +338,7 @@ pub(crate) fn joint_links(
     urdf: &urdf_rs::Robot,
     handles: &UrdfHandles,
     urdf_file: &str,
-) -> Result<Vec<usize>, RobotsError> {
+) -> Result<Vec<usize>, RobotBuildError> {
     // Multibody link id of each joint.
     let mut joint_links = Vec::with_capacity(desc.joints.len());
     for (i, j) in desc.joints.iter().enumerate() {
@@ -380,7 +380,7 @@ pub(crate) fn pose_multibody(
     joint_damping: f64,
     physics_dt: f64,
     urdf_file: &str,
-) -> Result<(), RobotsError> {
+) -> Result<(), RobotBuildError> {
     let mbody = world
         .multibody_joints
         .get_multibody_mut(mb)
@@ -438,11 +438,11 @@ fn set_servo_motors(
 pub(crate) fn push_points(
     desc: &JuppDescription,
     tree: &KinematicTree,
-) -> Result<Vec<PushPoint>, RobotsError> {
+) -> Result<Vec<PushPoint>, RobotBuildError> {
     let mut push_points = Vec::new();
     for (i, p) in desc.push_points.iter().enumerate() {
         let link = tree.link_index(&p.link).ok_or_else(|| {
-            RobotsError::field(
+            RobotBuildError::field(
                 "description",
                 format!("push_points[{i}].link"),
                 format!("link `{}` not in the URDF", p.link),

@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 use crate::gait_engine::GaitParams;
 use crate::imu_model::ImuParams;
 use crate::servo::ServoSpec;
@@ -173,12 +173,12 @@ impl JuppDescription {
     /// Parses a RON description; `file` names it in errors.
     ///
     /// # Errors
-    /// [`RobotsError::Parse`] with line and column, or [`RobotsError::Field`].
-    pub fn parse(text: &str, file: &str) -> Result<Self, RobotsError> {
+    /// [`RobotBuildError::Parse`] with line and column, or [`RobotBuildError::Field`].
+    pub fn parse(text: &str, file: &str) -> Result<Self, RobotBuildError> {
         let d: Self = ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
-            .map_err(|e| RobotsError::Parse {
+            .map_err(|e| RobotBuildError::Parse {
                 file: file.to_string(),
                 line: e.span.start.line,
                 col: e.span.start.col,
@@ -191,37 +191,41 @@ impl JuppDescription {
     /// Reads and parses a RON description file.
     ///
     /// # Errors
-    /// [`RobotsError::Io`] or the errors of [`Self::parse`].
-    pub fn load(path: &Path) -> Result<Self, RobotsError> {
-        let text = std::fs::read_to_string(path).map_err(|source| RobotsError::Io {
+    /// [`RobotBuildError::Io`] or the errors of [`Self::parse`].
+    pub fn load(path: &Path) -> Result<Self, RobotBuildError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RobotBuildError::Io {
             path: path.to_path_buf(),
             source,
         })?;
         Self::parse(&text, &path.display().to_string())
     }
 
-    fn check(&self, file: &str) -> Result<(), RobotsError> {
+    fn check(&self, file: &str) -> Result<(), RobotBuildError> {
         let pos = |field: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
             } else {
-                Err(RobotsError::field(file, field, format!("{v} must be > 0")))
+                Err(RobotBuildError::field(
+                    file,
+                    field,
+                    format!("{v} must be > 0"),
+                ))
             }
         };
         pos("sole_size.0", self.sole_size.0)?;
         pos("sole_size.1", self.sole_size.1)?;
         if !(self.sole_friction.is_finite() && self.sole_friction >= 0.0) {
-            return Err(RobotsError::field(file, "sole_friction", "must be ≥ 0"));
+            return Err(RobotBuildError::field(file, "sole_friction", "must be ≥ 0"));
         }
         if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
-            return Err(RobotsError::field(file, "joint_damping", "must be ≥ 0"));
+            return Err(RobotBuildError::field(file, "joint_damping", "must be ≥ 0"));
         }
         self.leg_servo.check(file, "leg_servo")?;
         self.arm_servo.check(file, "arm_servo")?;
         let mut seen = std::collections::HashSet::new();
         for (i, j) in self.joints.iter().enumerate() {
             if !seen.insert(j.role) {
-                return Err(RobotsError::field(
+                return Err(RobotBuildError::field(
                     file,
                     format!("joints[{i}].role"),
                     format!("role {:?} given twice", j.role),
@@ -230,7 +234,7 @@ impl JuppDescription {
         }
         let need = 19;
         if seen.len() != need {
-            return Err(RobotsError::field(
+            return Err(RobotBuildError::field(
                 file,
                 "joints",
                 format!(
@@ -243,7 +247,7 @@ impl JuppDescription {
             let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
             // A finite vector has a finite (or, overflowing, infinite) norm.
             if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
-                return Err(RobotsError::field(
+                return Err(RobotBuildError::field(
                     file,
                     format!("push_points[{i}].direction"),
                     "must be a non-zero vector",
@@ -252,10 +256,10 @@ impl JuppDescription {
         }
         self.gait
             .check()
-            .map_err(|(f, m)| RobotsError::field(file, format!("gait.{f}"), m))?;
+            .map_err(|(f, m)| RobotBuildError::field(file, format!("gait.{f}"), m))?;
         self.imu
             .check()
-            .map_err(|(f, m)| RobotsError::field(file, format!("imu.{f}"), m))?;
+            .map_err(|(f, m)| RobotBuildError::field(file, format!("imu.{f}"), m))?;
         Ok(())
     }
 
@@ -343,11 +347,14 @@ fn too_deep_at(text: &str) -> Option<usize> {
 /// Parses URDF text; `file` names it in errors.
 ///
 /// # Errors
-/// [`RobotsError::Urdf`], also for elements nested deeper than [`MAX_URDF_DEPTH`], for
+/// [`RobotBuildError::Urdf`], also for elements nested deeper than [`MAX_URDF_DEPTH`], for
 /// a joint whose parent or child is not a link of the file, and for numbers the
 /// physics would not survive (see `check_urdf_numbers`).
-pub fn parse_urdf(text: &str, file: &str) -> Result<rapier3d_urdf::urdf_rs::Robot, RobotsError> {
-    let err = |message: String| RobotsError::Urdf {
+pub fn parse_urdf(
+    text: &str,
+    file: &str,
+) -> Result<rapier3d_urdf::urdf_rs::Robot, RobotBuildError> {
+    let err = |message: String| RobotBuildError::Urdf {
         file: file.to_string(),
         message,
     };

@@ -19,7 +19,7 @@ use upright_core::{
     Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError, RobotInfo, Wall,
 };
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 use crate::foot_sensors::{ContactSum, contact_sum, foot_reading};
 use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams};
 use crate::ground_truth::{attitude, convex_hull, sole_support_part};
@@ -197,13 +197,13 @@ impl JuppRobot {
     /// Builds the robot from a description and URDF text standing on flat ground.
     ///
     /// # Errors
-    /// [`RobotsError`] naming the file and field at fault.
+    /// [`RobotBuildError`] naming the file and field at fault.
     pub fn new(
         desc: JuppDescription,
         urdf_text: &str,
         urdf_file: &str,
         opts: JuppOptions,
-    ) -> Result<Self, RobotsError> {
+    ) -> Result<Self, RobotBuildError> {
         let urdf = crate::jupp_description::parse_urdf(urdf_text, urdf_file)?;
         let tree = KinematicTree::new(&urdf, &desc, urdf_file)?;
         let legs = LegKinematics::new(&tree, &desc, urdf_file)?;
@@ -320,7 +320,7 @@ impl JuppRobot {
     ///
     /// # Errors
     /// Only if the embedded files are broken (a bug).
-    pub fn default_robot(opts: JuppOptions) -> Result<Self, RobotsError> {
+    pub fn default_robot(opts: JuppOptions) -> Result<Self, RobotBuildError> {
         let desc =
             JuppDescription::parse(crate::jupp_description::JUPP_RON, "<embedded jupp.ron>")?;
         Self::new(

@@ -6,7 +6,7 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use upright_core::Kinematics;
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 use crate::fk_pass::{CompiledTree, JointAxis, child_pose, joint_angle, mass_moment};
 use crate::jupp_description::{JuppDescription, urdf_pose};
 
@@ -146,14 +146,14 @@ impl KinematicTree {
     /// Builds the tree from the URDF and the joint order of the description.
     ///
     /// # Errors
-    /// [`RobotsError::Urdf`] if a named link or joint is missing or the tree is not
+    /// [`RobotBuildError::Urdf`] if a named link or joint is missing or the tree is not
     /// rooted at the trunk link.
     pub fn new(
         urdf: &rapier3d_urdf::urdf_rs::Robot,
         desc: &JuppDescription,
         file: &str,
-    ) -> Result<Self, RobotsError> {
-        let err = |m: String| RobotsError::Urdf {
+    ) -> Result<Self, RobotBuildError> {
+        let err = |m: String| RobotBuildError::Urdf {
             file: file.to_string(),
             message: m,
         };

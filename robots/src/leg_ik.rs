@@ -8,7 +8,7 @@
 
 use nalgebra::{Isometry3, Matrix3, Rotation3, Vector3};
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 use crate::jupp_description::{JointRole, JuppDescription, LegJoint};
 use crate::kinematics::KinematicTree;
 
@@ -86,13 +86,13 @@ impl LegKinematics {
     /// the structure the closed-form IK needs.
     ///
     /// # Errors
-    /// [`RobotsError::Urdf`] naming the joint that does not fit.
+    /// [`RobotBuildError::Urdf`] naming the joint that does not fit.
     pub fn new(
         tree: &KinematicTree,
         desc: &JuppDescription,
         file: &str,
-    ) -> Result<Self, RobotsError> {
-        let err = |m: String| RobotsError::Urdf {
+    ) -> Result<Self, RobotBuildError> {
+        let err = |m: String| RobotBuildError::Urdf {
             file: file.to_string(),
             message: m,
         };

@@ -46,7 +46,12 @@ pub mod physics_world;
 pub mod push;
 pub mod servo;
 
-pub use error::RobotsError;
+pub use error::RobotBuildError;
+/// The error type under its former name.
+#[deprecated(
+    note = "renamed `RobotBuildError` (beside core's `RobotError`, the error of a running robot)"
+)]
+pub type RobotsError = RobotBuildError;
 pub use gait_engine::{GaitEngine, GaitOutput, GaitParams, StepGeometry, StopParams};
 pub use jupp_description::JuppDescription;
 pub use jupp_robot::{JuppOptions, JuppRobot};

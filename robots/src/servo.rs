@@ -6,7 +6,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::error::RobotsError;
+use crate::error::RobotBuildError;
 
 /// The physics step at which a servo's `damping` is its motor's damping, s (see
 /// [`ServoSpec::motor_damping`]): the step every shipped result was simulated at
@@ -34,8 +34,8 @@ impl ServoSpec {
     /// Checks every field.
     ///
     /// # Errors
-    /// [`RobotsError::Field`] naming `prefix.field`.
-    pub fn check(&self, file: &str, prefix: &str) -> Result<(), RobotsError> {
+    /// [`RobotBuildError::Field`] naming `prefix.field`.
+    pub fn check(&self, file: &str, prefix: &str) -> Result<(), RobotBuildError> {
         for (name, v) in [
             ("stiffness", self.stiffness),
             ("damping", self.damping),
@@ -43,7 +43,7 @@ impl ServoSpec {
             ("max_speed", self.max_speed),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err(RobotsError::field(
+                return Err(RobotBuildError::field(
                     file,
                     format!("{prefix}.{name}"),
                     format!("{v} must be > 0"),
@@ -51,7 +51,7 @@ impl ServoSpec {
             }
         }
         if !(self.encoder_resolution.is_finite() && self.encoder_resolution >= 0.0) {
-            return Err(RobotsError::field(
+            return Err(RobotBuildError::field(
                 file,
                 format!("{prefix}.encoder_resolution"),
                 "must be ≥ 0 (0: no quantisation)",
@@ -88,13 +88,13 @@ impl ServoSpec {
     /// compensated motor damping ([`ServoSpec::motor_damping`]) stays positive.
     ///
     /// # Errors
-    /// [`RobotsError::Field`] naming `prefix.damping`, the step and the largest step
+    /// [`RobotBuildError::Field`] naming `prefix.damping`, the step and the largest step
     /// these gains allow.
-    pub fn check_step(&self, file: &str, prefix: &str, dt: f64) -> Result<(), RobotsError> {
+    pub fn check_step(&self, file: &str, prefix: &str, dt: f64) -> Result<(), RobotBuildError> {
         if self.motor_damping(dt) > 0.0 {
             return Ok(());
         }
-        Err(RobotsError::field(
+        Err(RobotBuildError::field(
             file,
             format!("{prefix}.damping"),
             format!(

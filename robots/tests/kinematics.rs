@@ -3,7 +3,9 @@
 use nalgebra::{Point3, Vector3};
 use upright_robots::jupp_description::{JUPP_RON, JUPP_URDF, JointRole, LegJoint, parse_urdf};
 use upright_robots::leg_ik::rot_y;
-use upright_robots::{JuppDescription, KinematicTree, LegInterface, LegKinematics, RobotsError};
+use upright_robots::{
+    JuppDescription, KinematicTree, LegInterface, LegKinematics, RobotBuildError,
+};
 
 fn setup() -> (JuppDescription, KinematicTree, LegKinematics) {
     let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
@@ -104,7 +106,7 @@ fn description_errors_name_file_and_field() {
     assert!(msg.contains("my.ron") && msg.contains("sole_size"), "{msg}");
     let bad = JUPP_RON.replace("trunk_link:", "trunk_lnk:");
     let e = JuppDescription::parse(&bad, "my.ron").expect_err("must be an error");
-    assert!(matches!(e, RobotsError::Parse { .. }), "{e}");
+    assert!(matches!(e, RobotBuildError::Parse { .. }), "{e}");
     assert!(e.to_string().contains("my.ron:"), "{e}");
     let bad = JUPP_RON.replace("stiffness: 60.0", "stiffness: 0.0");
     let e = JuppDescription::parse(&bad, "my.ron").expect_err("must be an error");

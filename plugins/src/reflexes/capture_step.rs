@@ -13,7 +13,8 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! While the deviation stays beyond the trigger with no capture step planned it asks
+//! It steps for lateral deviations only unless `sagittal` is set. With `walk_on`,
+//! while the deviation stays beyond the trigger with no capture step planned it asks
 //! for the undisturbed step (landing where undisturbed walking lands), so the robot
 //! walks back to the gait's own step width and a stop waits until it is back on
 //! course. It never stops the robot; with `stop_walk` in the scenario a stop waits until the
@@ -119,7 +120,7 @@ pub struct CaptureStepConfig {
     pub outward_at_once: bool,
     /// While the capture point's deviation is beyond `trigger` and no capture step is
     /// planned, ask for the next step at its undisturbed landing relative to the
-    /// standing sole (default true): it brings the feet back to the gait's own width
+    /// standing sole: it brings the feet back to the gait's own width
     /// after a capture step, and a stop (which begins only when no step is asked
     /// for) waits until the robot is back on its course instead of freezing the gait
     /// while the body still rocks from side to side (default false: no better on

@@ -424,12 +424,7 @@ impl Scenario {
     }
 
     fn check_ids(&self, whole: &ConfigSource) -> Result<(), (Location, String)> {
-        let all: Vec<&PluginSpec> = std::iter::once(&self.robot)
-            .chain(&self.sensors)
-            .chain(&self.indicators)
-            .chain(&self.reflexes)
-            .collect();
-        for (i, a) in all.iter().enumerate() {
+        for a in self.plugins() {
             if a.id.is_empty()
                 || !a
                     .id
@@ -444,15 +439,9 @@ impl Scenario {
                     ),
                 ));
             }
-            if let Some(b) = all[..i].iter().find(|b| b.id == a.id) {
-                return Err((
-                    a.location,
-                    format!(
-                        "{}: id \"{}\" is already used by {}; give one of them another `id`",
-                        a.section, a.id, b.section
-                    ),
-                ));
-            }
+        }
+        if let Some((a, why)) = self.first_id_clash() {
+            return Err((a.location, why));
         }
         if let Some(why) = self.unknown_forced_reflex() {
             return Err((whole.locate_field("reflex"), format!("forced_reflex.{why}")));
@@ -481,17 +470,27 @@ impl Scenario {
     /// reflexes, its indicators and the sweep variants, `<id>-<k>`), since the ids
     /// key the signals and the results.
     pub fn id_clash(&self) -> Option<String> {
-        let all: Vec<&PluginSpec> = std::iter::once(&self.robot)
+        self.first_id_clash().map(|(_, why)| why)
+    }
+
+    /// Every plugin entry: the robot, then sensors, indicators and reflexes.
+    fn plugins(&self) -> impl Iterator<Item = &PluginSpec> {
+        std::iter::once(&self.robot)
             .chain(&self.sensors)
             .chain(&self.indicators)
             .chain(&self.reflexes)
-            .collect();
+    }
+
+    /// The first plugin whose id an earlier one has, and the message naming both.
+    fn first_id_clash(&self) -> Option<(&PluginSpec, String)> {
+        let all: Vec<&PluginSpec> = self.plugins().collect();
         all.iter().enumerate().find_map(|(i, a)| {
             all[..i].iter().find(|b| b.id == a.id).map(|b| {
-                format!(
+                let why = format!(
                     "{}: id \"{}\" is already used by {}; give one of them another `id`",
                     a.section, a.id, b.section
-                )
+                );
+                (*a, why)
             })
         })
     }

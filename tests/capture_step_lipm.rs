@@ -11,13 +11,14 @@
 //! the `capture_point` indicator. The capture point of the truth, ξ = c + ċ/ω, is
 //! compared at every touchdown with its undisturbed value on the same stance side.
 
+mod common;
+
 use std::path::Path;
 
-use upright_core::config::ConfigSource;
 use upright_core::scenario::{CommandKey, Judge};
 use upright_core::{
-    BuildContext, Built, Disturbance, GroundTruth, MotionCommand, Pipeline, PluginKind, Push,
-    PushTiming, RawReadings, Robot, RobotError, RobotInfo, Run,
+    Built, Disturbance, GroundTruth, MotionCommand, Pipeline, PluginKind, Push, PushTiming,
+    RawReadings, Robot, RobotError, RobotInfo, Run,
 };
 use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 
@@ -33,15 +34,7 @@ fn params() -> LipmParams {
 }
 
 fn build(kind: PluginKind, name: &str, config: &str) -> Built {
-    let reg = upright::registry().expect("registry");
-    let ctx = BuildContext {
-        seed: 0,
-        control_dt: DT,
-        physics_dt: 0.001,
-        base_dir: Path::new("."),
-    };
-    (reg.find(kind, name).expect("plugin").build)(&ConfigSource::inline(config), &ctx)
-        .expect("build")
+    common::build_plugin(kind, name, config, DT)
 }
 
 /// The pipeline: fusion, the capture-point indicator and (with `reflex`) the capture

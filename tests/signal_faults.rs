@@ -1,18 +1,22 @@
 //! Faults in the signal path (NaN or ∞ readings, a frozen IMU, a saturated gyro,
 //! dropped ticks, garbage joint angles and foot forces): every indicator and reflex
 //! of the default pipeline and the capture step stays finite and bounded — τ and
-//! activations in [0, 1], the slow-down speed scale in [0.5, 1], step requests finite
-//! and within the robot's reach — and the faults are reported as signals.
+//! activations in [0, 1], the slow-down speed scale in [0.5, 1], any step request
+//! finite and within the robot's reach — and the faults are reported as signals.
+//! (Random streams rarely give the capture step the steady walking it learns from,
+//! so it seldom asks for a step here; its behaviour on broken readings of a walking
+//! robot is tested in `tests/capture_step_lipm.rs`.)
 //! Property tests over random input streams.
+
+mod common;
 
 use std::path::Path;
 use std::sync::OnceLock;
 
 use proptest::prelude::*;
-use upright_core::config::ConfigSource;
 use upright_core::{
-    BuildContext, Built, FootForceReading, GaitReading, ImuReading, Pipeline, PluginKind,
-    RawReadings, Robot, RobotInfo, Run, Scenario,
+    Built, FootForceReading, GaitReading, ImuReading, Pipeline, PluginKind, RawReadings, Robot,
+    RobotInfo, Run, Scenario,
 };
 use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::{AttitudeLearner, LearnerConfig};
@@ -65,15 +69,7 @@ fn robot_info() -> RobotInfo {
 }
 
 fn build(kind: PluginKind, name: &str, config: &str) -> Built {
-    let reg = upright::registry().expect("registry");
-    let ctx = BuildContext {
-        seed: 0,
-        control_dt: DT,
-        physics_dt: 0.001,
-        base_dir: Path::new("."),
-    };
-    (reg.find(kind, name).expect("plugin").build)(&ConfigSource::inline(config), &ctx)
-        .expect("build")
+    common::build_plugin(kind, name, config, DT)
 }
 
 fn pipeline(info: &RobotInfo) -> Pipeline {

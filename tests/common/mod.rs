@@ -25,3 +25,25 @@ pub fn check_text(text: &str) -> (i32, String) {
         String::from_utf8_lossy(&out.stderr).to_string(),
     )
 }
+
+/// Builds the registered plugin `name` of `kind` from the RON `config` for a control
+/// period of `control_dt` (1 ms physics), as a scenario would.
+pub fn build_plugin(
+    kind: upright_core::PluginKind,
+    name: &str,
+    config: &str,
+    control_dt: f64,
+) -> upright_core::Built {
+    let reg = upright::registry().expect("registry");
+    let ctx = upright_core::BuildContext {
+        seed: 0,
+        control_dt,
+        physics_dt: 0.001,
+        base_dir: Path::new("."),
+    };
+    (reg.find(kind, name).expect("plugin").build)(
+        &upright_core::config::ConfigSource::inline(config),
+        &ctx,
+    )
+    .expect("build")
+}

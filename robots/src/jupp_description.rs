@@ -294,54 +294,27 @@ pub fn urdf_pose(p: &rapier3d_urdf::urdf_rs::Pose) -> Isometry3<f64> {
 pub const MAX_URDF_DEPTH: usize = 64;
 
 /// The 1-based line of the first element nested deeper than [`MAX_URDF_DEPTH`], if
-/// any. Comments, CDATA sections, processing instructions and declarations are
-/// skipped, and quoted attribute values may hold `>` and `/`; malformed markup is left
-/// to the XML parser to report.
+/// any (read with quick-xml's event reader, which does not recurse); malformed markup
+/// is left to the URDF parser to report.
 fn too_deep_at(text: &str) -> Option<usize> {
-    let b = text.as_bytes();
-    let skip_past = |from: usize, end: &str| text[from..].find(end).map(|k| from + k + end.len());
+    use quick_xml::events::Event;
+    let mut reader = quick_xml::Reader::from_str(text);
     let mut depth = 0usize;
-    let mut i = 0;
-    while let Some(k) = text[i..].find('<') {
-        let p = i + k;
-        let rest = &text[p..];
-        i = if rest.starts_with("<!--") {
-            skip_past(p + 4, "-->")?
-        } else if rest.starts_with("<![CDATA[") {
-            skip_past(p + 9, "]]>")?
-        } else if rest.starts_with("<?") {
-            skip_past(p + 2, "?>")?
-        } else if rest.starts_with("<!") {
-            skip_past(p + 2, ">")?
-        } else if rest.starts_with("</") {
-            depth = depth.saturating_sub(1);
-            skip_past(p + 2, ">")?
-        } else {
-            // An opening tag: find its end outside quoted attribute values.
-            let mut q = p + 1;
-            let mut quote = None;
-            while q < b.len() {
-                match (quote, b[q]) {
-                    (None, b'"' | b'\'') => quote = Some(b[q]),
-                    (Some(c), x) if x == c => quote = None,
-                    (None, b'>') => break,
-                    _ => {}
-                }
-                q += 1;
-            }
-            if q >= b.len() {
-                return None;
-            }
-            if b[q - 1] != b'/' {
+    loop {
+        let at = reader.buffer_position();
+        match reader.read_event() {
+            Ok(Event::Start(_)) => {
                 depth += 1;
                 if depth > MAX_URDF_DEPTH {
-                    return Some(text[..p].matches('\n').count() + 1);
+                    let at = usize::try_from(at).unwrap_or(text.len()).min(text.len());
+                    return Some(text[..at].matches('\n').count() + 1);
                 }
             }
-            q + 1
-        };
+            Ok(Event::End(_)) => depth = depth.saturating_sub(1),
+            Ok(Event::Eof) | Err(_) => return None,
+            Ok(_) => {}
+        }
     }
-    None
 }
 
 /// Parses URDF text; `file` names it in errors.

@@ -4,8 +4,11 @@
 //! changes no outcome: rerun every committed fall that came later than the shortest
 //! hold after its push).
 //!
-//!     cargo run --release --example rerun_trials -- SCENARIO TRIALS_FILE [THREADS]
+//!     cargo run --release --example rerun_trials -- SCENARIO TRIALS_FILE [THREADS [SIGNALS_DIR]]
 //!
+//! With SIGNALS_DIR, every chosen trial's signals are written to
+//! `SIGNALS_DIR/trial_N.csv` (the columns of a single run's `signals.csv`), for
+//! tracing why a trial fell.
 //! TRIALS_FILE holds trial indices (as in `trials.csv`), one per line. Prints CSV:
 //! `trial,fell,fall_after_s,end,duration_s`, in trial order. Every trial branches
 //! from its group's warm state exactly as in `upright run`, so its outcome is the one
@@ -27,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some(t) => t.parse().map_err(|e| format!("THREADS {t:?}: {e}"))?,
         None => 0,
     };
+    let signals_dir = args.get(4).map(std::path::PathBuf::from);
     let scenario = upright::load_scenario(Some(Path::new(scenario_path)))?;
     let spec = experiment_of(&scenario, false)?;
     let text = std::fs::read_to_string(list).map_err(|e| format!("{list}: {e}"))?;
@@ -67,12 +71,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect::<Result<_, _>>()
     })?;
     // Every chosen trial's group is in `warm`: `needed` holds all of them.
-    let results: Vec<trial::TrialResult> = pool.install(|| {
+    let results: Vec<(trial::TrialResult, Option<upright_core::TimeSeries>)> = pool.install(|| {
         chosen
             .par_iter()
             .filter_map(|t| {
                 let w = warm.get(&t.group)?.lock().ok()?.clone();
-                Some(trial::run_trial(&w, &scenario, &spec, t))
+                Some(trial::run_trial_recorded(
+                    &w,
+                    &scenario,
+                    &spec,
+                    t,
+                    signals_dir.is_some(),
+                ))
             })
             .collect()
     });
@@ -84,8 +94,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         )
         .into());
     }
+    if let Some(dir) = &signals_dir {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        for (r, series) in &results {
+            let Some(series) = series else { continue };
+            let path = dir.join(format!("trial_{}.csv", r.trial));
+            let file =
+                std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            series
+                .write_csv(std::io::BufWriter::new(file))
+                .map_err(|e| format!("{}: {e}", path.display()))?;
+        }
+    }
     println!("trial,fell,fall_after_s,end,duration_s");
-    for r in results {
+    for (r, _) in results {
         println!(
             "{},{},{},{},{}",
             r.trial,

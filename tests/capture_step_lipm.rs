@@ -146,6 +146,21 @@ fn walk(reflex: bool, point: &str, impulse: f64, phase: f64) -> Outcome {
 /// [`walk`] with the sensors broken from `broken.0` to `broken.1` s; no step is
 /// asked for while they are.
 fn walk_broken(reflex: bool, point: &str, impulse: f64, phase: f64, broken: (f64, f64)) -> Outcome {
+    walk_keyed(reflex, point, impulse, phase, broken, &[(0.0, 0.5)], 10.0)
+}
+
+/// [`walk_broken`] with the forward command given by `(t, command)` keys
+/// (interpolated between them; a zero command stops the double) and the push at gait phase `phase` after
+/// `push_after` s; the run lasts until 3 s after `push_after`.
+fn walk_keyed(
+    reflex: bool,
+    point: &str,
+    impulse: f64,
+    phase: f64,
+    broken: (f64, f64),
+    keys: &[(f64, f64)],
+    push_after: f64,
+) -> Outcome {
     let inner = LipmDouble::new(params());
     let readings = inner.readings().clone();
     let double = Broken {
@@ -162,15 +177,20 @@ fn walk_broken(reflex: bool, point: &str, impulse: f64, phase: f64, broken: (f64
         DT,
         Box::new(double),
         pipe,
-        vec![CommandKey {
-            t: 0.0,
-            target: [0.5, 0.0, 0.0],
-        }],
+        keys.iter()
+            .map(|&(t, v)| CommandKey {
+                t,
+                target: [v, 0.0, 0.0],
+            })
+            .collect(),
         Judge::default(),
     );
-    run.set_duration(13.0);
+    run.set_duration(push_after + 3.0);
     run.schedule_push(
-        PushTiming::Phase { after: 10.0, phase },
+        PushTiming::Phase {
+            after: push_after,
+            phase,
+        },
         Push {
             point: point.into(),
             impulse,
@@ -317,4 +337,34 @@ fn after_a_burst_of_broken_readings_the_capture_step_works_again() {
     let d = deviation(&with, k);
     assert!(d < 0.2 * deviation(&without, k), "after the burst: {d}");
     assert_eq!(with.steps, clean.steps);
+}
+
+#[test]
+fn no_capture_step_while_the_gait_ramps_in_after_a_stop() {
+    // The double stops at 10 s and walks on at 11 s. While a gait starts, the
+    // capture point's course is not the learned one of steady walking (the double
+    // starts from a narrower sway), and its deviation is no push: with no
+    // `after_start_s` wait this restart alone had the reflex ask for two capture
+    // steps. With it, none; and a push 2.5 s after the restart is caught as usual.
+    let never = (f64::INFINITY, f64::INFINITY);
+    // (The command is interpolated between keys: each change takes 10 ms.)
+    let keys = [
+        (0.0, 0.5),
+        (9.99, 0.5),
+        (10.0, 0.0),
+        (10.99, 0.0),
+        (11.0, 0.5),
+    ];
+    let unpushed = walk_keyed(true, "trunk_right", 0.0, 0.0, never, &keys, 13.5);
+    assert!(!unpushed.fell);
+    assert_eq!(
+        unpushed.steps, 0.0,
+        "capture steps asked for by the restart"
+    );
+    let pushed = walk_keyed(true, "trunk_right", 0.3, 0.0, never, &keys, 13.5);
+    assert!(!pushed.fell);
+    assert!(
+        pushed.steps >= 1.0,
+        "no capture step 2.5 s after the restart"
+    );
 }

@@ -13,7 +13,8 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It steps for lateral deviations only unless `sagittal` is set. With `walk_on`,
+//! It steps for lateral deviations only unless `sagittal` is set, and not while
+//! the gait ramps in after walking starts or resumes (`after_start_s`). With `walk_on`,
 //! while the deviation stays beyond the trigger with no capture step planned it asks
 //! for the undisturbed step (landing where undisturbed walking lands), so the robot
 //! walks back to the gait's own step width and a stop waits until it is back on
@@ -132,6 +133,15 @@ pub struct CaptureStepConfig {
     /// bound ends the capture steps before the rocking ends; a larger one is
     /// measured in examples/capture_step/README.md.
     pub max_steps: u32,
+    /// After walking starts or resumes after a stop, no step is planned for this
+    /// long, s (default 1.5: Jupp's gait ramps its stepping amplitude in over
+    /// `GaitParams::resume_ramp_s` = 1.5 s, and while it does the capture point's
+    /// course is not the learned one of steady walking, so its deviation is the
+    /// ramp's, not a push's; a robot whose gait ramps in longer needs more). Measured
+    /// on falls.ron's pushes: a stopped robot that walked on had capture steps asked
+    /// for by the ramp, and 93 of the pushes fell more than 3 s after the push
+    /// against 5 with the dynamic crouch alone (examples/capture_step/README.md).
+    pub after_start_s: f64,
 }
 
 impl Default for CaptureStepConfig {
@@ -147,6 +157,7 @@ impl Default for CaptureStepConfig {
             relearn_after_s: 2.0,
             min_replan_s: 0.06,
             max_steps: 4,
+            after_start_s: 1.5,
             outward_at_once: false,
             walk_on: false,
             sagittal: false,
@@ -167,6 +178,7 @@ impl Validate for CaptureStepConfig {
         check::in_range("learn_rate", self.learn_rate, 1e-6, 1.0)?;
         check::in_range("relearn_after_s", self.relearn_after_s, 0.0, 600.0)?;
         check::in_range("steady_s", self.steady_s, 0.0, 600.0)?;
+        check::in_range("after_start_s", self.after_start_s, 0.0, 600.0)?;
         check::in_range("rate_ticks", self.rate_ticks as f64, 1.0, 100.0)?;
         check::in_range("min_replan_s", self.min_replan_s, 0.0, 1.0)
     }
@@ -204,6 +216,8 @@ pub struct CaptureStep {
     /// The gait speed last tick and how long it has been constant, s.
     speed: [f64; 3],
     steady: f64,
+    /// How long the gait has been walking without a stop, s.
+    walking_for: f64,
     /// Capture steps asked for in the current disturbance.
     episode_steps: u32,
     /// The last `rate_ticks + 1` deviations and the standing leg they refer to.
@@ -236,6 +250,7 @@ impl CaptureStep {
             steps: 0,
             speed: [f64::NAN; 3],
             steady: 0.0,
+            walking_for: 0.0,
             episode_steps: 0,
             history: std::collections::VecDeque::new(),
         }
@@ -325,6 +340,12 @@ impl Reflex for CaptureStep {
             0.0
         };
         self.speed = obs.raw.gait.speed;
+        self.walking_for = if walking {
+            self.walking_for + obs.dt
+        } else {
+            0.0
+        };
+        let settled = self.walking_for >= self.cfg.after_start_s;
         let undisturbed = walking
             && self.active.is_none()
             && self.since_active > self.cfg.relearn_after_s
@@ -410,6 +431,7 @@ impl Reflex for CaptureStep {
         }
         if (replanning || (self.active.is_none() && self.episode_steps < self.cfg.max_steps))
             && walking
+            && settled
             && learned
             && pushed
             && let Some((own, early)) = self.touchdown_times(theta, next)
@@ -444,7 +466,8 @@ impl Reflex for CaptureStep {
             touchdown_in: a.deadline.map(|d| (d - obs.t).max(0.0)),
             ..a.plan.request
         });
-        let walking_on = request.is_none() && self.cfg.walk_on && walking && learned && pushed;
+        let walking_on =
+            request.is_none() && self.cfg.walk_on && walking && settled && learned && pushed;
         if walking_on {
             // Off course with no capture step planned: the undisturbed step.
             request = Some(StepRequest {

@@ -37,11 +37,15 @@ fn build(kind: PluginKind, name: &str, config: &str) -> Built {
     common::build_plugin(kind, name, config, DT)
 }
 
-/// The pipeline: fusion, the capture-point indicator and (with `reflex`) the capture
-/// step with the pendulum's deadbeat gain (1: the double's foot is a point, so no
-/// share of the deviation is taken back by the ankles as on Jupp), stepping for
-/// sagittal deviations too (a point foot holds none of a sagittal push either).
-fn pipeline(info: &RobotInfo, reflex: bool) -> Pipeline {
+/// The capture step's config in these tests: the pendulum's deadbeat gain (1: the
+/// double's foot is a point, so no share of the deviation is taken back by the
+/// ankles as on Jupp), stepping for sagittal deviations too (a point foot holds none
+/// of a sagittal push either).
+const DEADBEAT: &str = "(plan: (gain: (1.0, 1.0)), sagittal: true)";
+
+/// The pipeline: fusion, the capture-point indicator and (with `reflex`, its config)
+/// the capture step.
+fn pipeline(info: &RobotInfo, reflex: Option<&str>) -> Pipeline {
     let Built::Sensor(fusion) = build(PluginKind::Sensor, "attitude_fusion", "") else {
         unreachable!()
     };
@@ -49,12 +53,8 @@ fn pipeline(info: &RobotInfo, reflex: bool) -> Pipeline {
         unreachable!()
     };
     let mut reflexes = Vec::new();
-    if reflex {
-        let Built::Reflex(step) = build(
-            PluginKind::Reflex,
-            "capture_step",
-            "(plan: (gain: (1.0, 1.0)), sagittal: true)",
-        ) else {
+    if let Some(config) = reflex {
+        let Built::Reflex(step) = build(PluginKind::Reflex, "capture_step", config) else {
             unreachable!()
         };
         reflexes.push(("step".to_string(), step));
@@ -150,8 +150,9 @@ fn walk_broken(reflex: bool, point: &str, impulse: f64, phase: f64, broken: (f64
 }
 
 /// [`walk_broken`] with the forward command given by `(t, command)` keys
-/// (interpolated between them; a zero command stops the double) and the push at gait phase `phase` after
-/// `push_after` s; the run lasts until 3 s after `push_after`.
+/// (interpolated between them; a zero command stops the double) and the push at
+/// gait phase `phase` after `push_after` s; the run lasts until 3 s after
+/// `push_after`.
 fn walk_keyed(
     reflex: bool,
     point: &str,
@@ -161,7 +162,35 @@ fn walk_keyed(
     keys: &[(f64, f64)],
     push_after: f64,
 ) -> Outcome {
-    let inner = LipmDouble::new(params());
+    run_double(&DoubleTrial {
+        params: params(),
+        reflex: reflex.then_some(DEADBEAT),
+        pushes: vec![(push_after, phase, point, impulse)],
+        broken,
+        keys,
+        duration: push_after + 3.0,
+    })
+}
+
+/// One run of the double.
+struct DoubleTrial<'a> {
+    params: LipmParams,
+    /// The capture step's config; `None`: no reflex.
+    reflex: Option<&'a str>,
+    /// Pushes: `(after, gait phase, point, impulse)` (s, rad, –, N·s), each at the
+    /// first crossing of its phase after its time.
+    pushes: Vec<(f64, f64, &'a str, f64)>,
+    /// Sensors broken from `.0` to `.1` s.
+    broken: (f64, f64),
+    /// Forward command keys `(t, command)`.
+    keys: &'a [(f64, f64)],
+    /// Length of the run, s.
+    duration: f64,
+}
+
+fn run_double(d: &DoubleTrial<'_>) -> Outcome {
+    let broken = d.broken;
+    let inner = LipmDouble::new(d.params.clone());
     let readings = inner.readings().clone();
     let double = Broken {
         inner,
@@ -169,15 +198,16 @@ fn walk_keyed(
         to: broken.1,
         readings,
     };
-    let omega = (9.81 / params().com_height).sqrt();
-    let pipe = pipeline(double.info(), reflex);
+    let omega = (9.81 / d.params.com_height).sqrt();
+    let pipe = pipeline(double.info(), d.reflex);
     let mut run = Run::new(
         "capture_step_lipm",
         1,
         DT,
         Box::new(double),
         pipe,
-        keys.iter()
+        d.keys
+            .iter()
             .map(|&(t, v)| CommandKey {
                 t,
                 target: [v, 0.0, 0.0],
@@ -185,18 +215,17 @@ fn walk_keyed(
             .collect(),
         Judge::default(),
     );
-    run.set_duration(push_after + 3.0);
-    run.schedule_push(
-        PushTiming::Phase {
-            after: push_after,
-            phase,
-        },
-        Push {
-            point: point.into(),
-            impulse,
-            duration: 0.01,
-        },
-    );
+    run.set_duration(d.duration);
+    for &(after, phase, point, impulse) in &d.pushes {
+        run.schedule_push(
+            PushTiming::Phase { after, phase },
+            Push {
+                point: point.into(),
+                impulse,
+                duration: 0.01,
+            },
+        );
+    }
     let steps_id = run
         .pipeline()
         .layout()
@@ -366,5 +395,43 @@ fn no_capture_step_while_the_gait_ramps_in_after_a_stop() {
     assert!(
         pushed.steps >= 1.0,
         "no capture step 2.5 s after the restart"
+    );
+}
+
+#[test]
+fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
+    // A sideways push 0.125 s before the left foot's touchdown, the capture step
+    // planned for it, and 28 ms later an equal push the other way that cancels it:
+    // the double, re-planning its step mid-swing, lands where undisturbed walking
+    // lands only if the step follows the deviation back (`follow_back`): 0.7 cm
+    // from the undisturbed capture point at the touchdown. Keeping the plan of the
+    // first push, it lands as wide as planned for it, 3.7 cm off (and the double
+    // then falls after four more capture steps).
+    let trial = |config: &'static str| {
+        run_double(&DoubleTrial {
+            params: LipmParams {
+                replan_during_step: true,
+                ..params()
+            },
+            reflex: Some(config),
+            pushes: vec![
+                (10.0, 0.0, "trunk_right", 0.3),
+                (10.0, 0.35, "trunk_left", 0.3),
+            ],
+            broken: (f64::INFINITY, f64::INFINITY),
+            keys: &[(0.0, 0.5)],
+            duration: 13.0,
+        })
+    };
+    let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: true)");
+    let followed = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: true)");
+    assert!(!followed.fell);
+    let k = first_after_push(&followed);
+    assert_eq!(first_after_push(&kept), k);
+    let (d_kept, d_followed) = (deviation(&kept, k), deviation(&followed, k));
+    assert!(d_kept > 0.01, "kept: {d_kept}");
+    assert!(
+        d_followed < 0.3 * d_kept,
+        "followed: {d_followed}, kept: {d_kept}"
     );
 }

@@ -142,6 +142,13 @@ pub struct CaptureStepConfig {
     /// for by the ramp, and 93 of the pushes fell more than 3 s after the push
     /// against 5 with the dynamic crouch alone (examples/capture_step/README.md).
     pub after_start_s: f64,
+    /// While re-planning (`replan`), follow the deviation back as well: when it
+    /// falls back within `trigger` during the swing, the step is re-planned towards
+    /// the undisturbed landing (the planner without its threshold) instead of
+    /// keeping the last, wider plan (default false). The gait keeps a placement it
+    /// was given until asked for another, so a step asked for on a deviation the
+    /// ankles then took back lands as wide as first planned.
+    pub follow_back: bool,
 }
 
 impl Default for CaptureStepConfig {
@@ -158,6 +165,7 @@ impl Default for CaptureStepConfig {
             min_replan_s: 0.06,
             max_steps: 4,
             after_start_s: 1.5,
+            follow_back: false,
             outward_at_once: false,
             walk_on: false,
             sagittal: false,
@@ -422,18 +430,19 @@ impl Reflex for CaptureStep {
         }
         let pushed = (dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1])
             && rate.iter().all(|r| r.is_finite());
+        let followable = dev.iter().chain(&rate).all(|x| x.is_finite());
         let replanning = self.cfg.replan
-            && self
-                .active
-                .is_some_and(|a| a.plan.request.leg == next && pushed);
+            && self.active.is_some_and(|a| {
+                a.plan.request.leg == next && (pushed || (self.cfg.follow_back && followable))
+            });
         if self.since_active > self.cfg.relearn_after_s {
             self.episode_steps = 0;
         }
-        if (replanning || (self.active.is_none() && self.episode_steps < self.cfg.max_steps))
+        if (replanning
+            || (pushed && self.active.is_none() && self.episode_steps < self.cfg.max_steps))
             && walking
             && settled
             && learned
-            && pushed
             && let Some((own, early)) = self.touchdown_times(theta, next)
             && own >= self.cfg.min_replan_s
             && (own <= self.cfg.decide_before_s
@@ -451,7 +460,20 @@ impl Reflex for CaptureStep {
                 nominal_following: self.landing[next.other().index()],
                 omega: if omega.is_finite() { omega } else { 0.0 },
             };
-            if let Some(plan) = plan_step(&s, &self.limits, &self.cfg.plan) {
+            // Following a step back, the planner's threshold would leave the last
+            // plan standing: without it, a deviation within it plans the step
+            // towards the undisturbed landing.
+            let unthresholded;
+            let plan_cfg = if replanning && !pushed {
+                unthresholded = PlanConfig {
+                    threshold: [0.0; 2],
+                    ..self.cfg.plan.clone()
+                };
+                &unthresholded
+            } else {
+                &self.cfg.plan
+            };
+            if let Some(plan) = plan_step(&s, &self.limits, plan_cfg) {
                 if !replanning {
                     self.steps += 1;
                     self.episode_steps += 1;

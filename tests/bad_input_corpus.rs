@@ -30,38 +30,7 @@ use std::time::{Duration, Instant};
 /// Bad inputs that upright does not refuse cleanly yet: (file, what happens, whether
 /// the main test runs it — only for the crash-free rules — or leaves it to the ignored
 /// test because it would exhaust the memory or run for ever).
-const KNOWN_GAPS: &[(&str, &str, bool)] = &[
-    (
-        "robot_description_push_direction_1e308.ron",
-        "accepted: the direction's norm overflows to ∞ and normalises to a zero vector",
-        true,
-    ),
-    (
-        "robot_description_unknown_link.ron",
-        "refused, but the error names the URDF, not the description that names the link",
-        true,
-    ),
-    (
-        "robot_description_unknown_urdf_joint.ron",
-        "refused, but the error names the URDF, not the description that names the joint",
-        true,
-    ),
-    (
-        "robot_description_push_point_unknown_link.ron",
-        "refused, but the error says `description:`, not the file",
-        true,
-    ),
-    (
-        "signals_no_time_column.csv",
-        "refused, but the error (`recorded series has no `t` column`) does not name the file",
-        true,
-    ),
-    (
-        "robot_urdf_detached_loop.urdf",
-        "accepted: links not below the trunk are not checked (they are simulated as loose bodies)",
-        true,
-    ),
-];
+const KNOWN_GAPS: &[(&str, &str, bool)] = &[];
 
 /// The model file also fed to `upright plot model --model`: only one, as that verb
 /// walks the robot for its plot (about 7 s) before it reads the model.

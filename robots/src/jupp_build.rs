@@ -53,7 +53,7 @@ pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, Robo
     let idx = |role: JointRole| {
         desc.joint_index(role).ok_or_else(|| {
             RobotBuildError::field(
-                "description",
+                desc.source_name(),
                 "joints",
                 format!("no joint with role {role:?}"),
             )
@@ -443,9 +443,9 @@ pub(crate) fn push_points(
     for (i, p) in desc.push_points.iter().enumerate() {
         let link = tree.link_index(&p.link).ok_or_else(|| {
             RobotBuildError::field(
-                "description",
+                desc.source_name(),
                 format!("push_points[{i}].link"),
-                format!("link `{}` not in the URDF", p.link),
+                format!("link `{}` is not a link of the URDF", p.link),
             )
         })?;
         let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2).normalize();
@@ -497,4 +497,38 @@ pub(crate) fn servo_states(goals: &[f64]) -> Vec<ServoState> {
             setpoint_vel: 0.0,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::jupp_description::{JUPP_RON, JUPP_URDF, parse_urdf};
+
+    #[test]
+    fn push_point_on_an_unknown_link_names_the_description_file() {
+        let mut desc = JuppDescription::parse(JUPP_RON, "my.ron").expect("ron");
+        let urdf = parse_urdf(JUPP_URDF, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
+        assert_eq!(
+            push_points(&desc, &tree).expect("shipped").len(),
+            desc.push_points.len()
+        );
+        desc.push_points[1].link = "nose".into();
+        let e = push_points(&desc, &tree).expect_err("unknown link");
+        assert_eq!(
+            e.to_string(),
+            "my.ron: field `push_points[1].link`: link `nose` is not a link of the URDF"
+        );
+    }
+
+    #[test]
+    fn a_missing_joint_role_names_the_description_file() {
+        let mut desc = JuppDescription::parse(JUPP_RON, "my.ron").expect("ron");
+        desc.joints.retain(|j| j.role != JointRole::TrunkPitch);
+        let e = joint_indices(&desc).err().expect("no trunk joint");
+        assert_eq!(
+            e.to_string(),
+            "my.ron: field `joints`: no joint with role TrunkPitch"
+        );
+    }
 }

@@ -158,6 +158,11 @@ pub struct JuppDescription {
     /// Trunk IMU noise model (defaults: [`ImuParams::default`]).
     #[serde(default)]
     pub imu: ImuParams,
+    /// The file the description was parsed from, as errors name it (set by
+    /// [`Self::parse`]; not a field of the RON file). Errors found later, when the
+    /// description is matched against its URDF, name this file.
+    #[serde(skip)]
+    pub source: String,
 }
 
 impl JuppDescription {
@@ -170,12 +175,23 @@ impl JuppDescription {
         }
     }
 
-    /// Parses a RON description; `file` names it in errors.
+    /// The file the description came from, for errors: [`Self::source`], or
+    /// `robot description` if it is not set.
+    pub fn source_name(&self) -> &str {
+        if self.source.is_empty() {
+            "robot description"
+        } else {
+            &self.source
+        }
+    }
+
+    /// Parses a RON description; `file` names it in errors (and becomes
+    /// [`Self::source`]).
     ///
     /// # Errors
     /// [`RobotBuildError::Parse`] with line and column, or [`RobotBuildError::Field`].
     pub fn parse(text: &str, file: &str) -> Result<Self, RobotBuildError> {
-        let d: Self = ron::Options::default()
+        let mut d: Self = ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
             .from_str(text)
             .map_err(|e| RobotBuildError::Parse {
@@ -184,6 +200,7 @@ impl JuppDescription {
                 col: e.span.start.col,
                 message: e.code.to_string(),
             })?;
+        d.source = file.to_string();
         d.check(file)?;
         Ok(d)
     }
@@ -245,12 +262,26 @@ impl JuppDescription {
         }
         for (i, p) in self.push_points.iter().enumerate() {
             let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
-            // A finite vector has a finite (or, overflowing, infinite) norm.
+            let field = format!("push_points[{i}].direction");
+            let v = p.direction;
             if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
                 return Err(RobotBuildError::field(
                     file,
-                    format!("push_points[{i}].direction"),
-                    "must be a non-zero vector",
+                    field,
+                    format!("{v:?} must be a non-zero vector of finite components"),
+                ));
+            }
+            // The direction is normalised by its norm on load: a vector of finite
+            // components whose norm overflows (components beyond about 1e154) would
+            // normalise to the zero vector, a push without force.
+            if !d.norm().is_finite() {
+                return Err(RobotBuildError::field(
+                    file,
+                    field,
+                    format!(
+                        "{v:?}: its length overflows to infinity, so it cannot \
+                         be normalised; give a direction of moderate size (e.g. a unit vector)"
+                    ),
                 ));
             }
         }
@@ -488,6 +519,81 @@ fn check_urdf_numbers(robot: &rapier3d_urdf::urdf_rs::Robot) -> Result<(), Strin
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod description_check_tests {
+    use super::*;
+
+    /// The shipped description with the first push point's direction replaced.
+    fn with_first_direction(direction: &str) -> String {
+        let shipped = "(name: \"trunk_front\", link: \"trunk\", point: (0.035, 0.0, 0.03), \
+                       direction: (-1.0, 0.0, 0.0))";
+        assert!(
+            JUPP_RON.contains(shipped),
+            "the shipped first push point changed"
+        );
+        JUPP_RON.replace(
+            shipped,
+            &format!(
+                "(name: \"trunk_front\", link: \"trunk\", point: (0.035, 0.0, 0.03), \
+                 direction: {direction})"
+            ),
+        )
+    }
+
+    #[test]
+    fn push_direction_whose_norm_overflows_is_refused() {
+        for direction in [
+            "(1e308, 1e308, 0.0)",
+            "(1e200, 0.0, 0.0)",
+            "(0.0, 0.0, -1e160)",
+        ] {
+            let e = JuppDescription::parse(&with_first_direction(direction), "my.ron")
+                .expect_err(direction);
+            let msg = e.to_string();
+            assert!(
+                matches!(e, RobotBuildError::Field { .. })
+                    && msg.starts_with(&format!(
+                        "my.ron: field `push_points[0].direction`: {direction}"
+                    ))
+                    && msg.contains("overflows"),
+                "{direction}: {msg}"
+            );
+        }
+        // Large but normalisable, and the shipped unit vectors, still load.
+        let d = JuppDescription::parse(&with_first_direction("(-1e150, 0.0, 0.0)"), "my.ron")
+            .expect("a norm of 1e150 is finite");
+        assert_eq!(d.push_points[0].direction, (-1e150, 0.0, 0.0));
+        JuppDescription::parse(&with_first_direction("(-1.0, 0.0, 0.0)"), "my.ron")
+            .expect("the shipped description");
+    }
+
+    #[test]
+    fn zero_push_direction_error_names_the_value() {
+        let e = JuppDescription::parse(&with_first_direction("(0.0, 0.0, 0.0)"), "my.ron")
+            .expect_err("zero direction");
+        assert_eq!(
+            e.to_string(),
+            "my.ron: field `push_points[0].direction`: (0.0, 0.0, 0.0) must be a non-zero vector of \
+             finite components"
+        );
+    }
+
+    #[test]
+    fn parse_records_the_source_file() {
+        let d = JuppDescription::parse(JUPP_RON, "my.ron").expect("shipped");
+        assert_eq!(d.source, "my.ron");
+        assert_eq!(d.source_name(), "my.ron");
+        let unnamed = JuppDescription {
+            source: String::new(),
+            ..d
+        };
+        assert_eq!(unnamed.source_name(), "robot description");
+        // The source is not a field of the RON file.
+        let bad = JUPP_RON.replacen("model_key:", "source: \"x.ron\",\n    model_key:", 1);
+        assert!(JuppDescription::parse(&bad, "my.ron").is_err());
+    }
 }
 
 #[cfg(test)]

@@ -146,8 +146,10 @@ impl KinematicTree {
     /// Builds the tree from the URDF and the joint order of the description.
     ///
     /// # Errors
-    /// [`RobotBuildError::Urdf`] if a named link or joint is missing or the tree is not
-    /// rooted at the trunk link.
+    /// [`RobotBuildError::Field`] of the description ([`JuppDescription::source`]) if
+    /// the trunk link, a foot link or a joint it names is not in the URDF `file`;
+    /// [`RobotBuildError::Urdf`] if the joints form a loop, give a link two parents,
+    /// or leave links of the URDF outside the tree rooted at the trunk link.
     pub fn new(
         urdf: &rapier3d_urdf::urdf_rs::Robot,
         desc: &JuppDescription,
@@ -157,10 +159,19 @@ impl KinematicTree {
             file: file.to_string(),
             message: m,
         };
+        // A name of the description that the URDF does not have: the description's
+        // error, naming the URDF it was looked up in.
+        let desc_err = |field: String, m: String| {
+            RobotBuildError::field(desc.source_name(), field, format!("{m} (in {file})"))
+        };
         let mut links: Vec<TreeLink> = Vec::new();
         let find_link = |name: &str| urdf.links.iter().find(|l| l.name == name);
-        let root = find_link(&desc.trunk_link)
-            .ok_or_else(|| err(format!("trunk link `{}` not found", desc.trunk_link)))?;
+        let root = find_link(&desc.trunk_link).ok_or_else(|| {
+            desc_err(
+                "trunk_link".into(),
+                format!("link `{}` is not a link of the URDF", desc.trunk_link),
+            )
+        })?;
         let inertial = |l: &rapier3d_urdf::urdf_rs::Link| {
             let o = &l.inertial.origin.xyz;
             (l.inertial.mass.value, Vector3::new(o[0], o[1], o[2]))
@@ -210,21 +221,62 @@ impl KinematicTree {
             }
             frontier += 1;
         }
+        // Every link must hang from the trunk: the physics would simulate the others
+        // as loose bodies, outside the robot.
+        let detached: Vec<&str> = urdf
+            .links
+            .iter()
+            .map(|l| l.name.as_str())
+            .filter(|n| !in_tree.contains(n))
+            .collect();
+        if !detached.is_empty() {
+            const SHOWN: usize = 5;
+            let mut names = detached
+                .iter()
+                .take(SHOWN)
+                .map(|n| format!("`{n}`"))
+                .collect::<Vec<_>>()
+                .join(", ");
+            if detached.len() > SHOWN {
+                names.push_str(&format!(" and {} more", detached.len() - SHOWN));
+            }
+            let parent = urdf
+                .joints
+                .iter()
+                .find(|j| j.child.link == desc.trunk_link)
+                .map(|j| {
+                    format!(
+                        "; the trunk link itself is the child of joint `{}` (link `{}`)",
+                        j.name, j.parent.link
+                    )
+                })
+                .unwrap_or_default();
+            return Err(err(format!(
+                "{} {names} {} not below the trunk link `{}` (`trunk_link` of {}): every link \
+                 must hang from the trunk by a chain of joints{parent}",
+                if detached.len() == 1 { "link" } else { "links" },
+                if detached.len() == 1 { "is" } else { "are" },
+                desc.trunk_link,
+                desc.source_name(),
+            )));
+        }
         for (i, s) in desc.joints.iter().enumerate() {
             if !links.iter().any(|l| l.joint == Some(i)) {
-                return Err(err(format!(
-                    "joint `{}` (joints[{i}] of the description) is not in the URDF tree below `{}`",
-                    s.name, desc.trunk_link
-                )));
+                return Err(desc_err(
+                    format!("joints[{i}].name"),
+                    format!("joint `{}` is not a joint of the URDF", s.name),
+                ));
             }
         }
-        let foot = |n: &str| {
-            links
-                .iter()
-                .position(|l| l.name == n)
-                .ok_or_else(|| err(format!("foot link `{n}` not found")))
+        let foot = |k: usize, n: &str| {
+            links.iter().position(|l| l.name == n).ok_or_else(|| {
+                desc_err(
+                    format!("feet.{k}"),
+                    format!("link `{n}` is not a link of the URDF"),
+                )
+            })
         };
-        let feet = [foot(&desc.feet.0)?, foot(&desc.feet.1)?];
+        let feet = [foot(0, &desc.feet.0)?, foot(1, &desc.feet.1)?];
         let total_mass = links.iter().map(|l| l.mass).sum();
         let (x, y, z) = desc.sole_offset;
         let half_angles = half_angle_tables(
@@ -494,6 +546,80 @@ mod tests {
         assert!(t.lookup(4.0).is_none(), "beyond the table");
         for bad in [0.0, -1e-3, f64::NAN, f64::INFINITY, 1e-9] {
             assert!(HalfAngleTable::new(bad).is_none(), "resolution {bad}");
+        }
+    }
+
+    /// The tree of the shipped description on `urdf` (`x.urdf`), the description
+    /// named `my.ron`.
+    fn tree_of(ron: &str, urdf: &str) -> Result<KinematicTree, RobotBuildError> {
+        use crate::jupp_description::parse_urdf;
+        let desc = JuppDescription::parse(ron, "my.ron").expect("ron");
+        let urdf = parse_urdf(urdf, "x.urdf").expect("urdf parses");
+        KinematicTree::new(&urdf, &desc, "x.urdf")
+    }
+
+    #[test]
+    fn every_link_of_the_shipped_urdf_is_below_the_trunk() {
+        use crate::jupp_description::{JUPP_RON, JUPP_URDF, parse_urdf};
+        let urdf = parse_urdf(JUPP_URDF, "jupp.urdf").expect("urdf");
+        let tree = tree_of(JUPP_RON, JUPP_URDF).expect("the shipped robot");
+        assert_eq!(tree.links.len(), urdf.links.len());
+        assert_eq!(tree.links[0].name, "trunk");
+    }
+
+    #[test]
+    fn links_not_below_the_trunk_are_refused() {
+        use crate::jupp_description::{JUPP_RON, JUPP_URDF};
+        let end = "</robot>";
+        assert!(JUPP_URDF.contains(end));
+        // Two links that are each other's parent, and a link without any joint.
+        for (extra, names) in [
+            (
+                r#"<link name="x1"/><link name="x2"/>
+  <joint name="xa" type="fixed"><parent link="x1"/><child link="x2"/></joint>
+  <joint name="xb" type="fixed"><parent link="x2"/><child link="x1"/></joint>"#,
+                "links `x1`, `x2` are",
+            ),
+            (r#"<link name="loose"/>"#, "link `loose` is"),
+        ] {
+            let urdf = JUPP_URDF.replace(end, &format!("{extra}\n{end}"));
+            let e = tree_of(JUPP_RON, &urdf).expect_err("detached links");
+            let msg = e.to_string();
+            assert!(
+                matches!(e, RobotBuildError::Urdf { .. })
+                    && msg.starts_with(&format!(
+                        "x.urdf: {names} not below the trunk link `trunk` (`trunk_link` of my.ron)"
+                    )),
+                "{msg}"
+            );
+        }
+    }
+
+    #[test]
+    fn names_the_urdf_lacks_are_errors_of_the_description() {
+        use crate::jupp_description::{JUPP_RON, JUPP_URDF};
+        for (from, to, expect) in [
+            (
+                "trunk_link: \"trunk\"",
+                "trunk_link: \"torso\"",
+                "my.ron: field `trunk_link`: link `torso` is not a link of the URDF (in x.urdf)",
+            ),
+            (
+                "(name: \"l_knee\",",
+                "(name: \"l_kneee\",",
+                "my.ron: field `joints[3].name`: joint `l_kneee` is not a joint of the URDF \
+                 (in x.urdf)",
+            ),
+            (
+                "feet: (\"l_foot\", \"r_foot\")",
+                "feet: (\"l_foot\", \"r_sole\")",
+                "my.ron: field `feet.1`: link `r_sole` is not a link of the URDF (in x.urdf)",
+            ),
+        ] {
+            assert!(JUPP_RON.contains(from), "{from}");
+            let e = tree_of(&JUPP_RON.replacen(from, to, 1), JUPP_URDF).expect_err(to);
+            assert!(matches!(e, RobotBuildError::Field { .. }), "{e}");
+            assert_eq!(e.to_string(), expect);
         }
     }
 }

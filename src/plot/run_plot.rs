@@ -232,10 +232,26 @@ impl LoadedRun {
     }
 }
 
+/// The error of a recorded series without a `t` column, whose header is `columns`.
+fn no_time_column(columns: &[String]) -> String {
+    const SHOWN: usize = 8;
+    let mut header = columns
+        .iter()
+        .take(SHOWN)
+        .map(|c| format!("`{c}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if columns.len() > SHOWN {
+        header.push_str(&format!(" and {} more", columns.len() - SHOWN));
+    }
+    format!("row 1: no `t` column (the time, s) in the header: {header}")
+}
+
 /// Loads `signals.csv` and `summary.json` of each run directory.
 ///
 /// # Errors
-/// A missing or malformed file, named with its path.
+/// A missing or malformed file, or a `signals.csv` without a `t` column, named with
+/// its path.
 pub fn load_run_dirs(dirs: &[std::path::PathBuf]) -> Result<Vec<LoadedRun>, AppError> {
     dirs.iter()
         .map(|d| {
@@ -248,6 +264,13 @@ pub fn load_run_dirs(dirs: &[std::path::PathBuf]) -> Result<Vec<LoadedRun>, AppE
                 path: csv_path.clone(),
                 message: m,
             })?;
+            // The plot's time axis (`plot_runs` would refuse it, without the file).
+            if series.column("t").is_none() {
+                return Err(AppError::BadData {
+                    path: csv_path.clone(),
+                    message: no_time_column(&series.columns),
+                });
+            }
             let sum_path = d.join("summary.json");
             let (title, pushes) = match std::fs::read_to_string(&sum_path) {
                 Ok(t) => {
@@ -271,4 +294,33 @@ pub fn load_run_dirs(dirs: &[std::path::PathBuf]) -> Result<Vec<LoadedRun>, AppE
             })
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn signals_without_a_time_column_are_refused_naming_the_file() {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let run = dir.path().join("run");
+        std::fs::create_dir(&run).expect("mkdir");
+        let csv = run.join("signals.csv");
+        std::fs::write(&csv, "time,tilt.tau\n0.0,0.1\n0.012,0.2\n").expect("write");
+        let e = load_run_dirs(std::slice::from_ref(&run))
+            .err()
+            .expect("no `t` column");
+        assert!(matches!(e, AppError::BadData { .. }), "{e}");
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "{}: row 1: no `t` column (the time, s) in the header: `time`, `tilt.tau`",
+                csv.display()
+            )
+        );
+        // With the column, the same series loads.
+        std::fs::write(&csv, "t,tilt.tau\n0.0,0.1\n0.012,0.2\n").expect("write");
+        let loaded = load_run_dirs(std::slice::from_ref(&run)).expect("loads");
+        assert_eq!(loaded[0].series.rows(), 2);
+    }
 }

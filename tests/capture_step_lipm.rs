@@ -423,7 +423,7 @@ fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
             duration: 13.0,
         })
     };
-    let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: true)");
+    let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: false)");
     let followed = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: true)");
     assert!(!followed.fell);
     let k = first_after_push(&followed);

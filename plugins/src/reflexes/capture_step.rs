@@ -145,9 +145,13 @@ pub struct CaptureStepConfig {
     /// While re-planning (`replan`), follow the deviation back as well: when it
     /// falls back within `trigger` during the swing, the step is re-planned towards
     /// the undisturbed landing (the planner without its threshold) instead of
-    /// keeping the last, wider plan (default false). The gait keeps a placement it
+    /// keeping the last, wider plan (default true). The gait keeps a placement it
     /// was given until asked for another, so a step asked for on a deviation the
-    /// ankles then took back lands as wide as first planned.
+    /// ankles then took back lands as wide as first planned. Measured on 423 of
+    /// falls.ron's pushes (the sideways and arm pushes at 0.25–0.45 N·s, five
+    /// repetitions, and every push that had fallen with the capture step before
+    /// `after_start_s`): 8 fewer falls and none more, arm pushes from behind 25 →
+    /// 18 (examples/capture_step/README.md).
     pub follow_back: bool,
 }
 
@@ -165,7 +169,7 @@ impl Default for CaptureStepConfig {
             min_replan_s: 0.06,
             max_steps: 4,
             after_start_s: 1.5,
-            follow_back: false,
+            follow_back: true,
             outward_at_once: false,
             walk_on: false,
             sagittal: false,

@@ -276,6 +276,25 @@ mod tests {
     }
 
     #[test]
+    fn without_a_threshold_a_vanished_deviation_plans_the_undisturbed_landing() {
+        // What `capture_step`'s `follow_back` re-plans with: no threshold, so a
+        // deviation back at zero asks for the gait's own landing (with the default
+        // `Wait`, an inward deviation too, as no step lands inward of it).
+        let cfg = PlanConfig {
+            threshold: [0.0; 2],
+            ..PlanConfig::default()
+        };
+        for leg in [Leg::Left, Leg::Right] {
+            for dev in [[0.0, 0.0], [0.0, -leg.side_sign() * 0.002]] {
+                let s = situation(dev, leg);
+                let p = plan_step(&s, &limits(), &cfg).expect("a plan");
+                assert_eq!(p.request.landing, s.nominal_landing, "{leg:?} {dev:?}");
+                assert_eq!(p.request.touchdown_in, None);
+            }
+        }
+    }
+
+    #[test]
     fn a_push_towards_the_swing_side_steps_out_wider_at_the_gait_timing() {
         // Pushed left while the left leg swings: 1 cm now, e^{5.7·0.2} = 3.13 at the
         // touchdown.

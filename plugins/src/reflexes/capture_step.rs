@@ -140,18 +140,19 @@ pub struct CaptureStepConfig {
     /// ramp's, not a push's; a robot whose gait ramps in longer needs more). Measured
     /// on falls.ron's pushes: a stopped robot that walked on had capture steps asked
     /// for by the ramp, and 93 of the pushes fell more than 3 s after the push
-    /// against 5 with the dynamic crouch alone (examples/capture_step/README.md).
+    /// against 5 with the dynamic crouch alone; with it, 88 of falls.ron's 6,480
+    /// pushes that fell stand and none falls that stood
+    /// (examples/capture_step/README.md).
     pub after_start_s: f64,
     /// While re-planning (`replan`), follow the deviation back as well: when it
     /// falls back within `trigger` during the swing, the step is re-planned towards
     /// the undisturbed landing (the planner without its threshold) instead of
     /// keeping the last, wider plan (default true). The gait keeps a placement it
     /// was given until asked for another, so a step asked for on a deviation the
-    /// ankles then took back lands as wide as first planned. Measured on 423 of
-    /// falls.ron's pushes (the sideways and arm pushes at 0.25–0.45 N·s, five
-    /// repetitions, and every push that had fallen with the capture step before
-    /// `after_start_s`): 8 fewer falls and none more, arm pushes from behind 25 →
-    /// 18 (examples/capture_step/README.md).
+    /// ankles then took back lands as wide as first planned. On all 6,480 of
+    /// falls.ron's pushes with `after_start_s`: 12 pushes that fell stand, 10 of
+    /// them arm pushes from behind, none falls that stood
+    /// (examples/capture_step/README.md).
     pub follow_back: bool,
 }
 

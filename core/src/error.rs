@@ -169,3 +169,31 @@ pub enum CoreError {
         source: std::io::Error,
     },
 }
+
+/// Names for an error message: the first `shown` of `names` in backticks, separated by
+/// commas, and how many more there are (`` `a`, `b` and 3 more ``), so that a message
+/// about thousands of names stays one line.
+pub fn name_list<S: fmt::Display>(names: &[S], shown: usize) -> String {
+    let mut list = names
+        .iter()
+        .take(shown)
+        .map(|n| format!("`{n}`"))
+        .collect::<Vec<_>>()
+        .join(", ");
+    if names.len() > shown {
+        list.push_str(&format!(" and {} more", names.len() - shown));
+    }
+    list
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn name_list_shows_the_first_names_and_counts_the_rest() {
+        assert_eq!(name_list(&["a", "b"], 5), "`a`, `b`");
+        assert_eq!(name_list(&["a", "b", "c", "d"], 2), "`a`, `b` and 2 more");
+        assert_eq!(name_list::<&str>(&[], 3), "");
+    }
+}

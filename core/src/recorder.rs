@@ -124,17 +124,24 @@ impl TimeSeries {
         out.flush()
     }
 
-    /// Reads a series written by [`TimeSeries::write_csv`]. Values may be non-finite,
-    /// except those of a `t` column (a written series' times always are finite; an
-    /// infinite time would make the time axis of a plot endless).
+    /// Reads a series written by [`TimeSeries::write_csv`]. It must have a `t` column
+    /// (every written series has, and the time is what a recorded run is plotted
+    /// against). Values may be non-finite, except the times (a written series' times
+    /// always are finite; an infinite time would make the time axis of a plot endless).
     ///
     /// # Errors
-    /// A message naming the row and column of the first malformed cell.
+    /// A message naming the row and column of the first malformed cell, or the header
+    /// without a `t` column.
     pub fn read_csv(text: &str) -> Result<Self, String> {
         let mut lines = text.lines();
         let header = lines.next().ok_or("empty file: no header row")?;
         let columns: Vec<String> = header.split(',').map(|s| s.trim().to_string()).collect();
-        let t_column = columns.iter().position(|c| c == "t");
+        let Some(t_column) = columns.iter().position(|c| c == "t") else {
+            return Err(format!(
+                "row 1: no `t` column (the time, s) in the header: {}",
+                crate::error::name_list(&columns, 8)
+            ));
+        };
         let mut values = Vec::new();
         for (r, line) in lines.enumerate() {
             if line.trim().is_empty() {
@@ -158,7 +165,7 @@ impl TimeSeries {
                         cell
                     )
                 })?;
-                if t_column == Some(c) && !v.is_finite() {
+                if c == t_column && !v.is_finite() {
                     return Err(format!(
                         "row {}, column `t`: {cell:?} is not a finite time",
                         r + 2
@@ -187,5 +194,16 @@ mod tests {
         assert_eq!(back.rows(), 2);
         assert_eq!(back.column("a.x").expect("col")[0], 1.5);
         assert!(back.column("a.x").expect("col")[1].is_nan());
+    }
+
+    #[test]
+    fn a_series_without_a_time_column_is_refused() {
+        let e = TimeSeries::read_csv("time,a.x\n0.0,1.0\n").expect_err("no t");
+        assert_eq!(
+            e,
+            "row 1: no `t` column (the time, s) in the header: `time`, `a.x`"
+        );
+        let e = TimeSeries::read_csv("t,a.x\ninf,1.0\n").expect_err("infinite t");
+        assert_eq!(e, "row 2, column `t`: \"inf\" is not a finite time");
     }
 }

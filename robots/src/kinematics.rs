@@ -230,16 +230,7 @@ impl KinematicTree {
             .filter(|n| !in_tree.contains(n))
             .collect();
         if !detached.is_empty() {
-            const SHOWN: usize = 5;
-            let mut names = detached
-                .iter()
-                .take(SHOWN)
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ");
-            if detached.len() > SHOWN {
-                names.push_str(&format!(" and {} more", detached.len() - SHOWN));
-            }
+            let names = upright_core::error::name_list(&detached, 5);
             let parent = urdf
                 .joints
                 .iter()

@@ -232,26 +232,11 @@ impl LoadedRun {
     }
 }
 
-/// The error of a recorded series without a `t` column, whose header is `columns`.
-fn no_time_column(columns: &[String]) -> String {
-    const SHOWN: usize = 8;
-    let mut header = columns
-        .iter()
-        .take(SHOWN)
-        .map(|c| format!("`{c}`"))
-        .collect::<Vec<_>>()
-        .join(", ");
-    if columns.len() > SHOWN {
-        header.push_str(&format!(" and {} more", columns.len() - SHOWN));
-    }
-    format!("row 1: no `t` column (the time, s) in the header: {header}")
-}
-
 /// Loads `signals.csv` and `summary.json` of each run directory.
 ///
 /// # Errors
-/// A missing or malformed file, or a `signals.csv` without a `t` column, named with
-/// its path.
+/// A missing or malformed file (a `signals.csv` without a `t` column too, see
+/// [`TimeSeries::read_csv`]), named with its path.
 pub fn load_run_dirs(dirs: &[std::path::PathBuf]) -> Result<Vec<LoadedRun>, AppError> {
     dirs.iter()
         .map(|d| {
@@ -264,13 +249,6 @@ pub fn load_run_dirs(dirs: &[std::path::PathBuf]) -> Result<Vec<LoadedRun>, AppE
                 path: csv_path.clone(),
                 message: m,
             })?;
-            // The plot's time axis (`plot_runs` would refuse it, without the file).
-            if series.column("t").is_none() {
-                return Err(AppError::BadData {
-                    path: csv_path.clone(),
-                    message: no_time_column(&series.columns),
-                });
-            }
             let sum_path = d.join("summary.json");
             let (title, pushes) = match std::fs::read_to_string(&sum_path) {
                 Ok(t) => {

@@ -157,14 +157,14 @@ impl LegKinematics {
                 return Err(err("knee and ankle must lie straight below the hip".into()));
             }
             let (thigh, shank) = (-knee.z, -ankle.z);
-            for (what, v) in [("hip to knee", thigh), ("knee to ankle", shank)] {
+            for (what, v, link) in [("hip to knee", thigh, 3), ("knee to ankle", shank, 4)] {
                 if !(v.is_finite() && (MIN_LEG_SEGMENT_M..=MAX_LEG_SEGMENT_M).contains(&v)) {
                     return Err(err(format!(
                         "the {} leg measures {v} m from {what} (link `{}`); the knee must \
                          lie below the hip and the ankle below the knee, by \
                          {MIN_LEG_SEGMENT_M} to {MAX_LEG_SEGMENT_M} m",
                         ["left", "right"][side],
-                        tree.links[ids[if what == "hip to knee" { 3 } else { 4 }]].name
+                        tree.links[ids[link]].name
                     )));
                 }
             }

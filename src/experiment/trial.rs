@@ -525,6 +525,7 @@ mod tests {
             "matrix",
             "overspeed",
             "lateral",
+            "falls_speeds",
             "demo",
         ] {
             let path = format!("scenarios/{name}.ron");

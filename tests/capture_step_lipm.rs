@@ -134,42 +134,7 @@ impl Robot for Broken {
 /// Walks the double at command 0.5 forward for 10 s, pushes it at `point` with
 /// `impulse` at gait phase `phase` (rad), and walks on for 3 s.
 fn walk(reflex: bool, point: &str, impulse: f64, phase: f64) -> Outcome {
-    walk_broken(
-        reflex,
-        point,
-        impulse,
-        phase,
-        (f64::INFINITY, f64::INFINITY),
-    )
-}
-
-/// [`walk`] with the sensors broken from `broken.0` to `broken.1` s; no step is
-/// asked for while they are.
-fn walk_broken(reflex: bool, point: &str, impulse: f64, phase: f64, broken: (f64, f64)) -> Outcome {
-    walk_keyed(reflex, point, impulse, phase, broken, &[(0.0, 0.5)], 10.0)
-}
-
-/// [`walk_broken`] with the forward command given by `(t, command)` keys
-/// (interpolated between them; a zero command stops the double) and the push at
-/// gait phase `phase` after `push_after` s; the run lasts until 3 s after
-/// `push_after`.
-fn walk_keyed(
-    reflex: bool,
-    point: &str,
-    impulse: f64,
-    phase: f64,
-    broken: (f64, f64),
-    keys: &[(f64, f64)],
-    push_after: f64,
-) -> Outcome {
-    run_double(&DoubleTrial {
-        params: params(),
-        reflex: reflex.then_some(DEADBEAT),
-        pushes: vec![(push_after, phase, point, impulse)],
-        broken,
-        keys,
-        duration: push_after + 3.0,
-    })
+    run_double(&DoubleTrial::walk(reflex, point, impulse, phase))
 }
 
 /// One run of the double.
@@ -186,6 +151,21 @@ struct DoubleTrial<'a> {
     keys: &'a [(f64, f64)],
     /// Length of the run, s.
     duration: f64,
+}
+
+impl<'a> DoubleTrial<'a> {
+    /// [`walk`]'s run: the double's [`params`], the deadbeat capture step with
+    /// `reflex`, command 0.5 forward, the push after 10 s, 13 s in all.
+    fn walk(reflex: bool, point: &'a str, impulse: f64, phase: f64) -> Self {
+        Self {
+            params: params(),
+            reflex: reflex.then_some(DEADBEAT),
+            pushes: vec![(10.0, phase, point, impulse)],
+            broken: (f64::INFINITY, f64::INFINITY),
+            keys: &[(0.0, 0.5)],
+            duration: 13.0,
+        }
+    }
 }
 
 fn run_double(d: &DoubleTrial<'_>) -> Outcome {
@@ -356,10 +336,13 @@ fn a_push_beyond_one_steps_reach_is_captured_in_two() {
 #[test]
 fn after_a_burst_of_broken_readings_the_capture_step_works_again() {
     // Half a second of NaN readings at 6 s: no step is asked for on them (checked
-    // every tick in `walk_broken`); the push at 10 s is caught as without the burst.
+    // every tick in `run_double`); the push at 10 s is caught as without the burst.
     let (point, impulse, phase) = ("trunk_right", 0.3, 0.0);
     let clean = walk(true, point, impulse, phase);
-    let with = walk_broken(true, point, impulse, phase, (6.0, 6.5));
+    let with = run_double(&DoubleTrial {
+        broken: (6.0, 6.5),
+        ..DoubleTrial::walk(true, point, impulse, phase)
+    });
     let without = walk(false, point, impulse, phase);
     assert!(!with.fell);
     let k = first_after_push(&with);
@@ -375,7 +358,6 @@ fn no_capture_step_while_the_gait_ramps_in_after_a_stop() {
     // starts from a narrower sway), and its deviation is no push: with no
     // `after_start_s` wait this restart alone had the reflex ask for two capture
     // steps. With it, none; and a push 2.5 s after the restart is caught as usual.
-    let never = (f64::INFINITY, f64::INFINITY);
     // (The command is interpolated between keys: each change takes 10 ms.)
     let keys = [
         (0.0, 0.5),
@@ -384,13 +366,21 @@ fn no_capture_step_while_the_gait_ramps_in_after_a_stop() {
         (10.99, 0.0),
         (11.0, 0.5),
     ];
-    let unpushed = walk_keyed(true, "trunk_right", 0.0, 0.0, never, &keys, 13.5);
+    let restarted = |impulse: f64| {
+        run_double(&DoubleTrial {
+            pushes: vec![(13.5, 0.0, "trunk_right", impulse)],
+            keys: &keys,
+            duration: 16.5,
+            ..DoubleTrial::walk(true, "trunk_right", impulse, 0.0)
+        })
+    };
+    let unpushed = restarted(0.0);
     assert!(!unpushed.fell);
     assert_eq!(
         unpushed.steps, 0.0,
         "capture steps asked for by the restart"
     );
-    let pushed = walk_keyed(true, "trunk_right", 0.3, 0.0, never, &keys, 13.5);
+    let pushed = restarted(0.3);
     assert!(!pushed.fell);
     assert!(
         pushed.steps >= 1.0,
@@ -405,8 +395,8 @@ fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
     // the double, re-planning its step mid-swing, lands where undisturbed walking
     // lands only if the step follows the deviation back (`follow_back`): 0.7 cm
     // from the undisturbed capture point at the touchdown. Keeping the plan of the
-    // first push, it lands as wide as planned for it, 3.7 cm off (and the double
-    // then falls after four more capture steps).
+    // first push, it lands as wide as planned for it, 3.7 cm off (and the double,
+    // four capture steps asked for in all, falls).
     let trial = |config: &'static str| {
         run_double(&DoubleTrial {
             params: LipmParams {
@@ -418,9 +408,7 @@ fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
                 (10.0, 0.0, "trunk_right", 0.3),
                 (10.0, 0.35, "trunk_left", 0.3),
             ],
-            broken: (f64::INFINITY, f64::INFINITY),
-            keys: &[(0.0, 0.5)],
-            duration: 13.0,
+            ..DoubleTrial::walk(true, "trunk_right", 0.3, 0.0)
         })
     };
     let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: false)");

@@ -14,22 +14,20 @@ trials.csv (every condition on the same seeded pushes),
 
 CONDITION defaults to "+ capture step".
 """
-import csv
-import gzip
 import os
 import sys
 from collections import defaultdict
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "physics_step"))
 from compare import mcnemar_p  # noqa: E402
+from falls_table import crossing, read as read_all, value_at  # noqa: E402
 
 BASE = "no reaction"
 
 
 def read(path):
-    opener = gzip.open if path.endswith(".gz") else open
-    with opener(path, "rt") as f:
-        return [r for r in csv.DictReader(f) if r["valid"] == "true" and r["disturbance"] == "push"]
+    """The valid push trials of a trials.csv(.gz)."""
+    return [r for r in read_all(path) if r["valid"] == "true" and r["disturbance"] == "push"]
 
 
 def speed_of(r):
@@ -48,22 +46,6 @@ def curve(rows):
         n[x] += 1
         f[x] += r["fell"] == "true"
     return [(x, f[x] / n[x]) for x in sorted(n)]
-
-
-def crossing(c, level):
-    for (x0, p0), (x1, p1) in zip(c, c[1:]):
-        if p0 >= level:
-            return x0
-        if p1 >= level:
-            return x0 + (x1 - x0) * (level - p0) / (p1 - p0)
-    return None
-
-
-def value_at(c, x):
-    for (x0, p0), (x1, p1) in zip(c, c[1:]):
-        if x0 <= x <= x1:
-            return p0 + (p1 - p0) * (x - x0) / (x1 - x0)
-    return None
 
 
 def working_point_rows(label, rows, conditions):

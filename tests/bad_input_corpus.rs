@@ -18,19 +18,11 @@
 //! - `signals_*.csv`: the `signals.csv` of a recorded run for `upright plot run`.
 //!
 //! Every command runs with its address space limited to 4 GB and a time limit, so that
-//! a regression fails the test instead of exhausting the machine. Files listed in
-//! [`KNOWN_GAPS`] are bad inputs that upright does not refuse cleanly yet; the ignored
-//! test `known_gaps_are_refused` holds them to the same rules
-//! (`cargo test --release --test bad_input_corpus -- --ignored`).
+//! a regression fails the test instead of exhausting the machine.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitStatus, Stdio};
 use std::time::{Duration, Instant};
-
-/// Bad inputs that upright does not refuse cleanly yet: (file, what happens, whether
-/// the main test runs it — only for the crash-free rules — or leaves it to the ignored
-/// test because it would exhaust the memory or run for ever).
-const KNOWN_GAPS: &[(&str, &str, bool)] = &[];
 
 /// The model file also fed to `upright plot model --model`: only one, as that verb
 /// walks the robot for its plot (about 7 s) before it reads the model.
@@ -125,18 +117,6 @@ impl Outcome {
             ));
         }
         None
-    }
-
-    /// Whether it crashed: a panic, an abort, a signal or a hang.
-    fn crashed(&self) -> Option<String> {
-        match self.status.map(|s| s.code()) {
-            None => Some(format!("{}: no exit after {:?}", self.what, TIME_LIMIT)),
-            Some(None) => Some(format!("{}: killed by a signal", self.what)),
-            Some(Some(c)) if c == 101 || c == 134 || self.stderr.contains("panicked") => Some(
-                format!("{}: crashed (exit {c}): {}", self.what, self.stderr),
-            ),
-            _ => None,
-        }
     }
 }
 
@@ -314,9 +294,9 @@ fn corpus() -> Vec<(String, Class)> {
     files
 }
 
-/// Feeds `files` on two threads; returns the rules broken (`strict`) or the crashes.
-fn feed_all(files: &[(String, Class)], strict: bool) -> (Vec<String>, usize, Duration) {
-    let label = if strict { "refused" } else { "known gaps" };
+/// Feeds `files` on two threads; returns the rules broken, the commands run and the
+/// time taken.
+fn feed_all(files: &[(String, Class)]) -> (Vec<String>, usize, Duration) {
     let started = Instant::now();
     let next = std::sync::atomic::AtomicUsize::new(0);
     let problems = std::sync::Mutex::new(Vec::new());
@@ -338,12 +318,7 @@ fn feed_all(files: &[(String, Class)], strict: bool) -> (Vec<String>, usize, Dur
                                 *sl = (o.elapsed, o.what.clone());
                             }
                         }
-                        let broken = if strict {
-                            o.broken_rule(expect, named_as(name, *class), &unwritten)
-                        } else {
-                            o.crashed()
-                        };
-                        if let Some(b) = broken {
+                        if let Some(b) = o.broken_rule(expect, named_as(name, *class), &unwritten) {
                             problems.lock().expect("lock").push(format!("{name}: {b}"));
                         }
                     }
@@ -353,10 +328,7 @@ fn feed_all(files: &[(String, Class)], strict: bool) -> (Vec<String>, usize, Dur
     });
     let (t, what) = slowest.into_inner().expect("lock");
     if !what.is_empty() {
-        eprintln!(
-            "slowest command ({label}): {what} ({:.2} s)",
-            t.as_secs_f64()
-        );
+        eprintln!("slowest command: {what} ({:.2} s)", t.as_secs_f64());
     }
     (
         problems.into_inner().expect("lock"),
@@ -368,13 +340,6 @@ fn feed_all(files: &[(String, Class)], strict: bool) -> (Vec<String>, usize, Dur
 #[test]
 fn every_bad_input_is_refused_cleanly() {
     let all = corpus();
-    let gap = |n: &str| KNOWN_GAPS.iter().find(|g| g.0 == n);
-    for (g, _, _) in KNOWN_GAPS {
-        assert!(
-            all.iter().any(|(n, _)| n == g),
-            "KNOWN_GAPS names {g}, which is not in tests/bad_inputs/"
-        );
-    }
     let mut per_class = std::collections::BTreeMap::new();
     for (_, c) in &all {
         *per_class.entry(format!("{c:?}")).or_insert(0) += 1;
@@ -387,44 +352,12 @@ fn every_bad_input_is_refused_cleanly() {
             "no corpus file of class {c:?}"
         );
     }
-
-    let strict: Vec<(String, Class)> = all
-        .iter()
-        .filter(|(n, _)| gap(n).is_none())
-        .cloned()
-        .collect();
-    let lenient: Vec<(String, Class)> = all
-        .iter()
-        .filter(|(n, _)| gap(n).is_some_and(|g| g.2))
-        .cloned()
-        .collect();
-    let (mut problems, n, t) = feed_all(&strict, true);
-    let (crashes, m, _) = feed_all(&lenient, false);
-    problems.extend(crashes);
+    let (problems, n, t) = feed_all(&all);
     eprintln!(
-        "{} files refused cleanly by {n} commands, {} known gaps run by {m} \
-         without a crash, {} known gaps not run; {:.1} s",
-        strict.len(),
-        lenient.len(),
-        KNOWN_GAPS.len() - lenient.len(),
+        "{} files refused cleanly by {n} commands; {:.1} s",
+        all.len(),
         t.as_secs_f64()
     );
-    assert!(
-        problems.is_empty(),
-        "{} problem(s):\n{}",
-        problems.len(),
-        problems.join("\n")
-    );
-}
-
-#[test]
-#[ignore = "the known gaps of KNOWN_GAPS: bad inputs upright does not refuse cleanly yet"]
-fn known_gaps_are_refused() {
-    let gaps: Vec<(String, Class)> = corpus()
-        .into_iter()
-        .filter(|(n, _)| KNOWN_GAPS.iter().any(|g| g.0 == n))
-        .collect();
-    let (problems, _, _) = feed_all(&gaps, true);
     assert!(
         problems.is_empty(),
         "{} problem(s):\n{}",

@@ -423,3 +423,32 @@ fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
         "followed: {d_followed}, kept: {d_kept}"
     );
 }
+
+#[test]
+fn a_gait_speed_that_wanders_a_little_is_still_learned_and_a_push_caught() {
+    // The command wanders between 0.5 and 0.48 m/s all the time (as slow_down's
+    // small, graded activations move the gait speed of a robot whose τ touches its
+    // threshold in undisturbed walking). Within `steady_tolerance` this is steady
+    // walking: the reflex learns it and catches the sideways push of
+    // `one_step_captures_a_push_the_theory_says_one_step_captures`. Asking for an
+    // exactly constant speed (no tolerance), it never learns and never steps.
+    let keys: Vec<(f64, f64)> = (0..28)
+        .map(|k| (0.5 * f64::from(k), if k % 2 == 0 { 0.5 } else { 0.48 }))
+        .collect();
+    let trial = |config: &'static str| {
+        run_double(&DoubleTrial {
+            reflex: Some(config),
+            keys: &keys,
+            ..DoubleTrial::walk(true, "trunk_right", 0.3, 0.0)
+        })
+    };
+    let tolerant = trial(DEADBEAT);
+    assert!(!tolerant.fell);
+    assert!(
+        tolerant.steps >= 1.0,
+        "no capture step on a wandering speed"
+    );
+    let strict =
+        trial("(plan: (gain: (1.0, 1.0)), sagittal: true, steady_tolerance: (0.0, 0.0, 0.0))");
+    assert_eq!(strict.steps, 0.0, "learned a speed that was never constant");
+}

@@ -125,8 +125,9 @@ impl JuppConfig {
                     "{key}-gait{:016x}",
                     fnv(&ron::to_string(&g).unwrap_or_default())
                 );
-                desc.gait = g;
             }
+            // Applied either way: an override of the stop alone is an override too.
+            desc.gait = g;
         }
         let ratio = ctx.control_dt / ctx.physics_dt;
         if !(ratio.is_finite() && ratio >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {

@@ -120,5 +120,16 @@ fn stop_parameters_keep_the_model_key_walking_parameters_change_it() {
         "jupp-v2"
     );
     assert_ne!(key("(gait: (step_x: 0.2))"), "jupp-v2");
+    // An override of the stop alone is applied (it once was dropped silently when
+    // the walking parameters equalled the description's).
+    let Built::Robot(r) = (e.build)(
+        &ConfigSource::inline("(gait: (stop: (max_step_x: 0.05)))"),
+        &ctx(&dir),
+    )
+    .expect("build") else {
+        panic!("not a robot");
+    };
+    let limits = r.info().stepping.expect("Jupp honours step requests");
+    assert_eq!(limits.max_length, 0.05);
     let _ = std::fs::remove_dir_all(&dir);
 }

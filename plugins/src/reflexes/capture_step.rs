@@ -72,11 +72,20 @@ pub struct CaptureStepConfig {
     /// bin, four landings per leg; the experiments' 8 s warm-up has about seven
     /// periods of steady walking after the gait's 3 s start ramp).
     pub min_samples: u32,
-    /// The gait speed must have been constant for this long before walking counts
-    /// as undisturbed and is learned, s (default 1.0): the capture point's course
-    /// over the gait phase depends on the speed, and the start and the speed ramps
-    /// of the gait change it.
+    /// The gait speed must have stayed within `steady_tolerance` for this long
+    /// before walking counts as undisturbed and is learned, s (default 1.0): the
+    /// capture point's course over the gait phase depends on the speed, and the
+    /// start and the speed ramps of the gait change it.
     pub steady_s: f64,
+    /// How far the gait speed `[x m/s, y m/s, θ rad/s]` may move from where a steady
+    /// stretch began and still count as steady (default `[0.03, 0.03, 0.1]`). The
+    /// capture point leads the centre of mass by its velocity over ω, so a speed
+    /// change Δv moves its course by Δv/ω: 0.03 m/s is 5.6 mm on Jupp (ω = 5.4 /s),
+    /// below half the 15 mm trigger. Without a tolerance, the small, graded speed
+    /// changes of `slow_down` (which acts from τ = 0.3, reached in undisturbed
+    /// backward walking on Jupp) kept the reflex from ever learning at three of
+    /// `falls_speeds.ron`'s four speeds (docs/experiments.md).
+    pub steady_tolerance: [f64; 3],
     /// After a capture step, learning waits this long, s (default 2.0), so the
     /// recovery is not learned as undisturbed walking.
     pub relearn_after_s: f64,
@@ -166,6 +175,7 @@ impl Default for CaptureStepConfig {
             learn_rate: 0.05,
             min_samples: 8,
             steady_s: 1.0,
+            steady_tolerance: [0.03, 0.03, 0.1],
             relearn_after_s: 2.0,
             min_replan_s: 0.06,
             max_steps: 4,
@@ -191,6 +201,14 @@ impl Validate for CaptureStepConfig {
         check::in_range("learn_rate", self.learn_rate, 1e-6, 1.0)?;
         check::in_range("relearn_after_s", self.relearn_after_s, 0.0, 600.0)?;
         check::in_range("steady_s", self.steady_s, 0.0, 600.0)?;
+        for k in 0..3 {
+            check::in_range(
+                &format!("steady_tolerance[{k}]"),
+                self.steady_tolerance[k],
+                0.0,
+                10.0,
+            )?;
+        }
         check::in_range("after_start_s", self.after_start_s, 0.0, 600.0)?;
         check::in_range("rate_ticks", self.rate_ticks as f64, 1.0, 100.0)?;
         check::in_range("min_replan_s", self.min_replan_s, 0.0, 1.0)
@@ -226,7 +244,8 @@ pub struct CaptureStep {
     active: Option<Active>,
     since_active: f64,
     steps: u64,
-    /// The gait speed last tick and how long it has been constant, s.
+    /// The gait speed where the current steady stretch began, and how long it has
+    /// stayed within `steady_tolerance` of it, s.
     speed: [f64; 3],
     steady: f64,
     /// How long the gait has been walking without a stop, s.
@@ -347,12 +366,15 @@ impl Reflex for CaptureStep {
         // plan a step on.
         let finite = v[..6].iter().all(|x| x.is_finite()) && v[7].is_finite() && theta.is_finite();
         let swing = self.limits.swing_at(theta).map(|s| s.0);
-        self.steady = if obs.raw.gait.speed == self.speed {
-            self.steady + obs.dt
+        let speed = obs.raw.gait.speed;
+        let within =
+            (0..3).all(|k| (speed[k] - self.speed[k]).abs() <= self.cfg.steady_tolerance[k]);
+        if within {
+            self.steady += obs.dt;
         } else {
-            0.0
-        };
-        self.speed = obs.raw.gait.speed;
+            self.steady = 0.0;
+            self.speed = speed;
+        }
         self.walking_for = if walking {
             self.walking_for + obs.dt
         } else {

@@ -21,6 +21,15 @@ use crate::standstill::{StandstillDetector, StandstillParams};
 use crate::step_placement::{CaptureDeviation, StepPlacementConfig, step_shift};
 use crate::stop_walk_profile::{StopWalkParams, StopWalkPhase, StopWalkProfile};
 
+/// How far the capture point's deviation `dev` (`[x, y]` in H, m) lies *ahead*
+/// along the sagittal walking direction of a gait walking at `speed` (`[x m/s,
+/// y m/s, θ rad/s]`): `dev[0]`, or `−dev[0]` while the gait walks backward
+/// (`speed[0] < 0`). A robot walking backward is ahead when pushed backward: it
+/// recovers by walking on, as a forward walker pushed forward does.
+pub fn ahead_along_walking(dev: [f64; 2], speed: [f64; 3]) -> f64 {
+    if speed[0] < 0.0 { -dev[0] } else { dev[0] }
+}
+
 /// How deep to crouch while stopped.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum CrouchMode {
@@ -68,7 +77,9 @@ pub struct StopWalkConfig {
     pub placement: Option<StepPlacementConfig>,
     /// Do not trigger (keep walking) while the capture point is this far or more
     /// *ahead* of its undisturbed value, m, in [0, 1] (needs `placement` and its
-    /// indicator; default `Some(0.02)`; `None`: never defer). A robot pushed forward
+    /// indicator; default `Some(0.02)`; `None`: never defer). Ahead is along the
+    /// sagittal walking direction: forward, or backward while the gait walks
+    /// backward (its speed's x below zero). A robot pushed the way it walks
     /// recovers better by walking on than by stopping; the trigger comes as soon as
     /// the deviation has dropped while τ is still above ε2. A forced stop is never
     /// deferred. 0.02 (and 0.01) fell least on Jupp of the values tried on
@@ -245,7 +256,8 @@ impl Reflex for StopWalk {
             (Some(model), Some(rel)) if self.cfg.placement.is_some() => model.deviation(phase, rel),
             _ => [f64::NAN; 2],
         };
-        let ahead = self.cfg.defer_forward.is_some_and(|d| dev[0] >= d);
+        let along = ahead_along_walking(dev, obs.raw.gait.speed);
+        let ahead = self.cfg.defer_forward.is_some_and(|d| along >= d);
         let deferred = self.profile.phase() == StopWalkPhase::Idle && ahead;
         self.since_ahead = if ahead {
             0.0
@@ -323,3 +335,21 @@ impl PluginFactory for StopWalkFactory {
 }
 
 inventory::submit!(PluginRegistration::of::<StopWalkFactory>());
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ahead_is_along_the_sagittal_walking_direction() {
+        let pushed_forward = [0.03, 0.01];
+        assert_eq!(ahead_along_walking(pushed_forward, [0.5, 0.0, 0.0]), 0.03);
+        assert_eq!(ahead_along_walking(pushed_forward, [-0.3, 0.0, 0.0]), -0.03);
+        let pushed_backward = [-0.03, 0.0];
+        assert_eq!(ahead_along_walking(pushed_backward, [-0.3, 0.0, 0.0]), 0.03);
+        // Sideways, turning or on the spot: forward, as before the backward rule.
+        for speed in [[0.0, 0.25, 0.0], [0.0, 0.0, 0.5], [0.0; 3]] {
+            assert_eq!(ahead_along_walking(pushed_forward, speed), 0.03);
+        }
+    }
+}

@@ -20,7 +20,12 @@ pub struct StopParams {
     /// Extra leg extension (relative shortening) at crouch depth 1 (default 0.15, i.e.
     /// 3.9 cm of the 26 cm leg).
     pub crouch_extension: f64,
-    /// Trunk pitch forward relative to the ground at crouch depth 1, rad (default 0.3).
+    /// Trunk pitch forward relative to the ground at crouch depth 1, rad (default 0:
+    /// a crouch lowers the CoM and should not move it over the feet; Jupp's leg
+    /// shortening keeps the hips over the ankles, so a lean is what moves it, 3 cm
+    /// towards the toes of the 10 cm sole at 0.3 rad, measured standing. With
+    /// 0.3, sagittal pushes walking backward fell twice as often as without
+    /// reaction; measurements: docs/jupp.md, "StopParams::crouch_trunk_pitch").
     pub crouch_trunk_pitch: f64,
     /// Share of the crouch trunk pitch made by the trunk joint (the rest by the hips),
     /// in [0, 1] (default 0.5).
@@ -65,7 +70,7 @@ impl Default for StopParams {
             last_step_factor: 1.75,
             late_swing_limit: 0.5,
             crouch_extension: 0.15,
-            crouch_trunk_pitch: 0.3,
+            crouch_trunk_pitch: 0.0,
             crouch_waist_share: 0.5,
             crouch_blend_s: 1.0,
             shift_blend_s: 0.25,

@@ -20,21 +20,27 @@ fn a_crouched_stop_ends_held_with_the_outcome_of_the_full_trial() {
         .iter()
         .position(|c| c.name == "slow down + stop walk")
         .expect("condition");
-    // Front push, 0.4 N·s, in left single support: the reflexes stop and crouch, and
-    // the robot stays up (as in falls.ron --quick's example trial).
+    // Front and rear pushes of 0.4 N·s: the reflexes stop and crouch, and the robot
+    // stays up; the first such trial that ends held is compared with its full run.
+    // (Which one it is depends on the stop: since the crouch does not lean, the
+    // robot often stands up and walks on before 2 s.)
     let trials = enumerate(&spec, scenario.seed);
-    let t = trials
-        .iter()
-        .find(|t| {
-            t.condition == condition
-                && t.repetition == 0
-                && matches!(&t.disturbance, TrialDisturbance::Push { point, impulse, phase, .. }
-                    if point == "trunk_front" && (*impulse - 0.4).abs() < 1e-9 && phase.label() == "single_left")
-        })
-        .expect("the trial");
-    let warm = warm_up(&scenario, &spec, groups(&spec)[t.group]).expect("warm-up");
-
-    let held = run_trial(&warm, &scenario, &spec, t);
+    let candidates = trials.iter().filter(|t| {
+        t.condition == condition
+            && t.repetition == 0
+            && matches!(&t.disturbance, TrialDisturbance::Push { point, impulse, .. }
+                if (point == "trunk_front" || point == "trunk_rear") && (*impulse - 0.4).abs() < 1e-9)
+    });
+    let mut found = None;
+    for t in candidates {
+        let warm = warm_up(&scenario, &spec, groups(&spec)[t.group]).expect("warm-up");
+        let held = run_trial(&warm, &scenario, &spec, t);
+        if held.end == "Held" {
+            found = Some((t, warm, held));
+            break;
+        }
+    }
+    let (t, warm, held) = found.expect("a 0.4 N·s front or rear push that ends held");
     let mut full_spec = spec.clone();
     full_spec.held_end = None;
     let full = run_trial(&warm, &scenario, &full_spec, t);

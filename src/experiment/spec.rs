@@ -24,7 +24,7 @@ use ron::value::RawValue;
 use serde::{Deserialize, Serialize};
 use upright_core::config::{ConfigSource, Validate, check, ron_options};
 use upright_core::scenario::{ForcedReflex, PluginSpec, SourceRef, plugin_spec, plugin_specs};
-use upright_core::{FieldError, GaitTarget, Location, ScenarioError};
+use upright_core::{FieldError, GaitTarget, Location, PluginKind, ScenarioError};
 
 /// Which of the paper's experiments this is; decides the summary and the plots.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -591,8 +591,21 @@ impl ExperimentSpec {
     }
 }
 
+/// Whether reflexes of type `ty` are driven by an indicator's τ: their config has
+/// a top-level `indicator` field (as `slow_down` and `stop_walk`). A reflex without
+/// one (as `capture_step`, which reads the capture point's signals) is left as it is
+/// in a matrix cell. An unknown type counts as driven (building it names the error).
+fn driven_by_indicator(ty: &str) -> bool {
+    let Ok(entry) = crate::registry().and_then(|r| r.find(PluginKind::Reflex, ty)) else {
+        return true;
+    };
+    upright_core::config_patch::split_struct(&(entry.default_config)())
+        .is_none_or(|(_, fields)| fields.iter().any(|(k, _)| k == "indicator"))
+}
+
 /// A matrix cell: indicator `ind` driving the reflexes of a set (each reflex's
-/// `indicator` field is pointed at it).
+/// `indicator` field is pointed at it; reflexes without one, see
+/// [`driven_by_indicator`], are kept as they are).
 fn matrix_condition(
     file: &Path,
     ind: &PluginSpec,
@@ -604,6 +617,10 @@ fn matrix_condition(
     let mut rs = Vec::new();
     for r in reflexes {
         let mut r = r.clone();
+        if !driven_by_indicator(&r.type_name) {
+            rs.push(r);
+            continue;
+        }
         let text = upright_core::config_patch::set_field(
             &r.config.text,
             "indicator",

@@ -52,7 +52,10 @@ pub const WALKING_ON_PHASE: u8 = 4;
 #[serde(deny_unknown_fields, default)]
 pub struct CaptureStepConfig {
     /// Id of the `capture_point` indicator whose signals are read (default "cp").
-    pub indicator: String,
+    /// Named `capture_point`, not `indicator`, because no indicator's τ drives this
+    /// reflex: a matrix experiment, which points every reflex's `indicator` at the
+    /// row's indicator, leaves it alone.
+    pub capture_point: String,
     /// Deviation of the capture point now, `[sagittal, lateral]`, m, beyond which
     /// (on either axis) a step is planned at all (default `[0.015, 0.015]`: about
     /// twice the largest deviation the estimate shows in 40 s of undisturbed walking
@@ -168,7 +171,7 @@ pub struct CaptureStepConfig {
 impl Default for CaptureStepConfig {
     fn default() -> Self {
         Self {
-            indicator: "cp".into(),
+            capture_point: "cp".into(),
             trigger: [0.015, 0.015],
             plan: PlanConfig::default(),
             bins: 24,
@@ -349,7 +352,7 @@ impl Reflex for CaptureStep {
             "tau_prime",
         ];
         for (id, n) in self.ids.iter_mut().zip(names) {
-            *id = ctx.signal(&format!("{}.{n}", self.cfg.indicator))?;
+            *id = ctx.signal(&format!("{}.{n}", self.cfg.capture_point))?;
         }
         self.nominal_height = ctx.robot.com_height;
         self.gait_frequency = ctx.robot.gait_frequency;

@@ -6,7 +6,8 @@
 #   tools/compare_outputs.sh OLD_BINARY NEW_BINARY [WORK_DIR]
 #
 # Exit status 0 if every output is byte-identical. trials.jsonl (the journal, in
-# completion order, which depends on thread timing) is compared sorted by line.
+# completion order, which depends on thread timing) is compared sorted by line, without
+# the build fingerprint of its header (which differs by binary).
 # About 6 minutes per binary on two cores.
 set -euo pipefail
 old=$1
@@ -30,9 +31,11 @@ for tag in old new; do
         else
             "$bin" run "$s" --out "$out" > "$work/$tag/$name.stdout" 2>&1
         fi
-        # The journal's line order is the order trials finished in.
+        # The journal's line order is the order trials finished in; its header names the
+        # build.
         if [ -f "$out/trials.jsonl" ]; then
-            sort "$out/trials.jsonl" > "$out/trials.jsonl.sorted" && rm "$out/trials.jsonl"
+            sed -E '1s/,"build":"[^"]*"//' "$out/trials.jsonl" | sort > "$out/trials.jsonl.sorted" \
+                && rm "$out/trials.jsonl"
         fi
         # The printed run time differs from run to run, the output directory by binary.
         sed -i -E -e 's/in [0-9.]+ s \([0-9.]+ trials\/s\)/in T s (R trials\/s)/' \

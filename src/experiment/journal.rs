@@ -2,6 +2,9 @@
 //! trial finishes, so a killed sweep loses no finished work and resumes where it
 //! stopped. The first line is a header identifying the experiment; a journal of
 //! another experiment (another parsed scenario, `--quick`, shard or version) is refused.
+//! The header also records the build that wrote it ([`BUILD`]): a journal of another
+//! build is refused while trials are left to run (resuming would mix trials of two
+//! builds), and read back with a warning once complete.
 
 use std::collections::BTreeMap;
 use std::fs::{File, OpenOptions};
@@ -16,7 +19,12 @@ use crate::error::AppError;
 /// File name of the journal in an experiment's output directory.
 pub const JOURNAL: &str = "trials.jsonl";
 
-/// Identifies the experiment a journal belongs to.
+/// The fingerprint of this build of upright: 16 hex digits hashing the sources, robot
+/// data and manifests it was built from (`build.rs`), or `unknown` if the build could
+/// not read them.
+pub const BUILD: &str = env!("UPRIGHT_SOURCE_HASH");
+
+/// Identifies the experiment a journal belongs to, and the build that wrote it.
 #[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct JournalHeader {
     /// Format tag.
@@ -33,6 +41,44 @@ pub struct JournalHeader {
     pub shard: [usize; 2],
     /// Trials in the whole experiment.
     pub trials_total: usize,
+    /// The [`BUILD`] that wrote the journal; `None` in journals of upright before it
+    /// recorded one. Not part of the experiment's identity
+    /// ([`same_experiment`](Self::same_experiment)): a change of code (a default
+    /// parameter of the gait engine, say) changes the results without changing the
+    /// experiment's hash, so a journal of another build is refused while trials are left
+    /// to run, and read back with a warning once every trial is in it.
+    #[serde(default)]
+    pub build: Option<String>,
+}
+
+impl JournalHeader {
+    /// Whether `self` and `other` identify the same experiment: every field equal except
+    /// [`build`](Self::build).
+    pub fn same_experiment(&self, other: &Self) -> bool {
+        let Self {
+            format,
+            experiment,
+            scenario,
+            quick,
+            shard,
+            trials_total,
+            build: _,
+        } = self;
+        *format == other.format
+            && *experiment == other.experiment
+            && *scenario == other.scenario
+            && *quick == other.quick
+            && *shard == other.shard
+            && *trials_total == other.trials_total
+    }
+
+    /// The build that wrote the journal, for messages: `build <fingerprint>`, or
+    /// `an older upright` if it recorded none.
+    pub fn build_name(&self) -> String {
+        self.build
+            .as_ref()
+            .map_or_else(|| "an older upright".into(), |b| format!("build {b}"))
+    }
 }
 
 /// FNV-1a, 64 bit: a stable hash of the experiment's definition.
@@ -61,7 +107,8 @@ impl Journal {
     /// kill is dropped (and its trial run again).
     ///
     /// # Errors
-    /// I/O errors, or a journal whose header belongs to another experiment.
+    /// I/O errors, a journal whose header belongs to another experiment, or one of
+    /// another build with trials of the shard left to run (see [`finished_trials`]).
     pub fn open(
         dir: &Path,
         header: &JournalHeader,
@@ -81,9 +128,10 @@ impl Journal {
         if exists {
             let (h, results, len) = read_journal(&path)?;
             if let Some(h) = h {
-                if &h != header {
+                if !h.same_experiment(header) {
                     return Err(mismatch(&path, &h, header));
                 }
+                check_build(&path, &h, header, &results)?;
                 done = results;
                 valid_len = len;
             }
@@ -129,24 +177,74 @@ impl Journal {
 }
 
 /// The trials already finished in `dir`'s journal, without creating or changing
-/// anything; empty if there is no journal.
+/// anything; empty if there is no journal. With them, a warning to print if the journal
+/// was written by another build than `header`'s and holds every trial of the shard:
+/// nothing is left to run, so the outputs are rewritten from its trials.
 ///
 /// # Errors
-/// A journal of another experiment, or a malformed one.
+/// A journal of another experiment, a malformed one, or one written by another build
+/// (or by an older upright that recorded none) with trials of the shard left to run:
+/// resuming would mix the trials of two builds.
 pub fn finished_trials(
     dir: &Path,
     header: &JournalHeader,
-) -> Result<BTreeMap<usize, TrialResult>, AppError> {
+) -> Result<(BTreeMap<usize, TrialResult>, Option<String>), AppError> {
     let path = dir.join(JOURNAL);
     if !path.exists() {
-        return Ok(BTreeMap::new());
+        return Ok((BTreeMap::new(), None));
     }
     let (h, results, _) = read_journal(&path)?;
     match h {
-        Some(h) if &h != header => Err(mismatch(&path, &h, header)),
-        Some(_) => Ok(results),
-        None => Ok(BTreeMap::new()),
+        Some(h) if !h.same_experiment(header) => Err(mismatch(&path, &h, header)),
+        Some(h) => {
+            let warning = check_build(&path, &h, header, &results)?;
+            Ok((results, warning))
+        }
+        None => Ok((BTreeMap::new(), None)),
     }
+}
+
+/// Checks the build of a journal `found` of the experiment of `header` holding the
+/// trials `done`: `None` if the same build wrote it, the warning of
+/// [`finished_trials`] if another did and no trial of the shard is left, else an error.
+fn check_build(
+    path: &Path,
+    found: &JournalHeader,
+    header: &JournalHeader,
+    done: &BTreeMap<usize, TrialResult>,
+) -> Result<Option<String>, AppError> {
+    if found.build == header.build {
+        return Ok(None);
+    }
+    // The shard's trials: index i with i mod n = k − 1 (as `run_experiment` picks them).
+    let [k, n] = header.shard;
+    let (finished, left) = (0..header.trials_total)
+        .filter(|i| n > 0 && i % n + 1 == k)
+        .fold((0, 0), |(f, l), i| {
+            if done.contains_key(&i) {
+                (f + 1, l)
+            } else {
+                (f, l + 1)
+            }
+        });
+    if left == 0 {
+        return Ok(Some(format!(
+            "warning: {}: this journal was written by {}, not by this build ({}); it holds \
+             every trial of this run, so the outputs are rewritten from its trials and \
+             nothing was rerun. To rerun them with this build, use a fresh --out directory",
+            path.display(),
+            found.build_name(),
+            header.build_name()
+        )));
+    }
+    Err(AppError::Message(format!(
+        "{}: this journal was written by {}, not by this build ({}): {finished} trials are \
+         finished in it and {left} remain, and resuming would mix trials of two builds. Use \
+         another --out directory or delete the journal",
+        path.display(),
+        found.build_name(),
+        header.build_name()
+    )))
 }
 
 fn mismatch(path: &Path, h: &JournalHeader, header: &JournalHeader) -> AppError {

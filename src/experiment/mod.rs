@@ -164,6 +164,7 @@ fn header(
         quick: opts.quick,
         shard: [opts.shard.0, opts.shard.1],
         trials_total: total,
+        build: Some(journal::BUILD.into()),
     }
 }
 
@@ -180,7 +181,8 @@ fn experiment_hash(scenario: &Scenario, spec: &ExperimentSpec) -> String {
 ///
 /// # Errors
 /// Scenario, plugin and I/O errors; a journal of another experiment in the output
-/// directory.
+/// directory, or of another build with trials left to run
+/// ([`journal::finished_trials`]).
 pub fn run_experiment(
     scenario: &Scenario,
     opts: &ExperimentOptions,
@@ -213,8 +215,11 @@ pub fn run_experiment(
         .unwrap_or_else(|| default_out_dir(&scenario, opts.quick));
     let journal_header = header(&scenario, &spec, opts, all.len());
     // Read what is done without touching the directory: nothing is written until the
-    // plugins have been built and warmed up.
-    let done = journal::finished_trials(&out_dir, &journal_header)?;
+    // plugins have been built and warmed up (nor at all if the journal is refused).
+    let (done, other_build) = journal::finished_trials(&out_dir, &journal_header)?;
+    if let Some(warning) = other_build {
+        eprintln!("{warning}");
+    }
     let pending: Vec<&TrialSpec> = mine
         .iter()
         .filter(|t| !done.contains_key(&t.index))
@@ -429,7 +434,9 @@ pub fn shard_dirs(dirs: &[PathBuf]) -> Result<Vec<PathBuf>, AppError> {
 }
 
 /// Joins the journals of several shard directories (or directories of them, see
-/// [`shard_dirs`]) into `out_dir` and writes the whole experiment's outputs.
+/// [`shard_dirs`]) into `out_dir` and writes the whole experiment's outputs. Shards
+/// written by different builds ([`JournalHeader::build`]) are merged with a warning
+/// naming them.
 ///
 /// # Errors
 /// Missing or mismatched journals, duplicate or missing trials.
@@ -453,6 +460,7 @@ pub fn merge(
     let mut merged: BTreeMap<usize, TrialResult> = BTreeMap::new();
     let mut hash: Option<String> = None;
     let mut shard_counts = std::collections::BTreeSet::new();
+    let mut builds: Vec<(PathBuf, String)> = Vec::new();
     for d in &shard_dirs(dirs)? {
         let path = d.join(journal::JOURNAL);
         let (h, results, _) = journal::read_journal(&path)?;
@@ -489,6 +497,7 @@ pub fn merge(
             _ => {}
         }
         shard_counts.insert(h.shard[1]);
+        builds.push((d.clone(), h.build_name()));
         if h.trials_total != all.len() {
             return Err(AppError::BadData {
                 path,
@@ -530,6 +539,17 @@ pub fn merge(
             all.len(),
             &missing[..missing.len().min(5)]
         )));
+    }
+    if builds.windows(2).any(|w| w[0].1 != w[1].1) {
+        let list: Vec<String> = builds
+            .iter()
+            .map(|(d, b)| format!("{} ({b})", d.display()))
+            .collect();
+        eprintln!(
+            "warning: the shards were written by different builds of upright, and the merged \
+             results mix their trials: {}",
+            list.join(", ")
+        );
     }
     let results: Vec<TrialResult> = merged.into_values().collect();
     write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))

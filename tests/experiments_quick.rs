@@ -113,12 +113,12 @@ fn wall_overspeed_and_matrix_quick_write_their_summaries() {
     assert!(rows.iter().all(|r| r["rms_trunk_rate_deg_s"].is_number()));
     let matrix = run_quick("matrix", dir.path());
     let table = matrix["table"].as_array().expect("table");
-    // 3 indicators × 2 reflex sets, each with pushes and walls.
+    // 3 indicators × 3 reflex sets, each with pushes and walls.
     let conditions: std::collections::BTreeSet<&str> = table
         .iter()
         .filter_map(|r| r["condition"].as_str())
         .collect();
-    assert_eq!(conditions.len(), 6, "{conditions:?}");
+    assert_eq!(conditions.len(), 9, "{conditions:?}");
     assert!(table.iter().any(|r| r["disturbance"] == "wall"));
     assert!(table.iter().any(|r| r["disturbance"] == "push"));
 }

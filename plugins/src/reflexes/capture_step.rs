@@ -83,11 +83,11 @@ pub struct CaptureStepConfig {
     /// How far the gait speed `[x m/s, y m/s, θ rad/s]` may move from where a steady
     /// stretch began and still count as steady (default `[0.03, 0.03, 0.1]`). The
     /// capture point leads the centre of mass by its velocity over ω, so a speed
-    /// change Δv moves its course by Δv/ω: 0.03 m/s is 5.6 mm on Jupp (ω = 5.4 /s),
-    /// below half the 15 mm trigger. Without a tolerance, the small, graded speed
-    /// changes of `slow_down` (which acts from τ = 0.3, reached in undisturbed
-    /// backward walking on Jupp) kept the reflex from ever learning at three of
-    /// `falls_speeds.ron`'s four speeds (docs/experiments.md).
+    /// change Δv moves its course by Δv/ω: 0.03 m/s is 4.9 mm on Jupp (ω ≈ 6.1 /s at
+    /// its 0.26 m CoM height), below half the 15 mm trigger. Without a tolerance,
+    /// the small, graded speed changes of `slow_down` (which acts from τ = 0.3,
+    /// reached in undisturbed backward walking on Jupp) kept the reflex from ever
+    /// learning at three of `falls_speeds.ron`'s four speeds (docs/experiments.md).
     pub steady_tolerance: [f64; 3],
     /// After a capture step, learning waits this long, s (default 2.0), so the
     /// recovery is not learned as undisturbed walking.

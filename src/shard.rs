@@ -15,6 +15,12 @@
 
 use std::fmt;
 
+/// The shard (1-based) of `count` that runs trial `index`: trials are dealt out in
+/// turn, trial i to shard i mod count + 1, so every shard gets every count-th trial.
+pub fn shard_of(index: usize, count: usize) -> usize {
+    index % count + 1
+}
+
 /// A shard: `index` of `count`, 1-based, with where it came from.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Shard {

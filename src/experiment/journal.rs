@@ -216,17 +216,12 @@ fn check_build(
     if found.build == header.build {
         return Ok(None);
     }
-    // The shard's trials: index i with i mod n = k − 1 (as `run_experiment` picks them).
+    // The shard's trials, as `run_experiment` picks them.
     let [k, n] = header.shard;
-    let (finished, left) = (0..header.trials_total)
-        .filter(|i| n > 0 && i % n + 1 == k)
-        .fold((0, 0), |(f, l), i| {
-            if done.contains_key(&i) {
-                (f + 1, l)
-            } else {
-                (f, l + 1)
-            }
-        });
+    let (finished, left): (Vec<usize>, Vec<usize>) = (0..header.trials_total)
+        .filter(|&i| n > 0 && crate::shard::shard_of(i, n) == k)
+        .partition(|i| done.contains_key(i));
+    let (finished, left) = (finished.len(), left.len());
     if left == 0 {
         return Ok(Some(format!(
             "warning: {}: this journal was written by {}, not by this build ({}); it holds \

@@ -206,7 +206,7 @@ pub fn run_experiment(
     let all = enumerate(&spec, scenario.seed);
     let mine: Vec<TrialSpec> = all
         .iter()
-        .filter(|t| t.index % n == k - 1)
+        .filter(|t| crate::shard::shard_of(t.index, n) == k)
         .cloned()
         .collect();
     let out_dir = opts
@@ -526,8 +526,10 @@ pub fn merge(
         // With one shard count throughout, name the shards the missing trials belong to.
         let shards = match (shard_counts.len(), shard_counts.first()) {
             (1, Some(&n)) if n > 1 => {
-                let s: std::collections::BTreeSet<usize> =
-                    missing.iter().map(|i| i % n + 1).collect();
+                let s: std::collections::BTreeSet<usize> = missing
+                    .iter()
+                    .map(|&i| crate::shard::shard_of(i, n))
+                    .collect();
                 let s: Vec<String> = s.iter().map(|k| format!("{k}/{n}")).collect();
                 format!(" (of shards {})", s.join(", "))
             }

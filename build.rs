@@ -1,6 +1,6 @@
 //! Build script of `upright`: the build fingerprint.
 //!
-//! Exports `UPRIGHT_SOURCE_HASH`, 16 hex digits of FNV-1a (64 bit) over every file that
+//! Exports `UPRIGHT_SOURCE_HASH`, 16 hex digits of FNV-1a (64 bit, `src/fnv.rs`) over every file that
 //! determines the `upright` binary's results: everything under `core/src`,
 //! `plugins/src`, `robots/src`, `robots/data` and `src`, `Cargo.lock` and the four
 //! `Cargo.toml`s, in sorted order of their `/`-separated paths, each file's path and
@@ -9,6 +9,9 @@
 //! Cargo prints a warning.
 
 use std::path::Path;
+
+#[path = "src/fnv.rs"]
+mod fnv;
 
 /// Directories hashed with everything in them.
 const DIRS: [&str; 5] = [
@@ -47,13 +50,14 @@ fn fingerprint(root: &Path) -> Result<String, String> {
         walk(root, d, &mut files)?;
     }
     files.sort();
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    let mut parts = Vec::with_capacity(2 * files.len());
     for f in &files {
         let content = std::fs::read(root.join(f)).map_err(|e| format!("{f}: {e}"))?;
-        fnv1a(&mut h, f.as_bytes());
-        fnv1a(&mut h, &content);
+        parts.push(f.as_bytes().to_vec());
+        parts.push(content);
     }
-    Ok(format!("{h:016x}"))
+    let parts: Vec<&[u8]> = parts.iter().map(Vec::as_slice).collect();
+    Ok(fnv::fnv1a(&parts))
 }
 
 /// Adds the files under `root/rel` (recursively) to `out` as `/`-separated paths
@@ -71,13 +75,4 @@ fn walk(root: &Path, rel: &str, out: &mut Vec<String>) -> Result<(), String> {
         }
     }
     Ok(())
-}
-
-/// Feeds one part, then a separator byte 0xff, to an FNV-1a (64 bit) state (as
-/// `upright::experiment::journal::fnv1a` does).
-fn fnv1a(h: &mut u64, part: &[u8]) {
-    for &b in part.iter().chain(&[0xff]) {
-        *h ^= u64::from(b);
-        *h = h.wrapping_mul(0x0100_0000_01b3);
-    }
 }

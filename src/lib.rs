@@ -6,6 +6,7 @@
 pub mod attitude_quality;
 pub mod error;
 pub mod experiment;
+pub mod fnv;
 pub mod learn;
 pub mod output_files;
 pub mod plot;

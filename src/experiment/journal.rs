@@ -81,19 +81,7 @@ impl JournalHeader {
     }
 }
 
-/// FNV-1a, 64 bit: a stable hash of the experiment's definition.
-pub fn fnv1a(parts: &[&[u8]]) -> String {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for p in parts {
-        for &b in *p {
-            h ^= u64::from(b);
-            h = h.wrapping_mul(0x0100_0000_01b3);
-        }
-        h ^= 0xff;
-        h = h.wrapping_mul(0x0100_0000_01b3);
-    }
-    format!("{h:016x}")
-}
+pub use crate::fnv::fnv1a;
 
 /// An open journal.
 pub struct Journal {

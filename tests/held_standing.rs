@@ -31,16 +31,21 @@ fn a_crouched_stop_ends_held_with_the_outcome_of_the_full_trial() {
             && matches!(&t.disturbance, TrialDisturbance::Push { point, impulse, .. }
                 if (point == "trunk_front" || point == "trunk_rear") && (*impulse - 0.4).abs() < 1e-9)
     });
+    // One condition at one speed: every candidate branches from the same warm state.
+    let mut warm = None;
     let mut found = None;
     for t in candidates {
-        let warm = warm_up(&scenario, &spec, groups(&spec)[t.group]).expect("warm-up");
-        let held = run_trial(&warm, &scenario, &spec, t);
+        let w = warm.get_or_insert_with(|| {
+            warm_up(&scenario, &spec, groups(&spec)[t.group]).expect("warm-up")
+        });
+        let held = run_trial(w, &scenario, &spec, t);
         if held.end == "Held" {
-            found = Some((t, warm, held));
+            found = Some((t, held));
             break;
         }
     }
-    let (t, warm, held) = found.expect("a 0.4 N·s front or rear push that ends held");
+    let (t, held) = found.expect("a 0.4 N·s front or rear push that ends held");
+    let warm = warm.expect("warmed up");
     let mut full_spec = spec.clone();
     full_spec.held_end = None;
     let full = run_trial(&warm, &scenario, &full_spec, t);

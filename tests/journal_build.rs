@@ -3,8 +3,9 @@
 //! warning and nothing rerun once complete, and shards of different builds merge with a
 //! warning. Uses the physics-free `synthetic` robot so it runs in seconds.
 
+mod common;
+
 use std::path::Path;
-use std::process::Command;
 
 use upright::experiment::{ExperimentOptions, run_experiment};
 use upright_core::Scenario;
@@ -84,11 +85,7 @@ fn edited_copy(from: &Path, to: &Path, build: Option<&str>, drop: usize) -> Stri
 
 /// Runs the `upright` binary in `dir`; returns its stderr, asserting it succeeded.
 fn upright(dir: &Path, args: &[&str]) -> String {
-    let o = Command::new(env!("CARGO_BIN_EXE_upright"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .expect("run upright");
+    let o = common::upright(args, dir);
     let stderr = String::from_utf8_lossy(&o.stderr).into_owned();
     assert!(o.status.success(), "upright {args:?} failed: {stderr}");
     stderr

@@ -10,13 +10,13 @@ the runs is tabled, paired condition by condition; with it, only that condition 
 that run, so two conditions of one run can be set against each other
 (`a=out/x:+ capture step` `b=out/x:+ capture step, sagittal`).
 """
-import csv
-import gzip
 import os
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "physics_step"))
 from compare import mcnemar_p  # noqa: E402
+from falls_table import read as read_trials  # noqa: E402
+from speeds_table import speed_of  # noqa: E402
 
 ALL = "all"
 
@@ -26,18 +26,17 @@ def read(arg):
     label, rest = arg.split("=", 1)
     directory, _, condition = rest.partition(":")
     path = os.path.join(directory, "trials.csv")
-    f = open(path) if os.path.exists(path) else gzip.open(path + ".gz", "rt")
+    if not os.path.exists(path):
+        path += ".gz"
     falls = {}
-    with f:
-        for r in csv.DictReader(f):
-            if r["valid"] != "true" or r["disturbance"] != "push":
-                continue
-            if condition and r["condition"] != condition:
-                continue
-            speed = f"({r['speed_x']}, {r['speed_y']}, {r['speed_theta']})"
-            name = ALL if condition else r["condition"]
-            key = (name, speed, r["point"], r["impulse_ns"], r["support_phase"], r["repetition"])
-            falls[key] = r["fell"] == "true"
+    for r in read_trials(path):
+        if r["valid"] != "true" or r["disturbance"] != "push":
+            continue
+        if condition and r["condition"] != condition:
+            continue
+        name = ALL if condition else r["condition"]
+        key = (name, speed_of(r), r["point"], r["impulse_ns"], r["support_phase"], r["repetition"])
+        falls[key] = r["fell"] == "true"
     return label, falls
 
 

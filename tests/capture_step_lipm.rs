@@ -41,7 +41,7 @@ fn build(kind: PluginKind, name: &str, config: &str) -> Built {
 /// double's foot is a point, so no share of the deviation is taken back by the
 /// ankles as on Jupp), stepping for sagittal deviations too (a point foot holds none
 /// of a sagittal push either).
-const DEADBEAT: &str = "(plan: (gain: (1.0, 1.0)), sagittal: true)";
+const DEADBEAT: &str = "(plan: (gain: (1.0, 1.0)), sagittal: Both)";
 
 /// The pipeline: fusion, the capture-point indicator and (with `reflex`, its config)
 /// the capture step.
@@ -311,6 +311,46 @@ fn one_step_captures_a_push_the_theory_says_one_step_captures() {
 }
 
 #[test]
+fn by_default_a_push_from_behind_gets_a_forward_step_and_one_from_the_front_none() {
+    // The default `sagittal: Forward`: a capture point driven towards the toes is
+    // stepped for, one driven towards the heels left to the stop (none here): the
+    // push from the front goes as with lateral steps only.
+    let trial = |point, config| {
+        run_double(&DoubleTrial {
+            reflex: Some(config),
+            ..DoubleTrial::walk(true, point, 0.5, 0.0)
+        })
+    };
+    let forward = "(plan: (gain: (1.0, 1.0)))";
+    let behind = trial("trunk_rear", forward);
+    assert!(!behind.fell);
+    assert!(behind.steps >= 1.0, "{} steps", behind.steps);
+    let k = first_after_push(&behind);
+    let without = walk(false, "trunk_rear", 0.5, 0.0);
+    assert!(
+        deviation(&behind, k) < 0.5 * deviation(&without, k),
+        "with: {}, without: {}",
+        deviation(&behind, k),
+        deviation(&without, k)
+    );
+    // The double has no stop and falls backward either way; the two steps after the
+    // push are the ones a capture step would have moved.
+    let front = trial("trunk_front", forward);
+    let lateral_only = trial("trunk_front", "(plan: (gain: (1.0, 1.0)), sagittal: Off)");
+    let at = |o: &Outcome| {
+        o.touchdowns
+            .iter()
+            .filter(|d| d.t < o.push_t + 0.6)
+            .map(|d| (d.t, d.rel))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(at(&front), at(&lateral_only));
+    // Stepping both ways, the same push is stepped for and goes otherwise.
+    let both = trial("trunk_front", DEADBEAT);
+    assert_ne!(at(&both), at(&lateral_only));
+}
+
+#[test]
 fn a_push_beyond_one_steps_reach_is_captured_in_two() {
     // From behind at 0.9 N·s, 0.125 s before the touchdown: the capture point jumps
     // by J/(m·ω) = 6.3 cm and is 14 cm beyond its course at the touchdown, a step
@@ -411,8 +451,8 @@ fn a_step_follows_a_deviation_that_goes_away_back_to_the_undisturbed_landing() {
             ..DoubleTrial::walk(true, "trunk_right", 0.3, 0.0)
         })
     };
-    let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: false)");
-    let followed = trial("(plan: (gain: (1.0, 1.0)), sagittal: true, follow_back: true)");
+    let kept = trial("(plan: (gain: (1.0, 1.0)), sagittal: Both, follow_back: false)");
+    let followed = trial("(plan: (gain: (1.0, 1.0)), sagittal: Both, follow_back: true)");
     assert!(!followed.fell);
     let k = first_after_push(&followed);
     assert_eq!(first_after_push(&kept), k);
@@ -449,6 +489,6 @@ fn a_gait_speed_that_wanders_a_little_is_still_learned_and_a_push_caught() {
         "no capture step on a wandering speed"
     );
     let strict =
-        trial("(plan: (gain: (1.0, 1.0)), sagittal: true, steady_tolerance: (0.0, 0.0, 0.0))");
+        trial("(plan: (gain: (1.0, 1.0)), sagittal: Both, steady_tolerance: (0.0, 0.0, 0.0))");
     assert_eq!(strict.steps, 0.0, "learned a speed that was never constant");
 }

@@ -13,7 +13,7 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It steps for lateral deviations only unless `sagittal` is set, and not while
+//! It steps for lateral and forward deviations (`sagittal`), and not while
 //! the gait ramps in after walking starts or resumes (`after_start_s`). With `walk_on`,
 //! while the deviation stays beyond the trigger with no capture step planned it asks
 //! for the undisturbed step (landing where undisturbed walking lands), so the robot
@@ -46,6 +46,29 @@ use crate::step_placement::{CaptureDeviation, running_mean};
 /// ([`CaptureStepConfig::walk_on`]); 1–3 are the [`crate::capture_step_plan::PlanKind`]s
 /// of a capture step.
 pub const WALKING_ON_PHASE: u8 = 4;
+
+/// Which sagittal capture-point deviations (`x` in H, forward positive) the reflex
+/// steps for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SagittalSteps {
+    /// None: lateral deviations only.
+    Off,
+    /// Forward ones (towards the toes, `x > 0`): pushes from behind.
+    Forward,
+    /// Both ways.
+    Both,
+}
+
+impl SagittalSteps {
+    /// Whether a sagittal deviation `dx` (m, forward positive) is stepped for.
+    pub fn steps_for(self, dx: f64) -> bool {
+        match self {
+            Self::Off => false,
+            Self::Forward => dx > 0.0,
+            Self::Both => true,
+        }
+    }
+}
 
 /// Config of `capture_step`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -114,14 +137,15 @@ pub struct CaptureStepConfig {
     /// planning at once, 14 at 0.12 s, 36 without reaction;
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
-    /// Step for sagittal deviations too (default false: lateral ones only). On
-    /// falls.ron's pushes (1,620 of them, every fourth), stepping for both had pushes
-    /// from behind at up to 0.45 N·s fall 47 times of 135 against 4 with slow down +
-    /// stop walk (dynamic crouch), and from the front 30 against 0: Jupp's long feet
-    /// hold much of a sagittal push, and the stop, which steps on for a robot pushed
-    /// ahead, takes the rest, while a capture step asked for defers that stop
-    /// (examples/capture_step/README.md, "On falls.ron's pushes").
-    pub sagittal: bool,
+    /// Which sagittal deviations the reflex steps for (default
+    /// [`SagittalSteps::Forward`]: a capture point driven towards the toes, as a push
+    /// from behind does; a deviation towards the heels is the stop's, whose placed
+    /// last step and crouch take it and which a capture step would defer). Measured
+    /// at five gait speeds on 420 sagittal and arm pushes each: 127 falls stepping for
+    /// lateral deviations only, 76 stepping forward too (3 / 54 discordant), fewer at
+    /// every speed; stepping both ways had pushes from the front fall more often at
+    /// every speed (docs/experiments.md, "Forward capture steps").
+    pub sagittal: SagittalSteps,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
     /// sideways push of 0.4 N·s at command 0.5, the trunk rolled by 0.14 rad): such a
@@ -186,7 +210,7 @@ impl Default for CaptureStepConfig {
             follow_back: true,
             outward_at_once: false,
             walk_on: false,
-            sagittal: false,
+            sagittal: SagittalSteps::Forward,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,
@@ -453,8 +477,8 @@ impl Reflex for CaptureStep {
         };
         let measured = dev;
         let (mut dev, mut rate) = (dev, rate);
-        if !self.cfg.sagittal && dev[0].is_finite() {
-            // Sagittal deviations are left to the gait and the stop.
+        if dev[0].is_finite() && !self.cfg.sagittal.steps_for(dev[0]) {
+            // Left to the gait and the stop.
             dev[0] = 0.0;
             rate[0] = 0.0;
         }
@@ -573,3 +597,17 @@ impl PluginFactory for CaptureStepFactory {
 }
 
 inventory::submit!(PluginRegistration::of::<CaptureStepFactory>());
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sagittal_steps_say_which_deviations_they_step_for() {
+        for dx in [-0.05, 0.0, 0.05] {
+            assert!(!SagittalSteps::Off.steps_for(dx));
+            assert!(SagittalSteps::Both.steps_for(dx));
+            assert_eq!(SagittalSteps::Forward.steps_for(dx), dx > 0.0);
+        }
+    }
+}

@@ -45,6 +45,22 @@ impl FieldError {
             reason: reason.into(),
         }
     }
+
+    /// The same error with its field path put inside `parent`, for a config nested in
+    /// another: `parent.field`, or `parent[i]…` when the path starts with an index.
+    /// A struct validates its own fields and its caller names where the struct is,
+    /// e.g. `stop.max_step_y` of the gait becomes `gait.stop.max_step_y`.
+    #[must_use]
+    pub fn within(self, parent: &str) -> Self {
+        let field = if self.field.is_empty() {
+            parent.to_string()
+        } else if parent.is_empty() || self.field.starts_with('[') {
+            format!("{parent}{}", self.field)
+        } else {
+            format!("{parent}.{}", self.field)
+        };
+        Self { field, ..self }
+    }
 }
 
 /// An error in a scenario or config file, with its place.
@@ -189,6 +205,30 @@ pub fn name_list<S: fmt::Display>(names: &[S], shown: usize) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn within_puts_the_field_path_inside_its_parent() {
+        let e = FieldError::new("stop.max_step_y", 0.05, "must be ≥ 0.07");
+        let e = e.within("gait");
+        assert_eq!(e.field, "gait.stop.max_step_y");
+        assert_eq!(
+            (e.value.as_str(), e.reason.as_str()),
+            ("0.05", "must be ≥ 0.07")
+        );
+        assert_eq!(e.within("robot").field, "robot.gait.stop.max_step_y");
+        assert_eq!(
+            FieldError::new("[3].role", 1, "r").within("joints").field,
+            "joints[3].role"
+        );
+        assert_eq!(FieldError::new("", 1, "r").within("imu").field, "imu");
+        assert_eq!(FieldError::new("b", 1, "r").within("").field, "b");
+        assert_eq!(
+            FieldError::new("accel.noise", -1.0, "must be a finite number ≥ 0")
+                .within("imu")
+                .to_string(),
+            "field `imu.accel.noise` = -1.0: must be a finite number ≥ 0"
+        );
+    }
 
     #[test]
     fn name_list_shows_the_first_names_and_counts_the_rest() {

@@ -11,7 +11,7 @@
 //! a limit, e.g. `-- 260 "0.5,0.25,1;0.5,-0.25,-1" 1 3` falls after 158 s and 242 s).
 
 use upright_core::command::parse_gait_targets;
-use upright_core::{MotionCommand, Robot};
+use upright_core::{MotionCommand, Robot, Validate};
 use upright_robots::{GaitParams, JuppOptions, JuppRobot};
 
 #[derive(Clone, Copy, Debug)]
@@ -69,8 +69,8 @@ fn main() {
                 combined_speed_limit: l,
                 ..*r.gait().params()
             };
-            if let Err((field, msg)) = p.check() {
-                fail(&format!("LIMIT: gait.{field}: {msg}"));
+            if let Err(e) = p.validate() {
+                fail(&format!("LIMIT: {}", e.within("gait")));
             }
             r.set_gait_params(p);
         }

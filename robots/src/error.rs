@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use thiserror::Error;
+use upright_core::FieldError;
 
 /// Errors raised while loading a robot description or building a simulated robot.
 #[derive(Debug, Error)]
@@ -37,6 +38,17 @@ pub enum RobotBuildError {
         /// What is wrong.
         message: String,
     },
+    /// A field of a description file has a value outside its range or rule, as its
+    /// struct's `Validate::validate` found it: names the file, the field path, the
+    /// value and the valid range, e.g.
+    /// ``jupp.ron: field `gait.stop.max_step_y` = 0.05: must be ≥ stop.min_foot_gap (0.07)``.
+    #[error("{file}: {error}")]
+    FieldValue {
+        /// File name.
+        file: String,
+        /// The field, its value and what is expected.
+        error: FieldError,
+    },
     /// The URDF could not be parsed or does not have the expected structure.
     #[error("{file}: {message}")]
     Urdf {
@@ -55,5 +67,36 @@ impl RobotBuildError {
             field: field.into(),
             message: message.into(),
         }
+    }
+
+    /// A field error of the description file `file`
+    /// ([`RobotBuildError::FieldValue`]).
+    pub fn from_field(file: &str, error: FieldError) -> Self {
+        Self::FieldValue {
+            file: file.to_string(),
+            error,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_field_error_names_the_file_field_value_and_reason() {
+        let e = RobotBuildError::from_field(
+            "my.ron",
+            FieldError::new(
+                "stop.max_step_y",
+                0.05,
+                "must be ≥ stop.min_foot_gap (0.07)",
+            )
+            .within("gait"),
+        );
+        assert_eq!(
+            e.to_string(),
+            "my.ron: field `gait.stop.max_step_y` = 0.05: must be ≥ stop.min_foot_gap (0.07)"
+        );
     }
 }

@@ -19,24 +19,41 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rand_distr::{Distribution, StandardNormal};
 use serde::{Deserialize, Serialize};
-use upright_core::ImuReading;
+use upright_core::config::check;
+use upright_core::{FieldError, ImuReading, Validate};
 
 /// Noise model of one sensor axis type.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct AxisNoise {
     /// Measurement range, ± this value (m/s² or rad/s); readings saturate there.
+    /// Finite, > 0.
     pub range: f64,
-    /// First-order low-pass cut-off of the sensor, Hz.
+    /// First-order low-pass cut-off of the sensor, Hz; finite, > 0.
     pub bandwidth_hz: f64,
-    /// White noise standard deviation of each sample, same unit as `range`.
+    /// White noise standard deviation of each sample, same unit as `range`; finite,
+    /// ≥ 0.
     pub noise: f64,
-    /// Standard deviation of the initial bias per axis, same unit as `range`.
+    /// Standard deviation of the initial bias per axis, same unit as `range`; finite,
+    /// ≥ 0.
     pub bias: f64,
-    /// Bias random walk, unit/√s.
+    /// Bias random walk, unit/√s; finite, ≥ 0.
     pub bias_drift: f64,
-    /// Quantisation step, same unit as `range` (0: none).
+    /// Quantisation step, same unit as `range` (0: none); finite, ≥ 0.
     pub resolution: f64,
+}
+
+impl Validate for AxisNoise {
+    /// Checks that range and bandwidth are finite and > 0, the noise, bias, drift and
+    /// resolution finite and ≥ 0.
+    fn validate(&self) -> Result<(), FieldError> {
+        check::positive("range", self.range)?;
+        check::positive("bandwidth_hz", self.bandwidth_hz)?;
+        check::non_negative("noise", self.noise)?;
+        check::non_negative("bias", self.bias)?;
+        check::non_negative("bias_drift", self.bias_drift)?;
+        check::non_negative("resolution", self.resolution)
+    }
 }
 
 /// How the reading of a control tick is taken from the band-limited sensor signal.
@@ -93,28 +110,12 @@ impl Default for ImuParams {
     }
 }
 
-impl ImuParams {
-    /// Checks every field; returns the offending field and a message.
-    ///
-    /// # Errors
-    /// The first bad field.
-    pub fn check(&self) -> Result<(), (String, String)> {
-        for (p, a) in [("accel", &self.accel), ("gyro", &self.gyro)] {
-            for (n, v, strict) in [
-                ("range", a.range, true),
-                ("bandwidth_hz", a.bandwidth_hz, true),
-                ("noise", a.noise, false),
-                ("bias", a.bias, false),
-                ("bias_drift", a.bias_drift, false),
-                ("resolution", a.resolution, false),
-            ] {
-                let ok = v.is_finite() && if strict { v > 0.0 } else { v >= 0.0 };
-                if !ok {
-                    return Err((format!("{p}.{n}"), format!("{v} is out of range")));
-                }
-            }
-        }
-        Ok(())
+impl Validate for ImuParams {
+    /// Checks both axis types ([`AxisNoise`]'s rules); the field path is inside the
+    /// params (`accel.noise`).
+    fn validate(&self) -> Result<(), FieldError> {
+        self.accel.validate().map_err(|e| e.within("accel"))?;
+        self.gyro.validate().map_err(|e| e.within("gyro"))
     }
 }
 
@@ -266,6 +267,27 @@ fn finish(v: f64, p: &AxisNoise, quantise: bool) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn validate_refuses_a_bad_axis_value_naming_its_path_and_rule() {
+        assert_eq!(ImuParams::default().validate(), Ok(()));
+        let mut p = ImuParams::default();
+        p.accel.noise = -0.01;
+        let e = p.validate().expect_err("negative noise");
+        assert_eq!(e.field, "accel.noise");
+        assert_eq!(e.value, "-0.01");
+        assert_eq!(e.reason, "must be a finite number ≥ 0");
+        let mut p = ImuParams::default();
+        p.gyro.bandwidth_hz = 0.0;
+        let e = p.validate().expect_err("zero bandwidth");
+        assert_eq!(e.field, "gyro.bandwidth_hz");
+        assert_eq!(e.reason, "must be a finite number > 0");
+        // Zero noise, bias, drift and resolution are an ideal sensor, accepted.
+        let mut p = ImuParams::default();
+        p.gyro.noise = 0.0;
+        p.gyro.resolution = 0.0;
+        assert_eq!(p.validate(), Ok(()));
+    }
 
     #[test]
     fn ideal_sensor_reads_gravity_and_saturates() {

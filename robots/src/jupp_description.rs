@@ -7,6 +7,8 @@ use std::path::Path;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 use serde::{Deserialize, Serialize};
+use upright_core::config::check;
+use upright_core::{FieldError, Validate};
 
 use crate::error::RobotBuildError;
 use crate::gait_engine::GaitParams;
@@ -189,7 +191,8 @@ impl JuppDescription {
     /// [`Self::source`]).
     ///
     /// # Errors
-    /// [`RobotBuildError::Parse`] with line and column, or [`RobotBuildError::Field`].
+    /// [`RobotBuildError::Parse`] with line and column, or
+    /// [`RobotBuildError::FieldValue`] for a value [`Validate::validate`] refuses.
     pub fn parse(text: &str, file: &str) -> Result<Self, RobotBuildError> {
         let mut d: Self = ron::Options::default()
             .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
@@ -201,7 +204,8 @@ impl JuppDescription {
                 message: e.code.to_string(),
             })?;
         d.source = file.to_string();
-        d.check(file)?;
+        d.validate()
+            .map_err(|e| RobotBuildError::from_field(file, e))?;
         Ok(d)
     }
 
@@ -217,83 +221,6 @@ impl JuppDescription {
         Self::parse(&text, &path.display().to_string())
     }
 
-    fn check(&self, file: &str) -> Result<(), RobotBuildError> {
-        let pos = |field: &str, v: f64| {
-            if v.is_finite() && v > 0.0 {
-                Ok(())
-            } else {
-                Err(RobotBuildError::field(
-                    file,
-                    field,
-                    format!("{v} must be > 0"),
-                ))
-            }
-        };
-        pos("sole_size.0", self.sole_size.0)?;
-        pos("sole_size.1", self.sole_size.1)?;
-        if !(self.sole_friction.is_finite() && self.sole_friction >= 0.0) {
-            return Err(RobotBuildError::field(file, "sole_friction", "must be ≥ 0"));
-        }
-        if !(self.joint_damping.is_finite() && self.joint_damping >= 0.0) {
-            return Err(RobotBuildError::field(file, "joint_damping", "must be ≥ 0"));
-        }
-        self.leg_servo.check(file, "leg_servo")?;
-        self.arm_servo.check(file, "arm_servo")?;
-        let mut seen = std::collections::HashSet::new();
-        for (i, j) in self.joints.iter().enumerate() {
-            if !seen.insert(j.role) {
-                return Err(RobotBuildError::field(
-                    file,
-                    format!("joints[{i}].role"),
-                    format!("role {:?} given twice", j.role),
-                ));
-            }
-        }
-        let need = 19;
-        if seen.len() != need {
-            return Err(RobotBuildError::field(
-                file,
-                "joints",
-                format!(
-                    "needs all {need} roles (6 per leg, 3 per arm, trunk), has {}",
-                    seen.len()
-                ),
-            ));
-        }
-        for (i, p) in self.push_points.iter().enumerate() {
-            let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
-            let field = format!("push_points[{i}].direction");
-            let v = p.direction;
-            if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
-                return Err(RobotBuildError::field(
-                    file,
-                    field,
-                    format!("{v:?} must be a non-zero vector of finite components"),
-                ));
-            }
-            // The direction is normalised by its norm on load: a vector of finite
-            // components whose norm overflows (components beyond about 1e154) would
-            // normalise to the zero vector, a push without force.
-            if !d.norm().is_finite() {
-                return Err(RobotBuildError::field(
-                    file,
-                    field,
-                    format!(
-                        "{v:?}: its length overflows to infinity, so it cannot \
-                         be normalised; give a direction of moderate size (e.g. a unit vector)"
-                    ),
-                ));
-            }
-        }
-        self.gait
-            .check()
-            .map_err(|(f, m)| RobotBuildError::field(file, format!("gait.{f}"), m))?;
-        self.imu
-            .check()
-            .map_err(|(f, m)| RobotBuildError::field(file, format!("imu.{f}"), m))?;
-        Ok(())
-    }
-
     /// Index of the joint with `role` in the readings order.
     pub fn joint_index(&self, role: JointRole) -> Option<usize> {
         self.joints.iter().position(|j| j.role == role)
@@ -307,6 +234,84 @@ impl JuppDescription {
             Translation3::new(x, y, z),
             UnitQuaternion::from_euler_angles(r, p, w),
         )
+    }
+}
+
+/// Every joint role, 19: six per leg, three per arm and the trunk.
+fn all_roles() -> impl Iterator<Item = JointRole> {
+    let legs = LegJoint::ALL
+        .into_iter()
+        .flat_map(|j| [JointRole::LeftLeg(j), JointRole::RightLeg(j)]);
+    let arms = ArmJoint::ALL
+        .into_iter()
+        .flat_map(|j| [JointRole::LeftArm(j), JointRole::RightArm(j)]);
+    legs.chain(arms).chain([JointRole::TrunkPitch])
+}
+
+impl Validate for JuppDescription {
+    /// Checks the sole, friction and damping values, the joint roles (each once, all
+    /// 19), the push directions, the servos, the gait and the IMU; field paths are
+    /// those of the RON file (`gait.stop.max_step_y`).
+    fn validate(&self) -> Result<(), FieldError> {
+        check::positive("sole_size.0", self.sole_size.0)?;
+        check::positive("sole_size.1", self.sole_size.1)?;
+        check::non_negative("sole_friction", self.sole_friction)?;
+        check::non_negative("joint_damping", self.joint_damping)?;
+        self.leg_servo
+            .validate()
+            .map_err(|e| e.within("leg_servo"))?;
+        self.arm_servo
+            .validate()
+            .map_err(|e| e.within("arm_servo"))?;
+        let mut seen = std::collections::HashMap::new();
+        for (i, j) in self.joints.iter().enumerate() {
+            if let Some(first) = seen.insert(j.role, i) {
+                return Err(FieldError::new(
+                    format!("joints[{i}].role"),
+                    j.role,
+                    format!("given twice: already the role of joints[{first}]"),
+                ));
+            }
+        }
+        let need = 19;
+        if seen.len() != need {
+            let missing: Vec<String> = all_roles()
+                .filter(|r| !seen.contains_key(r))
+                .map(|r| format!("{r:?}"))
+                .collect();
+            return Err(FieldError {
+                field: "joints".into(),
+                value: format!("{} roles", seen.len()),
+                reason: format!(
+                    "needs all {need} roles (6 per leg, 3 per arm, trunk); missing: {}",
+                    missing.join(", ")
+                ),
+            });
+        }
+        for (i, p) in self.push_points.iter().enumerate() {
+            let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
+            let field = format!("push_points[{i}].direction");
+            if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
+                return Err(FieldError::new(
+                    field,
+                    p.direction,
+                    "must be a non-zero vector of finite components",
+                ));
+            }
+            // The direction is normalised by its norm on load: a vector of finite
+            // components whose norm overflows (components beyond about 1e154) would
+            // normalise to the zero vector, a push without force.
+            if !d.norm().is_finite() {
+                return Err(FieldError::new(
+                    field,
+                    p.direction,
+                    "its length overflows to infinity, so it cannot be normalised; \
+                     give a direction of moderate size (e.g. a unit vector)",
+                ));
+            }
+        }
+        self.gait.validate().map_err(|e| e.within("gait"))?;
+        self.imu.validate().map_err(|e| e.within("imu"))
     }
 }
 
@@ -553,9 +558,9 @@ mod description_check_tests {
                 .expect_err(direction);
             let msg = e.to_string();
             assert!(
-                matches!(e, RobotBuildError::Field { .. })
+                matches!(e, RobotBuildError::FieldValue { .. })
                     && msg.starts_with(&format!(
-                        "my.ron: field `push_points[0].direction`: {direction}"
+                        "my.ron: field `push_points[0].direction` = {direction}: "
                     ))
                     && msg.contains("overflows"),
                 "{direction}: {msg}"
@@ -575,9 +580,100 @@ mod description_check_tests {
             .expect_err("zero direction");
         assert_eq!(
             e.to_string(),
-            "my.ron: field `push_points[0].direction`: (0.0, 0.0, 0.0) must be a non-zero vector of \
-             finite components"
+            "my.ron: field `push_points[0].direction` = (0.0, 0.0, 0.0): must be a non-zero vector \
+             of finite components"
         );
+    }
+
+    fn shipped() -> JuppDescription {
+        JuppDescription::parse(JUPP_RON, "my.ron").expect("shipped")
+    }
+
+    #[test]
+    fn the_shipped_description_is_valid() {
+        assert_eq!(shipped().validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_gait_field_error_names_the_file_the_path_the_value_and_the_rule() {
+        let text = JUPP_RON.replacen(
+            "shift_blend_s: 0.25,",
+            "shift_blend_s: 0.25, max_step_y: 0.05,",
+            1,
+        );
+        assert_ne!(text, JUPP_RON, "the shipped stop parameters changed");
+        let e = JuppDescription::parse(&text, "my.ron").expect_err("max_step_y < min_foot_gap");
+        assert!(matches!(e, RobotBuildError::FieldValue { .. }), "{e:?}");
+        assert_eq!(
+            e.to_string(),
+            "my.ron: field `gait.stop.max_step_y` = 0.05: must be ≥ stop.min_foot_gap (0.07)"
+        );
+    }
+
+    #[test]
+    fn own_fields_servos_and_imu_are_refused_with_their_path() {
+        type Change = fn(&mut JuppDescription);
+        let cases: [(Change, &str, &str); 6] = [
+            (
+                |d| d.sole_size.1 = f64::NAN,
+                "sole_size.1",
+                "must be a finite number > 0",
+            ),
+            (
+                |d| d.sole_friction = -0.1,
+                "sole_friction",
+                "must be a finite number ≥ 0",
+            ),
+            (
+                |d| d.joint_damping = f64::INFINITY,
+                "joint_damping",
+                "must be a finite number ≥ 0",
+            ),
+            (
+                |d| d.leg_servo.stiffness = -1.0,
+                "leg_servo.stiffness",
+                "must be a finite number > 0",
+            ),
+            (
+                |d| d.arm_servo.max_speed = 0.0,
+                "arm_servo.max_speed",
+                "must be a finite number > 0",
+            ),
+            (
+                |d| d.imu.gyro.bias = -1.0,
+                "imu.gyro.bias",
+                "must be a finite number ≥ 0",
+            ),
+        ];
+        for (change, field, reason) in cases {
+            let mut d = shipped();
+            change(&mut d);
+            let e = d.validate().expect_err(field);
+            assert_eq!(
+                (e.field.as_str(), e.reason.as_str()),
+                (field, reason),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn joint_roles_must_each_be_given_once() {
+        let mut d = shipped();
+        d.joints[9].role = JointRole::LeftLeg(LegJoint::Knee);
+        let e = d.validate().expect_err("twice");
+        assert_eq!(
+            e.to_string(),
+            "field `joints[9].role` = LeftLeg(Knee): given twice: already the role of joints[3]"
+        );
+        let mut d = shipped();
+        d.joints
+            .retain(|j| j.role != JointRole::LeftArm(ArmJoint::Elbow));
+        let e = d.validate().expect_err("missing");
+        assert_eq!(e.field, "joints");
+        assert_eq!(e.value, "18 roles");
+        assert!(e.reason.ends_with("missing: LeftArm(Elbow)"), "{e}");
+        assert_eq!(all_roles().count(), 19);
     }
 
     #[test]

@@ -62,6 +62,8 @@ impl Default for JuppConfig {
 }
 
 impl Validate for JuppConfig {
+    /// Checks the solver iterations ([1, 64]), `fall_tilt` ([0.1, 3] rad) and the
+    /// gait override ([`GaitParams`]'s rules, under `gait.`).
     fn validate(&self) -> Result<(), FieldError> {
         check::in_range(
             "solver_iterations",
@@ -72,8 +74,7 @@ impl Validate for JuppConfig {
         check::in_range("pgs_iterations", self.pgs_iterations as f64, 1.0, 64.0)?;
         check::in_range("fall_tilt", self.fall_tilt, 0.1, 3.0)?;
         if let Some(g) = &self.gait {
-            g.check()
-                .map_err(|(f, m)| FieldError::new(format!("gait.{f}"), "see message", m))?;
+            g.validate().map_err(|e| e.within("gait"))?;
         }
         Ok(())
     }

@@ -5,6 +5,8 @@
 //! is the PD law's, clamped as the motor clamps it.
 
 use serde::{Deserialize, Serialize};
+use upright_core::config::check;
+use upright_core::{FieldError, Validate};
 
 use crate::error::RobotBuildError;
 
@@ -17,49 +19,40 @@ pub const REFERENCE_DT: f64 = 0.001;
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ServoSpec {
-    /// Position gain, N·m/rad.
+    /// Position gain, N·m/rad; finite, > 0.
     pub stiffness: f64,
-    /// Velocity gain, N·m·s/rad.
+    /// Velocity gain, N·m·s/rad; finite, > 0.
     pub damping: f64,
-    /// Torque limit, N·m.
+    /// Torque limit, N·m; finite, > 0.
     pub max_torque: f64,
     /// Limit on the speed of the commanded position, rad/s (the set point is
-    /// rate-limited each physics step).
+    /// rate-limited each physics step); finite, > 0.
     pub max_speed: f64,
-    /// Encoder resolution, rad per count (e.g. 2π/4096 = 0.00153).
+    /// Encoder resolution, rad per count (e.g. 2π/4096 = 0.00153); finite, ≥ 0 (0: no
+    /// quantisation).
     pub encoder_resolution: f64,
 }
 
-impl ServoSpec {
-    /// Checks every field.
-    ///
-    /// # Errors
-    /// [`RobotBuildError::Field`] naming `prefix.field`.
-    pub fn check(&self, file: &str, prefix: &str) -> Result<(), RobotBuildError> {
-        for (name, v) in [
-            ("stiffness", self.stiffness),
-            ("damping", self.damping),
-            ("max_torque", self.max_torque),
-            ("max_speed", self.max_speed),
-        ] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(RobotBuildError::field(
-                    file,
-                    format!("{prefix}.{name}"),
-                    format!("{v} must be > 0"),
-                ));
-            }
-        }
+impl Validate for ServoSpec {
+    /// Checks that the gains, limits and speed are finite and > 0 and the encoder
+    /// resolution finite and ≥ 0; the field path is inside the spec (`stiffness`).
+    fn validate(&self) -> Result<(), FieldError> {
+        check::positive("stiffness", self.stiffness)?;
+        check::positive("damping", self.damping)?;
+        check::positive("max_torque", self.max_torque)?;
+        check::positive("max_speed", self.max_speed)?;
         if !(self.encoder_resolution.is_finite() && self.encoder_resolution >= 0.0) {
-            return Err(RobotBuildError::field(
-                file,
-                format!("{prefix}.encoder_resolution"),
-                "must be ≥ 0 (0: no quantisation)",
+            return Err(FieldError::new(
+                "encoder_resolution",
+                self.encoder_resolution,
+                "must be a finite number ≥ 0 (0: no quantisation)",
             ));
         }
         Ok(())
     }
+}
 
+impl ServoSpec {
     /// Encoder reading of angle `q`, rad, quantised to the resolution.
     pub fn encode(&self, q: f64) -> f64 {
         if self.encoder_resolution > 0.0 {
@@ -150,6 +143,41 @@ mod tests {
             max_speed: 7.0,
             encoder_resolution: 0.0,
         }
+    }
+
+    #[test]
+    fn validate_refuses_a_bad_gain_naming_the_field_and_the_rule() {
+        assert_eq!(leg().validate(), Ok(()));
+        let bad = ServoSpec {
+            stiffness: -60.0,
+            ..leg()
+        };
+        let e = bad.validate().expect_err("negative stiffness");
+        assert_eq!(e.field, "stiffness");
+        assert_eq!(e.value, "-60.0");
+        assert_eq!(e.reason, "must be a finite number > 0");
+        let e = ServoSpec {
+            encoder_resolution: f64::NAN,
+            ..leg()
+        }
+        .validate()
+        .expect_err("NaN resolution");
+        assert_eq!(e.field, "encoder_resolution");
+        assert!(e.reason.contains("≥ 0"), "{e}");
+        // Zero resolution (no quantisation) is accepted, zero damping is not.
+        let zero_res = ServoSpec {
+            encoder_resolution: 0.0,
+            ..leg()
+        };
+        assert_eq!(zero_res.validate(), Ok(()));
+        let zero_damping = ServoSpec {
+            damping: 0.0,
+            ..leg()
+        };
+        assert_eq!(
+            zero_damping.validate().map_err(|e| e.field),
+            Err("damping".to_string())
+        );
     }
 
     #[test]

@@ -60,6 +60,20 @@ fn config_errors_name_the_field() {
     .err()
     .expect("gait");
     assert!(err.to_string().contains("gait.frequency_hz"), "{err}");
+    // The gait's own range check, under `gait.`, with the value and the range.
+    let err = (e.build)(
+        &ConfigSource::inline("(gait: (stop: (max_step_y: 0.05)))"),
+        &ctx(base),
+    )
+    .err()
+    .expect("max_step_y below min_foot_gap");
+    match err {
+        ConfigError::Field(f) => assert_eq!(
+            f.to_string(),
+            "field `gait.stop.max_step_y` = 0.05: must be ≥ stop.min_foot_gap (0.07)"
+        ),
+        other => panic!("expected a field error, got {other:?}"),
+    }
     let err = (e.build)(
         &ConfigSource::inline("(urdf: \"missing.urdf\")"),
         &ctx(base),

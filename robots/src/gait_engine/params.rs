@@ -4,7 +4,8 @@
 use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
-use upright_core::StepLimits;
+use upright_core::config::check;
+use upright_core::{FieldError, StepLimits, Validate};
 
 /// Parameters of the stop and crouch.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -12,13 +13,13 @@ use upright_core::StepLimits;
 pub struct StopParams {
     /// Length of the last step relative to a normal step (default 1.75: at command
     /// v_x = 0.5 it caught every 0.4 N·s front push, where 1.0–1.5 and 2.0 did not;
-    /// measurements: docs/jupp.md, "StopParams::last_step_factor").
+    /// measurements: docs/jupp.md, "StopParams::last_step_factor"). In [0, 3].
     pub last_step_factor: f64,
     /// A swing further along than this fraction when the stop arrives finishes as a
-    /// normal step and the *next* swing is the last step (default 0.5).
+    /// normal step and the *next* swing is the last step (default 0.5); in [0, 1].
     pub late_swing_limit: f64,
     /// Extra leg extension (relative shortening) at crouch depth 1 (default 0.15, i.e.
-    /// 3.9 cm of the 26 cm leg).
+    /// 3.9 cm of the 26 cm leg); in [0, 0.4].
     pub crouch_extension: f64,
     /// Trunk pitch forward relative to the ground at crouch depth 1, rad (default 0:
     /// a crouch lowers the CoM and should not move it over the feet; Jupp's leg
@@ -26,36 +27,37 @@ pub struct StopParams {
     /// towards the toes of the 10 cm sole at 0.3 rad, measured standing. With
     /// 0.3, sagittal pushes walking backward fell twice as often as without
     /// reaction; measurements: docs/jupp.md, "StopParams::crouch_trunk_pitch").
+    /// In [−0.5, 1].
     pub crouch_trunk_pitch: f64,
     /// Share of the crouch trunk pitch made by the trunk joint (the rest by the hips),
     /// in [0, 1] (default 0.5).
     pub crouch_waist_share: f64,
     /// Time to crouch from depth 0 to 1 (and to stand up again), s (default 1.0: a
     /// faster crouch throws the robot; at 0.4 s a stop fell more often than walking on;
-    /// measurements: docs/jupp.md, "StopParams::crouch_blend_s").
+    /// measurements: docs/jupp.md, "StopParams::crouch_blend_s"). Finite, > 0.
     pub crouch_blend_s: f64,
     /// Time to blend the lateral weight shift out after the stop's touchdown, s
-    /// (default 0.25).
+    /// (default 0.25); finite, > 0.
     pub shift_blend_s: f64,
     /// With a step target in the command (`MotionCommand::step_target`, a shift of
     /// the step from the capture point's deviation): the smallest lateral distance
     /// between the sole centres the step may make, so the legs never cross, m
-    /// (default 0.07; the soles are 6 cm wide, the hips 7.4 cm apart).
+    /// (default 0.07; the soles are 6 cm wide, the hips 7.4 cm apart); in [0, 0.5].
     pub min_foot_gap: f64,
     /// With a step target: the largest distance the stepping sole may land ahead of
     /// or behind the standing one, m (default 0.12; a normal step at command 0.5 is
-    /// 4.5 cm).
+    /// 4.5 cm); in [0, 0.5].
     pub max_step_x: f64,
     /// With a step target: the largest lateral distance between the sole centres, m
-    /// (default 0.16).
+    /// (default 0.16); in [0, 0.5] and ≥ [`StopParams::min_foot_gap`].
     pub max_step_y: f64,
-    /// With a step target: how many steps a stop may take (default 2). After each
+    /// With a step target: how many steps a stop may take (default 2; in [1, 10]). After each
     /// touchdown the stop continues with the other leg while the target could not be
     /// reached by more than `step_tolerance` (the legs would have crossed, or the
     /// step was longer than allowed), up to this many steps; then the gait stops.
     pub max_steps: u32,
     /// Shortfall of a step towards its target, `[sagittal, lateral]`, beyond which a
-    /// further step follows, m (default `[0.03, 0.03]`).
+    /// further step follows, m (default `[0.03, 0.03]`); each in [0, 1].
     pub step_tolerance: [f64; 2],
     /// With a step target: each step follows the target only until its swing
     /// begins, then keeps it (default true). While the swing leg moves, the
@@ -96,10 +98,12 @@ pub struct StepParams {
     pub enabled: bool,
     /// Shortest swing, lift-off to touchdown, s (default 0.16: the nominal swing at
     /// 1.75 Hz is 0.257 s, so the legs move at most 1.6 times as fast as in the
-    /// gait's own steps; a chosen bound, not yet measured against the servos).
+    /// gait's own steps; a chosen bound, not yet measured against the servos). In
+    /// (0, s], s being the gait's own swing `swing_ratio / (2 · frequency_hz)`.
     pub min_step_time: f64,
     /// Longest swing when a request asks to land later, s (default 0.4, a chosen
-    /// bound; the capture step never asks for a later touchdown).
+    /// bound; the capture step never asks for a later touchdown). In [s, 5], s being
+    /// the gait's own swing `swing_ratio / (2 · frequency_hz)`.
     pub max_step_time: f64,
     /// A request that changes the landing point is followed until this share of the
     /// swing, in [0, 1] (default 0.8); later the landing is kept, so the foot never
@@ -111,7 +115,7 @@ pub struct StepParams {
     pub defer_stop: bool,
     /// A stop that begins within this time after a requested step landed makes
     /// the gait's own step, neither longer nor shifted by the stop's target, s
-    /// (default 0.5, about two steps).
+    /// (default 0.5, about two steps); in [0, 60].
     pub plain_stop_after_s: f64,
 }
 
@@ -133,50 +137,53 @@ impl Default for StepParams {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GaitParams {
-    /// Gait frequency (gait periods per second, two steps each), Hz.
+    /// Gait frequency (gait periods per second, two steps each), Hz; in (0.1, 10).
     pub frequency_hz: f64,
-    /// Swing duration as a share of half a period (1: no double support).
+    /// Swing duration as a share of half a period (1: no double support); in (0.1, 1].
     pub swing_ratio: f64,
-    /// Leg extension when standing and walking (knees bent), relative.
+    /// Leg extension when standing and walking (knees bent), relative; in [0, 0.5].
     pub stand_extension: f64,
-    /// Amplitude of the lateral weight shift, rad of leg roll.
+    /// Amplitude of the lateral weight shift, rad of leg roll; in [0, 0.5].
     pub lateral_shift: f64,
-    /// Phase lead of the weight shift, rad.
+    /// Phase lead of the weight shift, rad; in (−2, 2).
     pub shift_phase: f64,
-    /// Swing-leg shortening amplitude, relative extension.
+    /// Swing-leg shortening amplitude, relative extension; in [0, 0.4].
     pub shortening: f64,
-    /// Support-leg loading amplitude, relative extension.
+    /// Support-leg loading amplitude, relative extension; in [0, 0.2].
     pub loading: f64,
-    /// Leg pitch amplitude at full forward command, rad (half the stride angle).
+    /// Leg pitch amplitude at full forward command, rad (half the stride angle); in
+    /// [0, 0.8].
     pub step_x: f64,
-    /// Leg roll amplitude at full sideways command, rad.
+    /// Leg roll amplitude at full sideways command, rad; in [0, 0.5].
     pub step_y: f64,
-    /// Leg yaw amplitude at full turning command, rad.
+    /// Leg yaw amplitude at full turning command, rad; in [0, 0.8].
     pub step_yaw: f64,
     /// Outward offset of the lateral steps, as a share of their amplitude (1: the
-    /// feet never come closer than when standing).
+    /// feet never come closer than when standing); in [0, 1].
     pub lateral_spread: f64,
-    /// Outward (toe-out) offset of the turning steps, as a share of their amplitude.
+    /// Outward (toe-out) offset of the turning steps, as a share of their amplitude;
+    /// in [0, 1].
     pub turn_spread: f64,
-    /// Trunk lean forward while walking, rad.
+    /// Trunk lean forward while walking, rad; in (−2, 2).
     pub trunk_lean: f64,
-    /// Extra trunk lean per unit forward command, rad.
+    /// Extra trunk lean per unit forward command, rad; in (−2, 2).
     pub lean_per_vx: f64,
-    /// Arm swing amplitude per unit forward command, rad of shoulder pitch.
+    /// Arm swing amplitude per unit forward command, rad of shoulder pitch; in (−2, 2).
     pub arm_swing: f64,
-    /// Shoulder roll outward, rad.
+    /// Shoulder roll outward, rad; in (−2, 2).
     pub arm_roll: f64,
-    /// Elbow angle, rad (negative bends the forearm forward).
+    /// Elbow angle, rad (negative bends the forearm forward); in (−2, 2).
     pub elbow: f64,
-    /// Maximal rate of change of the commanded normalised speed per axis, 1/s.
+    /// Maximal rate of change of the commanded normalised speed per axis, 1/s; each
+    /// finite, > 0.
     pub accel_limit: [f64; 3],
-    /// Ramp of stepping amplitude and speed from standstill, s.
+    /// Ramp of stepping amplitude and speed from standstill, s; in [0, 60].
     pub start_ramp_s: f64,
-    /// Ramp of stepping amplitude and speed when resuming after a stop, s.
+    /// Ramp of stepping amplitude and speed when resuming after a stop, s; in [0, 60].
     pub resume_ramp_s: f64,
     /// Speeds reached at command 1, measured over 12 s of steady walking: m/s forward,
     /// m/s left, rad/s turning left. Reported as `RobotInfo::max_speed` (measurements:
-    /// docs/jupp.md, "Speed at full command").
+    /// docs/jupp.md, "Speed at full command"). Each finite, > 0.
     pub max_speed: [f64; 3],
     /// Largest combined normalised speed |v_x| + |v_y| + |v_θ| the gait walks at
     /// (dimensionless, each component in units of [`GaitParams::max_speed`]; default
@@ -229,19 +236,19 @@ impl Default for GaitParams {
     }
 }
 
-impl GaitParams {
-    /// Checks every field; returns the offending field and a message.
-    ///
-    /// # Errors
-    /// The first bad field.
-    pub fn check(&self) -> Result<(), (String, String)> {
-        let bad = |f: &str, v: f64| Err((f.to_string(), format!("{v} is out of range")));
+impl Validate for GaitParams {
+    /// Checks every field against the range its doc comment states (and
+    /// `stop.max_step_y` ≥ `stop.min_foot_gap`); the field path is inside the gait
+    /// (`stop.max_step_y`).
+    fn validate(&self) -> Result<(), FieldError> {
         let fin = |v: f64| v.is_finite();
-        if !(fin(self.frequency_hz) && self.frequency_hz > 0.1 && self.frequency_hz < 10.0) {
-            return bad("frequency_hz", self.frequency_hz);
-        }
+        check::in_open_range("frequency_hz", self.frequency_hz, 0.1, 10.0)?;
         if !(fin(self.swing_ratio) && self.swing_ratio > 0.1 && self.swing_ratio <= 1.0) {
-            return bad("swing_ratio", self.swing_ratio);
+            return Err(FieldError::new(
+                "swing_ratio",
+                self.swing_ratio,
+                "must lie in (0.1, 1] (1: no double support)",
+            ));
         }
         for (n, v, lo, hi) in [
             ("stand_extension", self.stand_extension, 0.0, 0.5),
@@ -285,12 +292,6 @@ impl GaitParams {
                 0.0,
                 1.0,
             ),
-        ] {
-            if !(fin(v) && v >= lo && v <= hi) {
-                return bad(n, v);
-            }
-        }
-        for (n, v, lo, hi) in [
             ("stop.min_foot_gap", self.stop.min_foot_gap, 0.0, 0.5),
             ("stop.max_step_x", self.stop.max_step_x, 0.0, 0.5),
             ("stop.max_step_y", self.stop.max_step_y, 0.0, 0.5),
@@ -306,67 +307,66 @@ impl GaitParams {
                 0.0,
                 1.0,
             ),
-            ("stop.max_steps", f64::from(self.stop.max_steps), 1.0, 10.0),
         ] {
-            if !(fin(v) && v >= lo && v <= hi) {
-                return bad(n, v);
-            }
+            check::in_range(n, v, lo, hi)?;
+        }
+        if !(1..=10).contains(&self.stop.max_steps) {
+            return Err(FieldError::new(
+                "stop.max_steps",
+                self.stop.max_steps,
+                "must lie in [1, 10]",
+            ));
         }
         let st = &self.steps;
+        // The gait's own swing, s; printed rounded towards the accepted side, so a
+        // refused value is never inside the range the message states.
         let swing = self.swing_ratio / (2.0 * self.frequency_hz);
         if !(fin(st.min_step_time) && st.min_step_time > 0.0 && st.min_step_time <= swing) {
-            return Err((
-                "steps.min_step_time".into(),
+            return Err(FieldError::new(
+                "steps.min_step_time",
+                st.min_step_time,
                 format!(
-                    "{} is out of range: must be in (0, {swing:.3}] s, the gait's own swing",
-                    st.min_step_time
+                    "must lie in (0, {}] s, the gait's own swing \
+                     (swing_ratio / (2 · frequency_hz))",
+                    (swing * 1000.0).floor() / 1000.0
                 ),
             ));
         }
         if !(fin(st.max_step_time) && st.max_step_time >= swing && st.max_step_time <= 5.0) {
-            return Err((
-                "steps.max_step_time".into(),
+            return Err(FieldError::new(
+                "steps.max_step_time",
+                st.max_step_time,
                 format!(
-                    "{} is out of range: must be in [{swing:.3}, 5] s (at least the gait's own swing)",
-                    st.max_step_time
+                    "must lie in [{}, 5] s, at least the gait's own swing \
+                     (swing_ratio / (2 · frequency_hz))",
+                    (swing * 1000.0).ceil() / 1000.0
                 ),
             ));
         }
-        if !(fin(st.replan_until) && (0.0..=1.0).contains(&st.replan_until)) {
-            return bad("steps.replan_until", st.replan_until);
-        }
-        if !(fin(st.plain_stop_after_s) && (0.0..=60.0).contains(&st.plain_stop_after_s)) {
-            return bad("steps.plain_stop_after_s", st.plain_stop_after_s);
-        }
+        check::in_range("steps.replan_until", st.replan_until, 0.0, 1.0)?;
+        check::in_range("steps.plain_stop_after_s", st.plain_stop_after_s, 0.0, 60.0)?;
         if self.stop.max_step_y < self.stop.min_foot_gap {
-            return bad("stop.max_step_y", self.stop.max_step_y);
+            return Err(FieldError::new(
+                "stop.max_step_y",
+                self.stop.max_step_y,
+                format!("must be ≥ stop.min_foot_gap ({})", self.stop.min_foot_gap),
+            ));
         }
-        for (n, v) in [
-            ("stop.crouch_blend_s", self.stop.crouch_blend_s),
-            ("stop.shift_blend_s", self.stop.shift_blend_s),
-        ] {
-            if !(fin(v) && v > 0.0) {
-                return bad(n, v);
-            }
-        }
+        check::positive("stop.crouch_blend_s", self.stop.crouch_blend_s)?;
+        check::positive("stop.shift_blend_s", self.stop.shift_blend_s)?;
         for (i, v) in self.accel_limit.iter().enumerate() {
-            if !(fin(*v) && *v > 0.0) {
-                return bad(&format!("accel_limit[{i}]"), *v);
-            }
+            check::positive(&format!("accel_limit[{i}]"), *v)?;
         }
         for (i, v) in self.max_speed.iter().enumerate() {
-            if !(fin(*v) && *v > 0.0) {
-                return bad(&format!("max_speed[{i}]"), *v);
-            }
+            check::positive(&format!("max_speed[{i}]"), *v)?;
         }
         let l = self.combined_speed_limit;
         if !(fin(l) && l > 0.0 && l <= 3.0) {
-            return Err((
-                "combined_speed_limit".to_string(),
-                format!(
-                    "{l} is out of range: the largest |v_x| + |v_y| + |v_θ| (normalised) \
-                     must be in (0, 3] (3: no limit)"
-                ),
+            return Err(FieldError::new(
+                "combined_speed_limit",
+                l,
+                "must lie in (0, 3]: the largest normalised |v_x| + |v_y| + |v_θ| \
+                 (3: no limit)",
             ));
         }
         for (n, v) in [
@@ -377,13 +377,13 @@ impl GaitParams {
             ("arm_roll", self.arm_roll),
             ("elbow", self.elbow),
         ] {
-            if !(fin(v) && v.abs() < 2.0) {
-                return bad(n, v);
-            }
+            check::in_open_range(n, v, -2.0, 2.0)?;
         }
         Ok(())
     }
+}
 
+impl GaitParams {
     pub(super) fn sigma(&self) -> f64 {
         self.swing_ratio * PI / 2.0
     }
@@ -399,5 +399,134 @@ impl GaitParams {
             max_step_time: self.steps.max_step_time,
             swing_share: self.swing_ratio,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The default gait with one change.
+    fn with(change: impl FnOnce(&mut GaitParams)) -> GaitParams {
+        let mut p = GaitParams::default();
+        change(&mut p);
+        p
+    }
+
+    #[test]
+    fn the_default_gait_is_valid() {
+        assert_eq!(GaitParams::default().validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_value_out_of_its_range_names_the_field_and_the_range() {
+        let e = with(|p| p.step_y = 0.7).validate().expect_err("0.7 > 0.5");
+        assert_eq!(
+            (e.field.as_str(), e.value.as_str(), e.reason.as_str()),
+            ("step_y", "0.7", "must lie in [0, 0.5]")
+        );
+        let e = with(|p| p.stop.crouch_extension = -0.1)
+            .validate()
+            .expect_err("negative");
+        assert_eq!(e.field, "stop.crouch_extension");
+        assert_eq!(e.reason, "must lie in [0, 0.4]");
+        let e = with(|p| p.stop.step_tolerance[1] = f64::NAN)
+            .validate()
+            .expect_err("NaN");
+        assert_eq!(e.field, "stop.step_tolerance[1]");
+        let e = with(|p| p.stop.max_steps = 0)
+            .validate()
+            .expect_err("no step");
+        assert_eq!(
+            (e.field.as_str(), e.value.as_str(), e.reason.as_str()),
+            ("stop.max_steps", "0", "must lie in [1, 10]")
+        );
+        let e = with(|p| p.accel_limit[2] = 0.0)
+            .validate()
+            .expect_err("zero");
+        assert_eq!(e.field, "accel_limit[2]");
+        assert_eq!(e.reason, "must be a finite number > 0");
+        let e = with(|p| p.elbow = -2.0)
+            .validate()
+            .expect_err("|elbow| ≥ 2");
+        assert_eq!(
+            (e.field.as_str(), e.reason.as_str()),
+            ("elbow", "must lie in (-2, 2)")
+        );
+    }
+
+    #[test]
+    fn strict_bounds_refuse_the_bound_and_accept_just_inside() {
+        for (f, ok) in [(0.1, false), (10.0, false), (0.1001, true), (9.99, true)] {
+            let r = with(|p| {
+                p.frequency_hz = f;
+                // Step times the gait's swing at this frequency allows.
+                p.steps.min_step_time = p.swing_ratio / (2.0 * f);
+                p.steps.max_step_time = p.swing_ratio / (2.0 * f);
+            })
+            .validate();
+            assert_eq!(r.is_ok(), ok, "frequency_hz {f}: {r:?}");
+            if let Err(e) = r {
+                assert_eq!(
+                    (e.field.as_str(), e.reason.as_str()),
+                    ("frequency_hz", "must lie in (0.1, 10)")
+                );
+            }
+        }
+        for (s, ok) in [(0.1, false), (1.0, true), (1.01, false)] {
+            let r = with(|p| {
+                p.swing_ratio = s;
+                p.steps.min_step_time = 0.02;
+            })
+            .validate();
+            assert_eq!(r.is_ok(), ok, "swing_ratio {s}: {r:?}");
+            if let Err(e) = r {
+                assert_eq!(e.field, "swing_ratio");
+                assert!(e.reason.starts_with("must lie in (0.1, 1]"), "{e}");
+            }
+        }
+    }
+
+    #[test]
+    fn step_times_are_bounded_by_the_gaits_own_swing() {
+        // Default swing: 0.9 / (2 · 1.75) = 0.2571 s.
+        let e = with(|p| p.steps.min_step_time = 0.3)
+            .validate()
+            .expect_err("longer than the swing");
+        assert_eq!(e.field, "steps.min_step_time");
+        assert_eq!(e.value, "0.3");
+        assert!(
+            e.reason
+                .starts_with("must lie in (0, 0.257] s, the gait's own swing"),
+            "{e}"
+        );
+        let e = with(|p| p.steps.max_step_time = 0.2)
+            .validate()
+            .expect_err("shorter than the swing");
+        assert_eq!(e.field, "steps.max_step_time");
+        assert!(
+            e.reason
+                .starts_with("must lie in [0.258, 5] s, at least the gait's own swing"),
+            "{e}"
+        );
+        let swing = 0.9 / 3.5;
+        let p = with(|p| {
+            p.steps.min_step_time = swing;
+            p.steps.max_step_time = swing;
+        });
+        assert_eq!(p.validate(), Ok(()));
+    }
+
+    #[test]
+    fn the_widest_step_must_not_be_narrower_than_the_narrowest() {
+        let e = with(|p| p.stop.max_step_y = 0.05)
+            .validate()
+            .expect_err("below the gap");
+        assert_eq!(
+            e.to_string(),
+            "field `stop.max_step_y` = 0.05: must be ≥ stop.min_foot_gap (0.07)"
+        );
+        let p = with(|p| p.stop.max_step_y = 0.07);
+        assert_eq!(p.validate(), Ok(()));
     }
 }

@@ -2,7 +2,7 @@
 
 use std::f64::consts::PI;
 
-use upright_core::MotionCommand;
+use upright_core::{MotionCommand, Validate};
 
 use super::{GaitEngine, GaitParams, limit_combined_speed};
 
@@ -153,15 +153,16 @@ fn bad_combined_speed_limit_is_rejected() {
             combined_speed_limit: l,
             ..GaitParams::default()
         };
-        let (field, msg) = p.check().expect_err("bad limit accepted");
-        assert_eq!(field, "combined_speed_limit");
-        assert!(msg.contains("(0, 3]"), "{msg}");
+        let e = p.validate().expect_err("bad limit accepted");
+        assert_eq!(e.field, "combined_speed_limit");
+        assert_eq!(e.value, format!("{l:?}"));
+        assert!(e.reason.contains("(0, 3]"), "{e}");
     }
     for l in [0.5, 1.6, 3.0] {
         let p = GaitParams {
             combined_speed_limit: l,
             ..GaitParams::default()
         };
-        assert_eq!(p.check(), Ok(()));
+        assert_eq!(p.validate(), Ok(()));
     }
 }

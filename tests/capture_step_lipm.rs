@@ -311,17 +311,17 @@ fn one_step_captures_a_push_the_theory_says_one_step_captures() {
 }
 
 #[test]
-fn by_default_a_push_from_behind_gets_a_forward_step_and_one_from_the_front_none() {
-    // The default `sagittal: Forward`: a capture point driven towards the toes is
-    // stepped for, one driven towards the heels left to the stop (none here): the
-    // push from the front goes as with lateral steps only.
+fn forward_steps_step_for_a_push_from_behind_and_not_for_one_from_the_front() {
+    // `sagittal: Forward`: a capture point driven towards the toes is stepped for,
+    // one driven towards the heels left to the stop (none here): the push from the
+    // front goes as with lateral steps only.
     let trial = |point, config| {
         run_double(&DoubleTrial {
             reflex: Some(config),
             ..DoubleTrial::walk(true, point, 0.5, 0.0)
         })
     };
-    let forward = "(plan: (gain: (1.0, 1.0)))";
+    let forward = "(plan: (gain: (1.0, 1.0)), sagittal: Forward)";
     let behind = trial("trunk_rear", forward);
     assert!(!behind.fell);
     assert!(behind.steps >= 1.0, "{} steps", behind.steps);
@@ -336,7 +336,7 @@ fn by_default_a_push_from_behind_gets_a_forward_step_and_one_from_the_front_none
     // The double has no stop and falls backward either way; the two steps after the
     // push are the ones a capture step would have moved.
     let front = trial("trunk_front", forward);
-    let lateral_only = trial("trunk_front", "(plan: (gain: (1.0, 1.0)), sagittal: Off)");
+    let lateral_only = trial("trunk_front", "(plan: (gain: (1.0, 1.0)))");
     let at = |o: &Outcome| {
         o.touchdowns
             .iter()

@@ -13,7 +13,7 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It steps for lateral and forward deviations (`sagittal`), and not while
+//! It steps for lateral deviations (and sagittal ones with `sagittal`), and not while
 //! the gait ramps in after walking starts or resumes (`after_start_s`). With `walk_on`,
 //! while the deviation stays beyond the trigger with no capture step planned it asks
 //! for the undisturbed step (landing where undisturbed walking lands), so the robot
@@ -138,13 +138,17 @@ pub struct CaptureStepConfig {
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
-    /// [`SagittalSteps::Forward`]: a capture point driven towards the toes, as a push
-    /// from behind does; a deviation towards the heels is the stop's, whose placed
-    /// last step and crouch take it and which a capture step would defer). Measured
-    /// at five gait speeds on 420 sagittal and arm pushes each: 127 falls stepping for
-    /// lateral deviations only, 76 stepping forward too (3 / 54 discordant), fewer at
-    /// every speed; stepping both ways had pushes from the front fall more often at
-    /// every speed (docs/experiments.md, "Forward capture steps").
+    /// [`SagittalSteps::Off`]: lateral ones only). [`SagittalSteps::Forward`] (a
+    /// capture point driven towards the toes, as a push from behind drives it) halves
+    /// the falls of pushes from behind at slow, backward, sideways and turning gait
+    /// speeds, and on falls.ron's pushes at forward 0.5 it raises the impulse at which
+    /// half the pushes fall (0.503 → 0.537 N·s), but there small pushes from behind
+    /// that walking on had caught now fall: the step takes the deviation out, the
+    /// stop's deferral for a robot pushed ahead ends and it stops the robot while the
+    /// body still carries its walking momentum (2.3% at the working point against
+    /// 0.28%). Until the stop and a forward step agree, Forward is an option.
+    /// [`SagittalSteps::Both`] makes pushes from the front fall more often at every
+    /// speed (docs/experiments.md, "Forward capture steps").
     pub sagittal: SagittalSteps,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
@@ -210,7 +214,7 @@ impl Default for CaptureStepConfig {
             follow_back: true,
             outward_at_once: false,
             walk_on: false,
-            sagittal: SagittalSteps::Forward,
+            sagittal: SagittalSteps::Off,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,

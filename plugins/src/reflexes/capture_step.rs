@@ -138,17 +138,11 @@ pub struct CaptureStepConfig {
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
-    /// [`SagittalSteps::Off`]: lateral ones only). [`SagittalSteps::Forward`] (a
-    /// capture point driven towards the toes, as a push from behind drives it) halves
-    /// the falls of pushes from behind at slow, backward, sideways and turning gait
-    /// speeds, and on falls.ron's pushes at forward 0.5 it raises the impulse at which
-    /// half the pushes fall (0.503 → 0.537 N·s), but there small pushes from behind
-    /// that walking on had caught now fall: the step takes the deviation out, the
-    /// stop's deferral for a robot pushed ahead ends and it stops the robot while the
-    /// body still carries its walking momentum (2.3% at the working point against
-    /// 0.28%). Until the stop and a forward step agree, Forward is an option.
-    /// [`SagittalSteps::Both`] makes pushes from the front fall more often at every
-    /// speed (docs/experiments.md, "Forward capture steps").
+    /// [`SagittalSteps::Off`]: lateral ones only). `Forward` prevents most falls from
+    /// pushes from behind at slow, backward, sideways and turning speeds, but at
+    /// forward 0.5 the stop then halts a robot that walking on would have saved, so
+    /// it is an option; `Both` throws pushes from the front. Measurements:
+    /// docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a

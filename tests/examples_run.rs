@@ -64,19 +64,24 @@ fn custom_indicator_tau_is_recorded() {
     assert!(cols.iter().any(|c| c == "energy.rate_rms"), "{cols:?}");
 }
 
-/// Every scenario shipped in `examples/` parses and validates (the plugins it names
-/// may come from an example binary, so it is not built here).
+/// Every scenario shipped in `examples/` and its subfolders parses and validates
+/// (the plugins it names may come from an example binary, so it is not built here).
 #[test]
 fn example_scenarios_parse() {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("examples");
+    let mut dirs = vec![root];
     let mut n = 0;
-    for e in std::fs::read_dir(&dir).expect("examples/") {
-        let path = e.expect("entry").path();
-        if path.extension().is_some_and(|x| x == "ron") {
-            upright_core::Scenario::from_file(&path)
-                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-            n += 1;
+    while let Some(dir) = dirs.pop() {
+        for e in std::fs::read_dir(&dir).expect("examples/") {
+            let path = e.expect("entry").path();
+            if path.is_dir() {
+                dirs.push(path);
+            } else if path.extension().is_some_and(|x| x == "ron") {
+                upright_core::Scenario::from_file(&path)
+                    .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+                n += 1;
+            }
         }
     }
-    assert!(n >= 2, "only {n} example scenarios found");
+    assert!(n >= 10, "only {n} example scenarios found");
 }

@@ -140,8 +140,8 @@ pub struct CaptureStepConfig {
     /// Which sagittal deviations the reflex steps for (default
     /// [`SagittalSteps::Off`]: lateral ones only). `Forward` prevents most falls from
     /// pushes from behind at slow, backward, sideways and turning speeds, but at
-    /// forward 0.5 the stop then halts a robot that walking on would have saved, so
-    /// it is an option; `Both` throws pushes from the front. Measurements:
+    /// forward 0.5 its step throws small pushes from behind that the gait walks off,
+    /// so it is an option; `Both` throws pushes from the front. Measurements:
     /// docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches

@@ -273,12 +273,12 @@ impl Validate for JuppDescription {
                 ));
             }
         }
-        let need = 19;
-        if seen.len() != need {
-            let missing: Vec<String> = all_roles()
-                .filter(|r| !seen.contains_key(r))
-                .map(|r| format!("{r:?}"))
-                .collect();
+        let missing: Vec<String> = all_roles()
+            .filter(|r| !seen.contains_key(r))
+            .map(|r| format!("{r:?}"))
+            .collect();
+        if !missing.is_empty() {
+            let need = all_roles().count();
             return Err(FieldError {
                 field: "joints".into(),
                 value: format!("{} roles", seen.len()),

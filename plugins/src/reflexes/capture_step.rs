@@ -138,11 +138,11 @@ pub struct CaptureStepConfig {
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
-    /// [`SagittalSteps::Off`]: lateral ones only). `Forward` prevents most falls from
-    /// pushes from behind at slow, backward, sideways and turning speeds, but at
-    /// forward 0.5 its step throws small pushes from behind that the gait walks off,
-    /// so it is an option; `Both` throws pushes from the front. Measurements:
-    /// docs/experiments.md, "Forward capture steps".
+    /// [`SagittalSteps::Off`]: lateral ones only). `Forward` cuts the falls from
+    /// pushes from behind by a quarter to more than half at slow, backward, sideways
+    /// and turning speeds, but at forward 0.5 its step throws small pushes from
+    /// behind that the gait walks off, so it is an option; `Both` throws pushes from
+    /// the front. Measurements: docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a

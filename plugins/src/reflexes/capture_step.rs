@@ -70,6 +70,33 @@ impl SagittalSteps {
     }
 }
 
+/// How a sagittal deviation is carried to the touchdown (lateral ones always use
+/// the measured rate, [`SagittalGrowth::Measured`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SagittalGrowth {
+    /// With the deviation's measured rate (the centre of pressure where the rate
+    /// says it is, [`crate::capture_step_plan::predict`]).
+    Measured,
+    /// As the pendulum grows it from the undisturbed centre of pressure: `d·e^{ωt}`
+    /// (rate `ω·d`), whatever the measured rate.
+    Pendulum,
+    /// Not at all: the long foot's centre of pressure holds the deviation it has
+    /// (rate 0); the step takes out what there is now.
+    Held,
+}
+
+impl SagittalGrowth {
+    /// The rate (m/s) a sagittal deviation `d` (m) is carried to the touchdown with,
+    /// given its `measured` rate (m/s) and the pendulum constant `omega` (1/s).
+    pub fn rate(self, d: f64, measured: f64, omega: f64) -> f64 {
+        match self {
+            Self::Measured => measured,
+            Self::Pendulum => omega * d,
+            Self::Held => 0.0,
+        }
+    }
+}
+
 /// Config of `capture_step`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -144,6 +171,9 @@ pub struct CaptureStepConfig {
     /// behind that the gait walks off, so it is an option; `Both` throws pushes from
     /// the front. Measurements: docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
+    /// How a sagittal deviation is carried to the touchdown (default
+    /// [`SagittalGrowth::Measured`]).
+    pub sagittal_growth: SagittalGrowth,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
     /// sideways push of 0.4 N·s at command 0.5, the trunk rolled by 0.14 rad): such a
@@ -209,6 +239,7 @@ impl Default for CaptureStepConfig {
             outward_at_once: false,
             walk_on: false,
             sagittal: SagittalSteps::Off,
+            sagittal_growth: SagittalGrowth::Measured,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,
@@ -480,6 +511,9 @@ impl Reflex for CaptureStep {
             dev[0] = 0.0;
             rate[0] = 0.0;
         }
+        if dev[0].is_finite() && rate[0].is_finite() {
+            rate[0] = self.cfg.sagittal_growth.rate(dev[0], rate[0], omega);
+        }
         let pushed = (dev[0].abs() >= self.cfg.trigger[0] || dev[1].abs() >= self.cfg.trigger[1])
             && rate.iter().all(|r| r.is_finite());
         let followable = dev.iter().chain(&rate).all(|x| x.is_finite());
@@ -599,6 +633,17 @@ inventory::submit!(PluginRegistration::of::<CaptureStepFactory>());
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn sagittal_growth_carries_a_deviation_as_it_says() {
+        use crate::capture_step_plan::predict;
+        let (d, measured, omega, t) = (0.02, 0.3, 6.0, 0.12);
+        let at = |g: SagittalGrowth| predict([d, 0.0], [g.rate(d, measured, omega), 0.0], omega, t)[0];
+        assert!((at(SagittalGrowth::Pendulum) - d * (omega * t).exp()).abs() < 1e-12);
+        assert_eq!(at(SagittalGrowth::Held), d);
+        let with_rate = d + measured * ((omega * t).exp() - 1.0) / omega;
+        assert!((at(SagittalGrowth::Measured) - with_rate).abs() < 1e-12);
+    }
 
     #[test]
     fn sagittal_steps_say_which_deviations_they_step_for() {

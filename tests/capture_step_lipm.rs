@@ -40,8 +40,10 @@ fn build(kind: PluginKind, name: &str, config: &str) -> Built {
 /// The capture step's config in these tests: the pendulum's deadbeat gain (1: the
 /// double's foot is a point, so no share of the deviation is taken back by the
 /// ankles as on Jupp), stepping for sagittal deviations too (a point foot holds none
-/// of a sagittal push either).
-const DEADBEAT: &str = "(plan: (gain: (1.0, 1.0)), sagittal: Both)";
+/// of a sagittal push either), each carried to the touchdown with its measured rate
+/// (the point foot's centre of pressure is where the rate says; the default
+/// `sagittal_growth: Pendulum` is for a long foot during a push).
+const DEADBEAT: &str = "(plan: (gain: (1.0, 1.0)), sagittal: Both, sagittal_growth: Measured)";
 
 /// The pipeline: fusion, the capture-point indicator and (with `reflex`, its config)
 /// the capture step.
@@ -336,7 +338,7 @@ fn forward_steps_step_for_a_push_from_behind_and_not_for_one_from_the_front() {
     // The double has no stop and falls backward either way; the two steps after the
     // push are the ones a capture step would have moved.
     let front = trial("trunk_front", forward);
-    let lateral_only = trial("trunk_front", "(plan: (gain: (1.0, 1.0)))");
+    let lateral_only = trial("trunk_front", "(plan: (gain: (1.0, 1.0)), sagittal: Off)");
     let at = |o: &Outcome| {
         o.touchdowns
             .iter()
@@ -371,6 +373,13 @@ fn a_push_beyond_one_steps_reach_is_captured_in_two() {
     let d2 = deviation(&with, k + 1);
     assert!(d2 < 0.2 * d1, "after two steps: {d2} (after one: {d1})");
     assert_eq!(with.steps, 2.0);
+    // Carried from the undisturbed centre of pressure (the default), the deviation
+    // is predicted without the push's rate: the double is caught too.
+    let pendulum = run_double(&DoubleTrial {
+        reflex: Some("(plan: (gain: (1.0, 1.0)), sagittal: Both, sagittal_growth: Pendulum)"),
+        ..DoubleTrial::walk(true, point, impulse, phase)
+    });
+    assert!(!pendulum.fell, "{} steps", pendulum.steps);
 }
 
 #[test]

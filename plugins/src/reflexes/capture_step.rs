@@ -13,7 +13,7 @@
 //! ([`crate::capture_step_plan`]), and follows the deviation with it until the gait
 //! keeps the landing (the last fifth of the swing).
 //!
-//! It steps for lateral deviations (and sagittal ones with `sagittal`), and not while
+//! It steps for lateral deviations and forward sagittal ones (`sagittal`), and not while
 //! the gait ramps in after walking starts or resumes (`after_start_s`). With `walk_on`,
 //! while the deviation stays beyond the trigger with no capture step planned it asks
 //! for the undisturbed step (landing where undisturbed walking lands), so the robot
@@ -165,14 +165,20 @@ pub struct CaptureStepConfig {
     /// examples/capture_step/README.md).
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
-    /// [`SagittalSteps::Off`]: lateral ones only). `Forward` cuts the falls from
-    /// pushes from behind by a quarter to more than half at slow, backward, sideways
-    /// and turning speeds, but at forward 0.5 its step throws small pushes from
-    /// behind that the gait walks off, so it is an option; `Both` throws pushes from
-    /// the front. Measurements: docs/experiments.md, "Forward capture steps".
+    /// [`SagittalSteps::Forward`]: lateral ones and those towards the toes, as a push
+    /// from behind makes; with `sagittal_growth: Pendulum` it halves the falls of
+    /// pushes from behind at every speed measured and throws none that walking on
+    /// caught). `Both` throws pushes from the front, whose deviation the stop's
+    /// placed last step takes; `Off` steps for lateral deviations only.
+    /// Measurements: docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
     /// How a sagittal deviation is carried to the touchdown (default
-    /// [`SagittalGrowth::Measured`]).
+    /// [`SagittalGrowth::Pendulum`]). The step is decided within 0.1 s of a push from
+    /// behind, while the push still acts and the body pitches on its stiff legs, so
+    /// the measured rate is the push's, not the pendulum's: carried with it, forward
+    /// steps overshot and threw small pushes that walking on caught (on 420 pushes
+    /// from behind at five speeds: 104 falls measured, 86 pendulum, 130 held, 184
+    /// lateral steps only; results/sagittal_growth/).
     pub sagittal_growth: SagittalGrowth,
     /// A push towards the swinging leg rolls the body onto it, and its foot touches
     /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
@@ -238,8 +244,8 @@ impl Default for CaptureStepConfig {
             follow_back: true,
             outward_at_once: false,
             walk_on: false,
-            sagittal: SagittalSteps::Off,
-            sagittal_growth: SagittalGrowth::Measured,
+            sagittal: SagittalSteps::Forward,
+            sagittal_growth: SagittalGrowth::Pendulum,
             rate_ticks: 3,
             decide_before_s: 0.12,
             replan: true,
@@ -638,7 +644,8 @@ mod tests {
     fn sagittal_growth_carries_a_deviation_as_it_says() {
         use crate::capture_step_plan::predict;
         let (d, measured, omega, t) = (0.02, 0.3, 6.0, 0.12);
-        let at = |g: SagittalGrowth| predict([d, 0.0], [g.rate(d, measured, omega), 0.0], omega, t)[0];
+        let at =
+            |g: SagittalGrowth| predict([d, 0.0], [g.rate(d, measured, omega), 0.0], omega, t)[0];
         assert!((at(SagittalGrowth::Pendulum) - d * (omega * t).exp()).abs() < 1e-12);
         assert_eq!(at(SagittalGrowth::Held), d);
         let with_rate = d + measured * ((omega * t).exp() - 1.0) / omega;

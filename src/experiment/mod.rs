@@ -638,11 +638,16 @@ fn record_example(
             .push_after_s
             .map(|p| vec![series.values.first().copied().unwrap_or(0.0) + p])
             .unwrap_or_default();
+        // Impulses of a range carry float noise (0.15000000000000002): three decimals.
+        let impulse = format!("{:.3}", r.impulse_ns);
+        let impulse = impulse.trim_end_matches('0').trim_end_matches('.');
         loaded.push(crate::plot::run_plot::LoadedRun {
             title: format!(
-                "{}: {}",
+                "{}: {} ({} {impulse} N·s, {})",
                 cond.name,
-                if r.fell { "fell" } else { "stayed up" }
+                if r.fell { "fell" } else { "stayed up" },
+                r.point,
+                r.support_phase.replace('_', " "),
             ),
             series,
             pushes,

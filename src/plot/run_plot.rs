@@ -46,7 +46,14 @@ pub fn plot_runs(runs: &[RunToPlot<'_>], out: &Path) -> Result<(), AppError> {
             .series
             .column("t")
             .ok_or_else(|| AppError::Message("recorded series has no `t` column".into()))?;
-        let t_max = t.last().copied().unwrap_or(1.0).max(1e-3);
+        // The recorded span: an experiment's trial starts where its warm-up ended.
+        let t_min = t.first().copied().filter(|x| x.is_finite()).unwrap_or(0.0);
+        let t_max = t
+            .last()
+            .copied()
+            .filter(|x| x.is_finite())
+            .unwrap_or(1.0)
+            .max(t_min + 1e-3);
         let (title_area, body) = area.split_vertically(40);
         title_area
             .titled(&run.title, (FONT, 24))
@@ -84,7 +91,7 @@ pub fn plot_runs(runs: &[RunToPlot<'_>], out: &Path) -> Result<(), AppError> {
             out,
             "trunk attitude [deg]",
             &t,
-            t_max,
+            (t_min, t_max),
             lo,
             hi,
             &lines,
@@ -106,7 +113,7 @@ pub fn plot_runs(runs: &[RunToPlot<'_>], out: &Path) -> Result<(), AppError> {
             out,
             "instability τ",
             &t,
-            t_max,
+            (t_min, t_max),
             0.0,
             1.05,
             &lines,
@@ -126,7 +133,7 @@ pub fn plot_runs(runs: &[RunToPlot<'_>], out: &Path) -> Result<(), AppError> {
             out,
             "reflex activation",
             &t,
-            t_max,
+            (t_min, t_max),
             0.0,
             1.05,
             &lines,
@@ -157,7 +164,7 @@ fn draw_panel(
     out: &Path,
     y_label: &str,
     t: &[f64],
-    t_max: f64,
+    (t_min, t_max): (f64, f64),
     lo: f64,
     hi: f64,
     lines: &[(String, Vec<f64>)],
@@ -167,7 +174,7 @@ fn draw_panel(
         .margin(10)
         .x_label_area_size(35)
         .y_label_area_size(55)
-        .build_cartesian_2d(0.0..t_max, lo..hi)
+        .build_cartesian_2d(t_min..t_max, lo..hi)
         .map_err(draw_err(out))?;
     chart
         .configure_mesh()

@@ -64,7 +64,7 @@ pub enum ImuSampling {
     /// the physics does in step with the control tick (the servos get new targets
     /// every tick) is aliased into the readings' mean: walking in a turn, the
     /// accelerometer's mean roll is 1.2–1.9° off the true tilt
-    /// (`cargo run -p upright-robots --release --example imu_probe`).
+    /// (`cargo run --release -p upright-tools --bin imu_probe`).
     #[default]
     Last,
     /// The mean of the filtered values over the tick's physics steps, as a driver

@@ -31,7 +31,7 @@ pub struct StepPlacementConfig {
     pub indicator: String,
     /// Gain on the capture point's deviation, `[sagittal, lateral]` (default
     /// `[0.0, 2.0]`; the measurements behind it were not recorded: the probe is
-    /// `robots/examples/place_probe.rs`).
+    /// `tools/src/bin/place_probe.rs`).
     pub gain: [f64; 2],
     /// Largest shift asked for per axis, m (default `[0.05, 0.1]`).
     pub max_shift: [f64; 2],

@@ -3,7 +3,7 @@
 //! steady walking (or standing), a fall being tilt > 45° (or the robot's own
 //! `fallen`) within 5 s of the push. Pushes last 10 ms.
 //!
-//! `cargo run -p upright-robots --release --example push_curve -- [walk|stand] [STEP] [points,...] [START]`
+//! `cargo run --release -p upright-tools --bin push_curve -- [walk|stand] [STEP] [points,...] [START]`
 
 use std::f64::consts::{PI, TAU};
 

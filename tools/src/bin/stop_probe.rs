@@ -2,7 +2,7 @@
 //! spread over the gait phase; from the push on, the command is `stop` with crouch
 //! depth 1 (held to the end), for several last-step factors; falls within 5 s.
 //!
-//! `cargo run -p upright-robots --release --example stop_probe -- POINT IMPULSE [factors,...]`
+//! `cargo run --release -p upright-tools --bin stop_probe -- POINT IMPULSE [factors,...]`
 
 use upright_core::{Disturbance, MotionCommand, Push, Robot};
 use upright_robots::walk_stats::snapshots_at_phases;

@@ -4,7 +4,7 @@
 //! peak-to-peak, the smallest lateral gap between the sole centres (heading frame),
 //! and, for a fall, the last periods before it.
 //!
-//! `cargo run -p upright-robots --release --example corner_probe -- SECONDS "x,y,t;x,y,t" [SCALE [LIMIT]]`
+//! `cargo run --release -p upright-tools --bin corner_probe -- SECONDS "x,y,t;x,y,t" [SCALE [LIMIT]]`
 //!
 //! SCALE multiplies every commanded speed (default 1); LIMIT sets
 //! `GaitParams::combined_speed_limit` (default: the gait's default; 3 walks without

@@ -6,7 +6,7 @@
 //! With `POINT IMPULSE DELAY`, a push (10 ms) at POINT comes DELAY s after the stop
 //! request (and at the same time while walking on); a tilt over 45° counts as a fall.
 //!
-//! `cargo run -p upright-robots --release --example stop_tilt_probe -- [VX VY VTH [POINT IMPULSE DELAY]]`
+//! `cargo run --release -p upright-tools --bin stop_tilt_probe -- [VX VY VTH [POINT IMPULSE DELAY]]`
 
 use upright_core::{Disturbance, MotionCommand, Push, Robot};
 use upright_robots::walk_stats::snapshots_at_phases;

@@ -2,7 +2,7 @@
 //! support speeds of docs/method.md §3, from standstill with the start ramp, and prints
 //! falls and the speeds reached.
 //!
-//! `cargo run -p upright-robots --release --example support_grid [-- SECONDS [INDICES]]`
+//! `cargo run --release -p upright-tools --bin support_grid [-- SECONDS [INDICES]]`
 //!
 //! `PHYSICS_DT=0.002` simulates at another physics step (the physics-step study,
 //! `examples/physics_step/README.md`); `JUPP_RON` and `GAIT` replace the description

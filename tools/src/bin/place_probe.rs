@@ -5,7 +5,7 @@
 //! placement can do in principle, without the estimation and detection of the
 //! reflex.
 //!
-//! `cargo run -p upright-robots --release --example place_probe -- POINT IMPULSE DELAY VARIANTS [late_swing_limit] [max_steps]`
+//! `cargo run --release -p upright-tools --bin place_probe -- POINT IMPULSE DELAY VARIANTS [late_swing_limit] [max_steps]`
 //! (VARIANTS: comma-separated; "n" = no stop, "f" = the fixed last-step factor, "t" =
 //! the factor step shifted by GAIN × the sagittal and LAT × the lateral deviation of
 //! the capture point from its mean at this gait phase in undisturbed walking; env

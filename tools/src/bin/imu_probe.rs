@@ -13,7 +13,7 @@
 //! The three add up to the true specific force at the sensor; the reading also passes
 //! the sensor's low-pass filter, which keeps the mean.
 //!
-//! `cargo run -p upright-robots --release --example imu_probe -- SECONDS "x,y,t;x,y,t" [SAMPLING]`
+//! `cargo run --release -p upright-tools --bin imu_probe -- SECONDS "x,y,t;x,y,t" [SAMPLING]`
 //!
 //! SAMPLING is `last` (default, the embedded description's) or `tick-mean` (see
 //! `ImuSampling`).

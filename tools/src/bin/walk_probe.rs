@@ -1,6 +1,6 @@
 //! Walks the default Jupp at one command and prints its state once per second.
 //!
-//! `cargo run -p upright-robots --release --example walk_probe -- VX VY VTH SECONDS [stop]`
+//! `cargo run --release -p upright-tools --bin walk_probe -- VX VY VTH SECONDS [stop]`
 
 use upright_core::{MotionCommand, Robot};
 use upright_robots::{JuppOptions, JuppRobot};

@@ -33,6 +33,26 @@ pub fn format_experiment(o: &ExperimentOutput) -> String {
             pct(&s["falls_reflexes_at_wp"]),
             pct(&s["prevented_share_at_wp"]),
         ));
+        // Every condition at the working point, in the scenario's order: the headline
+        // is the first condition with reflexes, not necessarily the best one.
+        if s["conditions"].as_array().is_some_and(|c| c.len() > 2) {
+            let parts: Vec<String> = s["conditions"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|c| c.as_str())
+                .map(|c| {
+                    format!(
+                        "{c} {}",
+                        pct(&s["per_condition"][c]["fall_probability_at_wp"])
+                    )
+                })
+                .collect();
+            out.push_str(&format!(
+                "falls at the working point: {}\n",
+                parts.join(", ")
+            ));
+        }
     }
     if s["kind"].as_str() == Some("Falls") {
         if s["working_point_impulse_ns"].is_null() {

@@ -166,10 +166,11 @@ pub struct CaptureStepConfig {
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
     /// [`SagittalSteps::Forward`]: lateral ones and those towards the toes, as a push
-    /// from behind makes; with `sagittal_growth: Pendulum` it halves the falls of
-    /// pushes from behind at every speed measured and throws none that walking on
-    /// caught). `Both` throws pushes from the front, whose deviation the stop's
-    /// placed last step takes; `Off` steps for lateral deviations only.
+    /// from behind makes; with `sagittal_growth: Pendulum` it cuts the falls of
+    /// pushes from behind by 28–83% at each of five speeds, and on falls.ron's 6,480
+    /// pushes 325 that fell stand and 20 that stood fall). `Both` throws pushes from
+    /// the front, whose deviation the stop's placed last step takes; `Off` steps for
+    /// lateral deviations only.
     /// Measurements: docs/experiments.md, "Forward capture steps".
     pub sagittal: SagittalSteps,
     /// How a sagittal deviation is carried to the touchdown (default

@@ -477,10 +477,10 @@ fn cmd_plot_experiment(scenario: &Path, dir: &Path, quick: bool) -> Result<ExitC
         path: path.clone(),
         source,
     })?;
-    let summary: serde_json::Value =
-        serde_json::from_str(&text).map_err(|e| AppError::BadData {
+    let summary: upright::experiment::summary::ExperimentSummary = serde_json::from_str(&text)
+        .map_err(|e| AppError::BadData {
             path: path.clone(),
-            message: format!("not a summary: {e}"),
+            message: format!("not an experiment summary: {e}"),
         })?;
     upright::experiment::plots::plot_experiment(&spec, &summary, dir)?;
     outln!(

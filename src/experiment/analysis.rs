@@ -5,10 +5,13 @@
 use std::collections::BTreeMap;
 
 use serde::Serialize;
-use serde_json::{Value, json};
 use upright_core::Scenario;
 
 use super::spec::{ExperimentKind, ExperimentSpec};
+use super::summary::{
+    ConditionFalls, ExperimentSummary, FallFigures, FallLevel, ForewarnPoint, OverspeedRow,
+    SpeedFalls, TableRow, WallRow,
+};
 use super::trial::{TrialResult, sweep_variants};
 use crate::error::AppError;
 
@@ -184,7 +187,7 @@ fn indicator_ids(results: &[TrialResult], condition: &str) -> Vec<String> {
 
 /// The comparison table: one row per condition, indicator and kind of disturbance
 /// (`push`, `wall`); false alarms come from the undisturbed walking of the condition.
-fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String) {
+fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<TableRow>, String) {
     let mut rows = Vec::new();
     let mut md = String::from(
         "| condition | indicator | disturbance | trials | fall probability | false alarm rate | median forewarn [ms] | median detection latency [ms] |\n\
@@ -228,18 +231,18 @@ fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<Value>, String)
                     ms(d.median_forewarn_s),
                     ms(d.median_detection_delay_s)
                 ));
-                rows.push(json!({
-                    "condition": cond.name,
-                    "indicator": id,
-                    "disturbance": kind,
-                    "trials": fc.n,
-                    "falls": fc.falls,
-                    "fall_probability": fc.probability(),
-                    "false_alarm_rate": d.false_alarm_rate,
-                    "median_forewarn_s": d.median_forewarn_s,
-                    "median_detection_latency_s": d.median_detection_delay_s,
-                    "detected_share": d.detected_share,
-                }));
+                rows.push(TableRow {
+                    condition: cond.name.clone(),
+                    indicator: id.clone(),
+                    disturbance: kind.clone(),
+                    trials: fc.n,
+                    falls: fc.falls,
+                    fall_probability: fc.probability(),
+                    false_alarm_rate: d.false_alarm_rate,
+                    median_forewarn_s: d.median_forewarn_s,
+                    median_detection_latency_s: d.median_detection_delay_s,
+                    detected_share: d.detected_share,
+                });
             }
         }
     }
@@ -270,7 +273,7 @@ pub fn summarise(
     scenario: &Scenario,
     spec: &ExperimentSpec,
     results: &[TrialResult],
-) -> Result<Value, AppError> {
+) -> Result<ExperimentSummary, AppError> {
     let invalid: Vec<&TrialResult> = results.iter().filter(|r| !r.valid).collect();
     let mut reasons: BTreeMap<String, usize> = BTreeMap::new();
     for r in &invalid {
@@ -279,37 +282,33 @@ pub fn summarise(
             .or_default() += 1;
     }
     let (table_rows, markdown) = table(spec, results);
-    let mut s = json!({
-        "scenario": scenario.name,
-        "kind": format!("{:?}", spec.kind),
-        "seed": scenario.seed,
-        "trials": results.len(),
-        "valid_trials": results.len() - invalid.len(),
-        "invalid_trials": invalid.len(),
-        "invalid_reasons": reasons,
-        "conditions": spec.conditions.iter().map(|c| c.name.clone()).collect::<Vec<_>>(),
-        "table": table_rows,
-        "matrix_markdown": markdown,
-    });
-    let obj = s
-        .as_object_mut()
-        .ok_or_else(|| AppError::Message("summary is not an object".into()))?;
+    let mut s = ExperimentSummary {
+        scenario: scenario.name.clone(),
+        kind: format!("{:?}", spec.kind),
+        seed: scenario.seed,
+        trials: results.len(),
+        valid_trials: results.len() - invalid.len(),
+        invalid_trials: invalid.len(),
+        invalid_reasons: reasons,
+        conditions: spec.conditions.iter().map(|c| c.name.clone()).collect(),
+        table: table_rows,
+        matrix_markdown: markdown,
+        falls: None,
+        per_speed: None,
+        curves: None,
+        wall: None,
+        overspeed: None,
+        shard: None,
+    };
     match spec.kind {
         ExperimentKind::Falls | ExperimentKind::Matrix => {
-            falls_summary(spec, results, obj);
+            let (pooled, per_speed) = falls_summary(spec, results);
+            s.falls = Some(pooled);
+            s.per_speed = per_speed;
         }
-        ExperimentKind::Forewarn => {
-            obj.insert("curves".into(), forewarn_curves(spec, results)?);
-        }
-        ExperimentKind::Wall => {
-            obj.insert(
-                "wall".into(),
-                grouped(spec, results, |r| r.wall_angle_deg, "angle_deg"),
-            );
-        }
-        ExperimentKind::Overspeed => {
-            obj.insert("overspeed".into(), overspeed(spec, results));
-        }
+        ExperimentKind::Forewarn => s.curves = Some(forewarn_curves(spec, results)?),
+        ExperimentKind::Wall => s.wall = Some(wall_rows(spec, results)),
+        ExperimentKind::Overspeed => s.overspeed = Some(overspeed(spec, results)),
     }
     Ok(s)
 }
@@ -320,34 +319,27 @@ pub fn summarise(
 fn falls_summary(
     spec: &ExperimentSpec,
     results: &[TrialResult],
-    obj: &mut serde_json::Map<String, Value>,
-) {
-    fall_figures(spec, results, obj);
-    if spec.speeds.len() > 1 {
-        let per_speed: Vec<Value> = spec
-            .speeds
+) -> (FallFigures, Option<Vec<SpeedFalls>>) {
+    let per_speed = (spec.speeds.len() > 1).then(|| {
+        spec.speeds
             .iter()
             .map(|v| {
                 let at: Vec<TrialResult> =
                     results.iter().filter(|r| &r.speed == v).cloned().collect();
-                let mut m = serde_json::Map::new();
-                m.insert("speed".into(), json!(v));
-                fall_figures(spec, &at, &mut m);
-                Value::Object(m)
+                SpeedFalls {
+                    speed: *v,
+                    figures: fall_figures(spec, &at),
+                }
             })
-            .collect();
-        obj.insert("per_speed".into(), Value::Array(per_speed));
-    }
+            .collect()
+    });
+    (fall_figures(spec, results), per_speed)
 }
 
 /// The working point (where the baseline condition falls 10% of the time), the fall
 /// probabilities there, the share the headline condition prevents, and per
 /// condition the curve over the impulse, of `results`.
-fn fall_figures(
-    spec: &ExperimentSpec,
-    results: &[TrialResult],
-    obj: &mut serde_json::Map<String, Value>,
-) {
+fn fall_figures(spec: &ExperimentSpec, results: &[TrialResult]) -> FallFigures {
     let curves = fall_curves(spec, results);
     let prob = |c: &[(f64, FallCount)]| -> Vec<(f64, f64)> {
         c.iter()
@@ -358,18 +350,23 @@ fn fall_figures(
     let headline = spec.headline_index();
     let base_curve = prob(&curves[base]);
     let wp = crossing(&base_curve, 0.10);
-    let mut per_condition = serde_json::Map::new();
+    let mut per_condition = BTreeMap::new();
     for (c, cond) in spec.conditions.iter().enumerate() {
         let pc = prob(&curves[c]);
-        let levels: Vec<Value> = curves[c]
+        let levels = curves[c]
             .iter()
             .map(|(x, f)| {
                 let rel = match (f.probability(), value_at(&base_curve, *x)) {
                     (Some(p), Some(b)) if b > 0.0 => Some(1.0 - p / b),
                     _ => None,
                 };
-                json!({"impulse_ns": x, "trials": f.n, "falls": f.falls,
-                       "fall_probability": f.probability(), "relative_performance": rel})
+                FallLevel {
+                    impulse_ns: *x,
+                    trials: f.n,
+                    falls: f.falls,
+                    fall_probability: f.probability(),
+                    relative_performance: rel,
+                }
             })
             .collect();
         let zero_fall_below = curves[c]
@@ -379,39 +376,35 @@ fn fall_figures(
             .map(|(x, _)| *x);
         per_condition.insert(
             cond.name.clone(),
-            json!({
-                "levels": levels,
-                "fall_probability_at_wp": wp.and_then(|w| value_at(&pc, w)),
-                "zero_falls_up_to_impulse_ns": zero_fall_below,
-                "impulse_50_ns": crossing(&pc, 0.5),
-            }),
+            ConditionFalls {
+                levels,
+                fall_probability_at_wp: wp.and_then(|w| value_at(&pc, w)),
+                zero_falls_up_to_impulse_ns: zero_fall_below,
+                impulse_50_ns: crossing(&pc, 0.5),
+            },
         );
     }
     let at_wp = |c: usize| wp.and_then(|w| value_at(&prob(&curves[c]), w));
     let none_wp = at_wp(base);
     let refl_wp = at_wp(headline);
-    obj.insert(
-        "baseline_condition".into(),
-        json!(spec.conditions[base].name),
-    );
-    obj.insert(
-        "headline_condition".into(),
-        json!(spec.conditions[headline].name),
-    );
-    obj.insert("working_point_impulse_ns".into(), json!(wp));
-    obj.insert("falls_no_reaction_at_wp".into(), json!(none_wp));
-    obj.insert("falls_reflexes_at_wp".into(), json!(refl_wp));
-    obj.insert(
-        "prevented_share_at_wp".into(),
-        json!(match (none_wp, refl_wp) {
+    FallFigures {
+        baseline_condition: spec.conditions[base].name.clone(),
+        headline_condition: spec.conditions[headline].name.clone(),
+        working_point_impulse_ns: wp,
+        falls_no_reaction_at_wp: none_wp,
+        falls_reflexes_at_wp: refl_wp,
+        prevented_share_at_wp: match (none_wp, refl_wp) {
             (Some(n), Some(r)) if n > 0.0 => Some(1.0 - r / n),
             _ => None,
-        }),
-    );
-    obj.insert("per_condition".into(), Value::Object(per_condition));
+        },
+        per_condition,
+    }
 }
 
-fn forewarn_curves(spec: &ExperimentSpec, results: &[TrialResult]) -> Result<Value, AppError> {
+fn forewarn_curves(
+    spec: &ExperimentSpec,
+    results: &[TrialResult],
+) -> Result<BTreeMap<String, Vec<ForewarnPoint>>, AppError> {
     let variants = sweep_variants(spec)?;
     let params: BTreeMap<String, &Vec<(String, f64)>> =
         variants.iter().map(|(p, v)| (p.id.clone(), v)).collect();
@@ -425,7 +418,7 @@ fn forewarn_curves(spec: &ExperimentSpec, results: &[TrialResult]) -> Result<Val
             )
         })
         .collect();
-    let mut curves: BTreeMap<String, Vec<Value>> = BTreeMap::new();
+    let mut curves: BTreeMap<String, Vec<ForewarnPoint>> = BTreeMap::new();
     for (c, cond) in spec.conditions.iter().enumerate() {
         for id in indicator_ids(results, &cond.name) {
             let d = detection_stats(by_condition(spec, results, c), &id);
@@ -434,48 +427,50 @@ fn forewarn_curves(spec: &ExperimentSpec, results: &[TrialResult]) -> Result<Val
                 .get(&id)
                 .map(|v| v.iter().cloned().collect())
                 .unwrap_or_default();
-            curves.entry(base).or_default().push(json!({
-                "indicator": id,
-                "condition": cond.name,
-                "params": p,
-                "forewarn_s": d.mean_forewarn_s,
-                "false_alarm_rate": d.false_alarm_rate,
-                "warned_share": d.warned_share,
-                "median_detection_delay_s": d.median_detection_delay_s,
-                "tilted_trials": d.tilted_trials,
-            }));
+            curves.entry(base).or_default().push(ForewarnPoint {
+                indicator: id.clone(),
+                condition: cond.name.clone(),
+                params: p,
+                forewarn_s: d.mean_forewarn_s,
+                false_alarm_rate: d.false_alarm_rate,
+                warned_share: d.warned_share,
+                median_detection_delay_s: d.median_detection_delay_s,
+                tilted_trials: d.tilted_trials,
+            });
         }
     }
-    Ok(serde_json::to_value(curves).unwrap_or(Value::Null))
+    Ok(curves)
 }
 
-fn grouped(
-    spec: &ExperimentSpec,
-    results: &[TrialResult],
-    key: impl Fn(&TrialResult) -> f64,
-    key_name: &str,
-) -> Value {
+/// Falls per speed, condition and wall angle.
+fn wall_rows(spec: &ExperimentSpec, results: &[TrialResult]) -> Vec<WallRow> {
     let mut out = Vec::new();
     for (si, v) in spec.speeds.iter().enumerate() {
         for (c, cond) in spec.conditions.iter().enumerate() {
             let mut m: BTreeMap<i64, (f64, FallCount)> = BTreeMap::new();
             for r in by_condition(spec, results, c).filter(|r| r.speed == spec.speeds[si]) {
-                let k = key(r);
+                let k = r.wall_angle_deg;
                 m.entry((k * 1e6).round() as i64)
                     .or_insert((k, FallCount::default()))
                     .1
                     .add(r);
             }
             for (k, f) in m.into_values() {
-                out.push(json!({"speed": v, "condition": cond.name, key_name: k,
-                                "trials": f.n, "falls": f.falls, "fall_probability": f.probability()}));
+                out.push(WallRow {
+                    speed: *v,
+                    condition: cond.name.clone(),
+                    angle_deg: k,
+                    trials: f.n,
+                    falls: f.falls,
+                    fall_probability: f.probability(),
+                });
             }
         }
     }
-    Value::Array(out)
+    out
 }
 
-fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Value {
+fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Vec<OverspeedRow> {
     let mut out = Vec::new();
     for v in &spec.speeds {
         for (c, cond) in spec.conditions.iter().enumerate() {
@@ -489,16 +484,19 @@ fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Value {
                 (!standing.is_empty())
                     .then(|| standing.iter().map(|r| g(r)).sum::<f64>() / standing.len() as f64)
             };
-            out.push(json!({
-                "speed": v, "condition": cond.name, "trials": f.n, "falls": f.falls,
-                "fall_probability": f.probability(),
-                "rms_trunk_rate_deg_s": mean(&|r| r.rms_trunk_rate_deg_s),
-                "mean_speed_m_s": mean(&|r| r.mean_speed_m_s),
-                "max_tilt_deg": mean(&|r| r.max_tilt_deg),
-            }));
+            out.push(OverspeedRow {
+                speed: *v,
+                condition: cond.name.clone(),
+                trials: f.n,
+                falls: f.falls,
+                fall_probability: f.probability(),
+                rms_trunk_rate_deg_s: mean(&|r| r.rms_trunk_rate_deg_s),
+                mean_speed_m_s: mean(&|r| r.mean_speed_m_s),
+                max_tilt_deg: mean(&|r| r.max_tilt_deg),
+            });
         }
     }
-    Value::Array(out)
+    out
 }
 
 #[cfg(test)]
@@ -602,17 +600,16 @@ mod tests {
                 }
             }
         }
-        let mut obj = serde_json::Map::new();
-        falls_summary(&spec, &results, &mut obj);
-        let per = obj["per_speed"].as_array().expect("per_speed");
+        let (pooled, per) = falls_summary(&spec, &results);
+        let per = per.expect("per_speed");
         assert_eq!(per.len(), 3);
-        let wp = |v: &Value| v["working_point_impulse_ns"].as_f64().expect("wp");
+        let wp = |v: &SpeedFalls| v.figures.working_point_impulse_ns.expect("wp");
         // 10% is half way to the first level's 20%.
-        assert!((wp(&per[0]) - 0.275).abs() < 1e-9, "{}", per[0]);
-        assert!((wp(&per[1]) - 0.35).abs() < 1e-9, "{}", per[1]);
-        assert_eq!(per[2]["speed"], json!(spec.speeds[2]));
+        assert!((wp(&per[0]) - 0.275).abs() < 1e-9, "{:?}", per[0]);
+        assert!((wp(&per[1]) - 0.35).abs() < 1e-9, "{:?}", per[1]);
+        assert_eq!(per[2].speed, spec.speeds[2]);
         // Pooled: between the two.
-        let pooled = obj["working_point_impulse_ns"].as_f64().expect("pooled wp");
+        let pooled = pooled.working_point_impulse_ns.expect("pooled wp");
         assert!(pooled > wp(&per[0]) && pooled < wp(&per[1]), "{pooled}");
     }
 

@@ -11,6 +11,7 @@ pub mod journal;
 pub mod plots;
 pub mod report;
 pub mod spec;
+pub mod summary;
 pub mod tables;
 pub mod trial;
 
@@ -70,8 +71,10 @@ impl Default for ExperimentOptions {
 pub struct ExperimentOutput {
     /// Every trial of this run's shard, in trial order.
     pub results: Vec<TrialResult>,
-    /// The headline figures (also `summary.json`).
+    /// The headline figures as `summary.json` holds them.
     pub summary: serde_json::Value,
+    /// The same, typed.
+    pub figures: summary::ExperimentSummary,
     /// Where the files are.
     pub out_dir: PathBuf,
     /// Trials run now (the rest came from the journal).
@@ -344,7 +347,7 @@ pub fn run_experiment(
     }
     let ran_now = pending.len();
     let results: Vec<TrialResult> = mine.iter().filter_map(|t| done.remove(&t.index)).collect();
-    let summary = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
+    let figures = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
     if spec.example && opts.shard == (1, 1) {
         record_example(
             &scenario,
@@ -357,7 +360,8 @@ pub fn run_experiment(
     }
     Ok(ExperimentOutput {
         results,
-        summary,
+        summary: figures.to_json(),
+        figures,
         out_dir,
         ran_now,
         wall_s: started.elapsed().as_secs_f64(),
@@ -365,7 +369,7 @@ pub fn run_experiment(
 }
 
 /// Writes `trials.csv`, `detections.csv`, `summary.json` and the plots of a set of
-/// trial results.
+/// trial results, and returns the summary.
 ///
 /// # Errors
 /// I/O errors.
@@ -375,22 +379,16 @@ pub fn write_experiment_outputs(
     results: &[TrialResult],
     out_dir: &Path,
     shard: (usize, usize),
-) -> Result<serde_json::Value, AppError> {
+) -> Result<summary::ExperimentSummary, AppError> {
     tables::write_trials_csv(&out_dir.join("trials.csv"), results)?;
     tables::write_detections_csv(&out_dir.join("detections.csv"), results)?;
     let mut summary = analysis::summarise(scenario, spec, results)?;
-    if let Some(obj) = summary.as_object_mut() {
-        obj.insert("shard".into(), serde_json::json!([shard.0, shard.1]));
-    }
-    crate::output_files::write_json(&out_dir.join("summary.json"), &summary)?;
-    if let Some(table) = summary.get("matrix_markdown").and_then(|v| v.as_str()) {
-        crate::output_files::write_atomic(&out_dir.join("matrix.md"), |w| {
-            w.write_all(table.as_bytes())
-        })?;
-    }
-    if let Some(rows) = summary.get("table").and_then(|v| v.as_array()) {
-        tables::write_matrix_csv(&out_dir.join("matrix.csv"), rows)?;
-    }
+    summary.shard = Some([shard.0, shard.1]);
+    crate::output_files::write_json(&out_dir.join("summary.json"), &summary.to_json())?;
+    crate::output_files::write_atomic(&out_dir.join("matrix.md"), |w| {
+        w.write_all(summary.matrix_markdown.as_bytes())
+    })?;
+    tables::write_matrix_csv(&out_dir.join("matrix.csv"), &summary.table)?;
     plots::plot_experiment(spec, &summary, out_dir)?;
     Ok(summary)
 }
@@ -554,7 +552,7 @@ pub fn merge(
         );
     }
     let results: Vec<TrialResult> = merged.into_values().collect();
-    write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))
+    Ok(write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))?.to_json())
 }
 
 /// The warm states of every group (reusing the ones already built).

@@ -5,14 +5,15 @@
 use std::path::Path;
 
 use plotters::prelude::*;
-use serde_json::Value;
 
 use super::spec::{ExperimentKind, ExperimentSpec};
+use super::summary::{ExperimentSummary, OverspeedRow};
 use crate::error::AppError;
 use crate::plot::{FONT, PALETTE, draw_err, ensure_font};
 
-fn f(v: &Value) -> Option<f64> {
-    v.as_f64()
+/// A figure to draw: `None` and non-finite values (written as `null`) are not.
+fn f(v: Option<f64>) -> Option<f64> {
+    v.filter(|x| x.is_finite())
 }
 
 /// Draws the plots of an experiment's summary into `out_dir`.
@@ -21,7 +22,7 @@ fn f(v: &Value) -> Option<f64> {
 /// If a file cannot be drawn.
 pub fn plot_experiment(
     spec: &ExperimentSpec,
-    summary: &Value,
+    summary: &ExperimentSummary,
     out_dir: &Path,
 ) -> Result<(), AppError> {
     ensure_font()?;
@@ -30,43 +31,32 @@ pub fn plot_experiment(
             plot_falls(summary, &out_dir.join("falls.png"))
         }
         ExperimentKind::Forewarn => plot_forewarn(summary, &out_dir.join("forewarn.png")),
-        ExperimentKind::Wall => plot_grouped(
-            spec,
-            summary,
-            "wall",
-            "angle_deg",
-            "wall angle [deg]",
-            &out_dir.join("wall.png"),
-        ),
+        ExperimentKind::Wall => plot_wall(spec, summary, &out_dir.join("wall.png")),
         ExperimentKind::Overspeed => plot_overspeed(spec, summary, &out_dir.join("overspeed.png")),
     }
 }
 
-fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
-    let Some(per) = summary.get("per_condition").and_then(Value::as_object) else {
+fn plot_falls(summary: &ExperimentSummary, out: &Path) -> Result<(), AppError> {
+    let Some(falls) = &summary.falls else {
         return Ok(());
     };
+    let per = &falls.per_condition;
     // Per condition: its name, the fall probability and the relative performance
     // against the impulse (N·s).
     type Curve = Vec<(f64, f64)>;
     let mut series: Vec<(String, Curve, Curve)> = Vec::new();
     let (mut xmin, mut xmax) = (f64::INFINITY, f64::NEG_INFINITY);
-    for name in summary["conditions"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(Value::as_str)
-    {
-        let Some(levels) = per.get(name).and_then(|c| c["levels"].as_array()) else {
+    for name in &summary.conditions {
+        let Some(levels) = per.get(name).map(|c| &c.levels) else {
             continue;
         };
         let pts: Vec<(f64, f64)> = levels
             .iter()
-            .filter_map(|l| Some((f(&l["impulse_ns"])?, f(&l["fall_probability"])?)))
+            .filter_map(|l| Some((f(Some(l.impulse_ns))?, f(l.fall_probability)?)))
             .collect();
         let rel: Vec<(f64, f64)> = levels
             .iter()
-            .filter_map(|l| Some((f(&l["impulse_ns"])?, f(&l["relative_performance"])?)))
+            .filter_map(|l| Some((f(Some(l.impulse_ns))?, f(l.relative_performance)?)))
             .collect();
         for p in &pts {
             xmin = xmin.min(p.0);
@@ -96,7 +86,7 @@ fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
         .label_style((FONT, 15))
         .draw()
         .map_err(draw_err(out))?;
-    let headline = summary["headline_condition"].as_str().unwrap_or("");
+    let headline = falls.headline_condition.as_str();
     for (i, (name, pts, rel)) in series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
         chart
@@ -116,7 +106,7 @@ fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
                 .map_err(draw_err(out))?;
         }
     }
-    if let Some(wp) = f(&summary["working_point_impulse_ns"]) {
+    if let Some(wp) = f(falls.working_point_impulse_ns) {
         chart
             .draw_series(DashedLineSeries::new(
                 [(wp, 0.0), (wp, 1.0)],
@@ -151,18 +141,16 @@ fn plot_falls(summary: &Value, out: &Path) -> Result<(), AppError> {
 /// is drawn.
 const ZERO_RATE_PCT: f64 = 0.001;
 
-fn plot_forewarn(summary: &Value, out: &Path) -> Result<(), AppError> {
-    let Some(curves) = summary.get("curves").and_then(Value::as_object) else {
+fn plot_forewarn(summary: &ExperimentSummary, out: &Path) -> Result<(), AppError> {
+    let Some(curves) = &summary.curves else {
         return Ok(());
     };
     let mut series = Vec::new();
     let (mut xmax, mut ymax) = (0.1f64, 0.01f64);
     for (name, pts) in curves {
         let pts: Vec<(f64, f64)> = pts
-            .as_array()
-            .into_iter()
-            .flatten()
-            .filter_map(|p| Some((f(&p["forewarn_s"])?, 100.0 * f(&p["false_alarm_rate"])?)))
+            .iter()
+            .filter_map(|p| Some((f(p.forewarn_s)?, 100.0 * f(p.false_alarm_rate)?)))
             .collect();
         for p in &pts {
             xmax = xmax.max(p.0);
@@ -221,16 +209,14 @@ fn plot_forewarn(summary: &Value, out: &Path) -> Result<(), AppError> {
     Ok(())
 }
 
-fn plot_grouped(
+fn plot_wall(
     spec: &ExperimentSpec,
-    summary: &Value,
-    field: &str,
-    key: &str,
-    x_desc: &str,
+    summary: &ExperimentSummary,
     out: &Path,
 ) -> Result<(), AppError> {
-    let rows: Vec<&Value> = summary[field].as_array().into_iter().flatten().collect();
-    let xs: Vec<f64> = rows.iter().filter_map(|r| f(&r[key])).collect();
+    let x_desc = "wall angle [deg]";
+    let rows = summary.wall.as_deref().unwrap_or_default();
+    let xs: Vec<f64> = rows.iter().filter_map(|r| f(Some(r.angle_deg))).collect();
     let (xmin, xmax) = xs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
@@ -262,13 +248,8 @@ fn plot_grouped(
             let color = PALETTE[ci % PALETTE.len()];
             let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r["condition"].as_str() == Some(cond.name.as_str()))
-                .filter(|r| {
-                    r["speed"]
-                        .as_array()
-                        .is_some_and(|a| a.iter().filter_map(Value::as_f64).eq(v.iter().copied()))
-                })
-                .filter_map(|r| Some((f(&r[key])?, f(&r["fall_probability"])?)))
+                .filter(|r| r.condition == cond.name && r.speed == v)
+                .filter_map(|r| Some((f(Some(r.angle_deg))?, f(r.fall_probability)?)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(3)))
@@ -294,41 +275,35 @@ fn plot_grouped(
     Ok(())
 }
 
-fn plot_overspeed(spec: &ExperimentSpec, summary: &Value, out: &Path) -> Result<(), AppError> {
-    let rows: Vec<&Value> = summary["overspeed"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .collect();
+fn plot_overspeed(
+    spec: &ExperimentSpec,
+    summary: &ExperimentSummary,
+    out: &Path,
+) -> Result<(), AppError> {
+    let rows = summary.overspeed.as_deref().unwrap_or_default();
     if rows.is_empty() {
         return Ok(());
     }
     let root = BitMapBackend::new(out, (1200, 550)).into_drawing_area();
     root.fill(&WHITE).map_err(draw_err(out))?;
     let panels = root.split_evenly((1, 2));
-    let speed_of = |r: &Value| {
-        r["speed"]
-            .as_array()
-            .and_then(|a| a.first())
-            .and_then(Value::as_f64)
-    };
-    let xs: Vec<f64> = rows.iter().filter_map(|r| speed_of(r)).collect();
+    let speed_of = |r: &OverspeedRow| f(Some(r.speed[0]));
+    let xs: Vec<f64> = rows.iter().filter_map(&speed_of).collect();
     let (xmin, xmax) = xs
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
             (a.min(x), b.max(x))
         });
     let xmax = if xmax > xmin { xmax } else { xmin + 0.1 };
-    for (pi, (field, y_desc)) in [
-        ("fall_probability", "fall probability"),
-        ("rms_trunk_rate_deg_s", "RMS trunk rate [deg/s]"),
-    ]
-    .iter()
-    .enumerate()
-    {
+    type Field = fn(&OverspeedRow) -> Option<f64>;
+    let panels_of: [(Field, &str); 2] = [
+        (|r| r.fall_probability, "fall probability"),
+        (|r| r.rms_trunk_rate_deg_s, "RMS trunk rate [deg/s]"),
+    ];
+    for (pi, (field, y_desc)) in panels_of.iter().enumerate() {
         let ymax = rows
             .iter()
-            .filter_map(|r| f(&r[*field]))
+            .filter_map(|r| f(field(r)))
             .fold(0.0f64, f64::max)
             .max(1.0);
         let mut chart = ChartBuilder::on(&panels[pi])
@@ -356,8 +331,8 @@ fn plot_overspeed(spec: &ExperimentSpec, summary: &Value, out: &Path) -> Result<
             let color = PALETTE[ci % PALETTE.len()];
             let pts: Vec<(f64, f64)> = rows
                 .iter()
-                .filter(|r| r["condition"].as_str() == Some(cond.name.as_str()))
-                .filter_map(|r| Some((speed_of(r)?, f(&r[*field])?)))
+                .filter(|r| r.condition == cond.name)
+                .filter_map(|r| Some((speed_of(r)?, f(field(r))?)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(3)))

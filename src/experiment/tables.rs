@@ -3,6 +3,7 @@
 
 use std::path::Path;
 
+use super::summary::TableRow;
 use super::trial::TrialResult;
 use crate::error::AppError;
 use crate::output_files::write_atomic;
@@ -142,11 +143,13 @@ pub const MATRIX_COLUMNS: [&str; 10] = [
 ///
 /// # Errors
 /// I/O errors.
-pub fn write_matrix_csv(path: &Path, table: &[serde_json::Value]) -> Result<(), AppError> {
+pub fn write_matrix_csv(path: &Path, table: &[TableRow]) -> Result<(), AppError> {
     write_atomic(path, |w| {
         let mut c = csv::Writer::from_writer(w);
         c.write_record(MATRIX_COLUMNS)?;
         for row in table {
+            // Numbers as JSON writes them (the shortest form that reads back exactly).
+            let row = serde_json::to_value(row).unwrap_or_default();
             c.write_record(MATRIX_COLUMNS.iter().map(|k| match row.get(*k) {
                 None | Some(serde_json::Value::Null) => String::new(),
                 Some(serde_json::Value::String(s)) => s.clone(),

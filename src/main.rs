@@ -462,7 +462,7 @@ fn cmd_merge(
     let summary = merge(&s, dirs, out, quick)?;
     outln!(
         "merged {} trials of {} into {}",
-        summary["trials"],
+        summary.trials,
         s.name,
         out.display()
     );

@@ -91,7 +91,10 @@ fn results_do_not_depend_on_thread_count() {
         &dir.path().join("t1/trials.csv"),
         &dir.path().join("t2/trials.csv"),
     );
-    assert!(a.summary == b.summary, "summaries differ");
+    assert!(
+        a.summary.to_json() == b.summary.to_json(),
+        "summaries differ"
+    );
     // 3 conditions × 2 speeds × (1 undisturbed + 2 points × 8 impulses × 3 phases × 2 reps)
     assert_eq!(a.results.len(), 3 * 2 * (1 + 2 * 8 * 3 * 2));
     assert!(
@@ -144,7 +147,7 @@ fn shards_merge_to_the_whole() {
     }
     let merged_dir = dir.path().join("merged");
     let summary = merge(&s, &dirs, &merged_dir, false).expect("merge");
-    assert_eq!(summary["trials"], whole.summary["trials"]);
+    assert_eq!(summary.trials, whole.summary.trials);
     assert_same_file(
         &merged_dir.join("trials.csv"),
         &dir.path().join("whole/trials.csv"),
@@ -169,7 +172,7 @@ fn shards_merge_to_the_whole() {
     let mut s9 = s.clone();
     s9.seed = 9;
     let summary9 = merge(&s9, &reseeded, &dir.path().join("seed9"), false).expect("merge seed 9");
-    assert_eq!(summary9["seed"], 9);
+    assert_eq!(summary9.seed, 9);
 }
 
 #[test]

@@ -32,7 +32,7 @@ fn run_quick(name: &str, out: &Path) -> Value {
         },
     )
     .expect(name);
-    assert_eq!(o.summary["invalid_trials"], 0, "{name}: invalid trials");
+    assert_eq!(o.summary.invalid_trials, 0, "{name}: invalid trials");
     for f in [
         "trials.csv",
         "detections.csv",
@@ -42,7 +42,7 @@ fn run_quick(name: &str, out: &Path) -> Value {
     ] {
         assert!(o.out_dir.join(f).is_file(), "{name}: {f} missing");
     }
-    o.summary
+    o.summary.to_json()
 }
 
 fn temp() -> tempfile::TempDir {

@@ -150,10 +150,10 @@ fn diverged_trials_are_invalid_and_not_counted() {
         },
     )
     .expect("experiment");
-    assert_eq!(o.summary["trials"], 16);
-    assert_eq!(o.summary["invalid_trials"], 8);
-    assert_eq!(o.summary["valid_trials"], 8);
-    let reasons = o.summary["invalid_reasons"].as_object().expect("reasons");
+    assert_eq!(o.summary.trials, 16);
+    assert_eq!(o.summary.invalid_trials, 8);
+    assert_eq!(o.summary.valid_trials, 8);
+    let reasons = &o.summary.invalid_reasons;
     assert!(
         reasons
             .keys()
@@ -168,19 +168,17 @@ fn diverged_trials_are_invalid_and_not_counted() {
             );
         }
     }
-    let levels = o.summary["per_condition"]["scenario"]["levels"]
-        .as_array()
-        .expect("levels");
-    for l in levels {
-        let impulse = l["impulse_ns"].as_f64().expect("impulse");
+    let falls = o.summary.falls.as_ref().expect("fall figures");
+    for l in &falls.per_condition["scenario"].levels {
+        let impulse = l.impulse_ns;
         if impulse > 2.0 {
             assert_eq!(
-                l["trials"], 0,
+                l.tally.trials, 0,
                 "invalid trials are not counted at {impulse} N·s"
             );
-            assert!(l["fall_probability"].is_null());
+            assert!(l.tally.fall_probability.is_none());
         } else {
-            assert_eq!(l["trials"], 4);
+            assert_eq!(l.tally.trials, 4);
         }
     }
     let csv = std::fs::read_to_string(dir.path().join("out/trials.csv")).expect("csv");
@@ -264,8 +262,8 @@ fn trials_of_a_warm_up_that_ended_are_invalid_not_zero_length_non_falls() {
             },
         )
         .expect("experiment");
-        assert_eq!(o.summary["trials"], 4);
-        assert_eq!(o.summary["valid_trials"], 0, "{fault}");
+        assert_eq!(o.summary.trials, 4);
+        assert_eq!(o.summary.valid_trials, 0, "{fault}");
         for r in &o.results {
             assert!(!r.valid, "{r:?}");
             let reason = r.invalid_reason.as_deref().unwrap_or_default();

@@ -39,6 +39,13 @@ impl FallCount {
     }
 }
 
+/// A share as a percentage with one decimal (`12.5%`), `–` for none or a non-finite
+/// value: how the tables and the report print probabilities.
+pub fn percent(v: Option<f64>) -> String {
+    v.filter(|x| x.is_finite())
+        .map_or("–".to_string(), |x| format!("{:.1}%", 100.0 * x))
+}
+
 /// The median of some values (`None` if empty).
 pub fn median(v: &mut [f64]) -> Option<f64> {
     if v.is_empty() {
@@ -224,8 +231,7 @@ fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<TableRow>, Stri
                     id,
                     kind,
                     fc.n,
-                    fc.probability()
-                        .map_or("–".into(), |p| format!("{:.1}%", 100.0 * p)),
+                    percent(fc.probability()),
                     d.false_alarm_rate
                         .map_or("–".into(), |r| format!("{:.3}%", 100.0 * r)),
                     ms(d.median_forewarn_s),
@@ -235,9 +241,7 @@ fn table(spec: &ExperimentSpec, results: &[TrialResult]) -> (Vec<TableRow>, Stri
                     condition: cond.name.clone(),
                     indicator: id.clone(),
                     disturbance: kind.clone(),
-                    trials: fc.n,
-                    falls: fc.falls,
-                    fall_probability: fc.probability(),
+                    tally: fc.into(),
                     false_alarm_rate: d.false_alarm_rate,
                     median_forewarn_s: d.median_forewarn_s,
                     median_detection_latency_s: d.median_detection_delay_s,
@@ -284,7 +288,7 @@ pub fn summarise(
     let (table_rows, markdown) = table(spec, results);
     let mut s = ExperimentSummary {
         scenario: scenario.name.clone(),
-        kind: format!("{:?}", spec.kind),
+        kind: spec.kind,
         seed: scenario.seed,
         trials: results.len(),
         valid_trials: results.len() - invalid.len(),
@@ -362,9 +366,7 @@ fn fall_figures(spec: &ExperimentSpec, results: &[TrialResult]) -> FallFigures {
                 };
                 FallLevel {
                     impulse_ns: *x,
-                    trials: f.n,
-                    falls: f.falls,
-                    fall_probability: f.probability(),
+                    tally: (*f).into(),
                     relative_performance: rel,
                 }
             })
@@ -460,9 +462,7 @@ fn wall_rows(spec: &ExperimentSpec, results: &[TrialResult]) -> Vec<WallRow> {
                     speed: *v,
                     condition: cond.name.clone(),
                     angle_deg: k,
-                    trials: f.n,
-                    falls: f.falls,
-                    fall_probability: f.probability(),
+                    tally: f.into(),
                 });
             }
         }
@@ -487,9 +487,7 @@ fn overspeed(spec: &ExperimentSpec, results: &[TrialResult]) -> Vec<OverspeedRow
             out.push(OverspeedRow {
                 speed: *v,
                 condition: cond.name.clone(),
-                trials: f.n,
-                falls: f.falls,
-                fall_probability: f.probability(),
+                tally: f.into(),
                 rms_trunk_rate_deg_s: mean(&|r| r.rms_trunk_rate_deg_s),
                 mean_speed_m_s: mean(&|r| r.mean_speed_m_s),
                 max_tilt_deg: mean(&|r| r.max_tilt_deg),

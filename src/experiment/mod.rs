@@ -71,10 +71,8 @@ impl Default for ExperimentOptions {
 pub struct ExperimentOutput {
     /// Every trial of this run's shard, in trial order.
     pub results: Vec<TrialResult>,
-    /// The headline figures as `summary.json` holds them.
-    pub summary: serde_json::Value,
-    /// The same, typed.
-    pub figures: summary::ExperimentSummary,
+    /// The headline figures (`summary.json` is [`summary::ExperimentSummary::to_json`]).
+    pub summary: summary::ExperimentSummary,
     /// Where the files are.
     pub out_dir: PathBuf,
     /// Trials run now (the rest came from the journal).
@@ -347,7 +345,7 @@ pub fn run_experiment(
     }
     let ran_now = pending.len();
     let results: Vec<TrialResult> = mine.iter().filter_map(|t| done.remove(&t.index)).collect();
-    let figures = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
+    let summary = write_experiment_outputs(&scenario, &spec, &results, &out_dir, opts.shard)?;
     if spec.example && opts.shard == (1, 1) {
         record_example(
             &scenario,
@@ -360,8 +358,7 @@ pub fn run_experiment(
     }
     Ok(ExperimentOutput {
         results,
-        summary: figures.to_json(),
-        figures,
+        summary,
         out_dir,
         ran_now,
         wall_s: started.elapsed().as_secs_f64(),
@@ -443,7 +440,7 @@ pub fn merge(
     dirs: &[PathBuf],
     out_dir: &Path,
     quick: bool,
-) -> Result<serde_json::Value, AppError> {
+) -> Result<summary::ExperimentSummary, AppError> {
     let spec = experiment_of(scenario, quick)?;
     let all = enumerate(&spec, scenario.seed);
     // What a shard of this scenario (with this seed and --quick) has in its journal,
@@ -552,7 +549,7 @@ pub fn merge(
         );
     }
     let results: Vec<TrialResult> = merged.into_values().collect();
-    Ok(write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))?.to_json())
+    write_experiment_outputs(scenario, &spec, &results, out_dir, (1, 1))
 }
 
 /// The warm states of every group (reusing the ones already built).

@@ -52,7 +52,7 @@ fn plot_falls(summary: &ExperimentSummary, out: &Path) -> Result<(), AppError> {
         };
         let pts: Vec<(f64, f64)> = levels
             .iter()
-            .filter_map(|l| Some((f(Some(l.impulse_ns))?, f(l.fall_probability)?)))
+            .filter_map(|l| Some((f(Some(l.impulse_ns))?, f(l.tally.fall_probability)?)))
             .collect();
         let rel: Vec<(f64, f64)> = levels
             .iter()
@@ -249,7 +249,7 @@ fn plot_wall(
             let pts: Vec<(f64, f64)> = rows
                 .iter()
                 .filter(|r| r.condition == cond.name && r.speed == v)
-                .filter_map(|r| Some((f(Some(r.angle_deg))?, f(r.fall_probability)?)))
+                .filter_map(|r| Some((f(Some(r.angle_deg))?, f(r.tally.fall_probability)?)))
                 .collect();
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(3)))
@@ -297,7 +297,7 @@ fn plot_overspeed(
     let xmax = if xmax > xmin { xmax } else { xmin + 0.1 };
     type Field = fn(&OverspeedRow) -> Option<f64>;
     let panels_of: [(Field, &str); 2] = [
-        (|r| r.fall_probability, "fall probability"),
+        (|r| r.tally.fall_probability, "fall probability"),
         (|r| r.rms_trunk_rate_deg_s, "RMS trunk rate [deg/s]"),
     ];
     for (pi, (field, y_desc)) in panels_of.iter().enumerate() {

@@ -1,18 +1,14 @@
 //! The terminal report of an experiment run.
 
 use super::ExperimentOutput;
-
-/// A share as a percentage with one decimal, `–` for none.
-fn pct(v: Option<f64>) -> String {
-    v.filter(|x| x.is_finite())
-        .map_or("–".to_string(), |x| format!("{:.1}%", 100.0 * x))
-}
+use super::analysis::percent as pct;
+use super::spec::ExperimentKind;
 
 /// Headline figures and the comparison table, for the terminal.
 pub fn format_experiment(o: &ExperimentOutput) -> String {
-    let s = &o.figures;
+    let s = &o.summary;
     let mut out = format!(
-        "experiment {} ({}): {} trials ({} valid, {} invalid), {} run now in {:.1} s ({:.2} trials/s)\n",
+        "experiment {} ({:?}): {} trials ({} valid, {} invalid), {} run now in {:.1} s ({:.2} trials/s)\n",
         s.scenario,
         s.kind,
         s.trials,
@@ -57,7 +53,7 @@ pub fn format_experiment(o: &ExperimentOutput) -> String {
             ));
         }
     }
-    if s.kind == "Falls" {
+    if s.kind == ExperimentKind::Falls {
         if s.falls
             .as_ref()
             .is_none_or(|f| f.working_point_impulse_ns.is_none())
@@ -74,7 +70,7 @@ pub fn format_experiment(o: &ExperimentOutput) -> String {
             if seen.insert((row.condition.clone(), row.disturbance.clone())) {
                 parts.push(format!(
                     "{} {}/{} ({})",
-                    row.condition, row.falls, row.trials, row.disturbance,
+                    row.condition, row.tally.falls, row.tally.trials, row.disturbance,
                 ));
             }
         }

@@ -8,6 +8,30 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::analysis::FallCount;
+use super::spec::ExperimentKind;
+
+/// Falls among a set of valid trials (invalid ones are counted apart).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FallTally {
+    /// Valid trials.
+    pub trials: usize,
+    /// Of those, falls.
+    pub falls: usize,
+    /// `falls / trials`; `None` without valid trials.
+    pub fall_probability: Option<f64>,
+}
+
+impl From<FallCount> for FallTally {
+    fn from(c: FallCount) -> Self {
+        Self {
+            trials: c.n,
+            falls: c.falls,
+            fall_probability: c.probability(),
+        }
+    }
+}
+
 /// One row of the comparison table (`matrix.md`, `matrix.csv`): a condition, an
 /// indicator and a kind of disturbance.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -18,12 +42,9 @@ pub struct TableRow {
     pub indicator: String,
     /// Kind of disturbance: `push`, `wall` or `none`.
     pub disturbance: String,
-    /// Valid trials of this kind.
-    pub trials: usize,
-    /// Of those, falls.
-    pub falls: usize,
-    /// `falls / trials`; `None` without valid trials.
-    pub fall_probability: Option<f64>,
+    /// Its falls, trials of this kind.
+    #[serde(flatten)]
+    pub tally: FallTally,
     /// Alarm ticks per undisturbed tick; `None` without undisturbed walking.
     pub false_alarm_rate: Option<f64>,
     /// Median forewarn over the trials whose tilt passed 25°, s.
@@ -39,12 +60,9 @@ pub struct TableRow {
 pub struct FallLevel {
     /// Impulse, N·s.
     pub impulse_ns: f64,
-    /// Valid trials.
-    pub trials: usize,
-    /// Of those, falls.
-    pub falls: usize,
-    /// `falls / trials`; `None` without valid trials.
-    pub fall_probability: Option<f64>,
+    /// Its falls.
+    #[serde(flatten)]
+    pub tally: FallTally,
     /// `1 − p / p_baseline` at this impulse; `None` where the baseline never falls.
     pub relative_performance: Option<f64>,
 }
@@ -121,12 +139,9 @@ pub struct WallRow {
     pub condition: String,
     /// Wall angle, degrees.
     pub angle_deg: f64,
-    /// Valid trials.
-    pub trials: usize,
-    /// Of those, falls.
-    pub falls: usize,
-    /// `falls / trials`.
-    pub fall_probability: Option<f64>,
+    /// Its falls.
+    #[serde(flatten)]
+    pub tally: FallTally,
 }
 
 /// Over-speed walking of a condition at a speed.
@@ -136,12 +151,9 @@ pub struct OverspeedRow {
     pub speed: [f64; 3],
     /// Condition name.
     pub condition: String,
-    /// Valid trials.
-    pub trials: usize,
-    /// Of those, falls.
-    pub falls: usize,
-    /// `falls / trials`.
-    pub fall_probability: Option<f64>,
+    /// Its falls.
+    #[serde(flatten)]
+    pub tally: FallTally,
     /// Mean over the standing trials of the RMS trunk rate, deg/s.
     pub rms_trunk_rate_deg_s: Option<f64>,
     /// Mean walking speed of the standing trials, m/s.
@@ -155,8 +167,8 @@ pub struct OverspeedRow {
 pub struct ExperimentSummary {
     /// Scenario name.
     pub scenario: String,
-    /// Experiment kind (`Falls`, `Matrix`, `Forewarn`, `Wall`, `Overspeed`).
-    pub kind: String,
+    /// Experiment kind.
+    pub kind: ExperimentKind,
     /// Scenario seed.
     pub seed: u64,
     /// Trials summarised.
@@ -208,9 +220,7 @@ mod tests {
     fn falls_summary() -> ExperimentSummary {
         let level = FallLevel {
             impulse_ns: 0.3,
-            trials: 10,
-            falls: 2,
-            fall_probability: Some(0.2),
+            tally: FallCount { n: 10, falls: 2 }.into(),
             relative_performance: None,
         };
         let figures = FallFigures {
@@ -233,7 +243,7 @@ mod tests {
         };
         ExperimentSummary {
             scenario: "s".into(),
-            kind: "Falls".into(),
+            kind: ExperimentKind::Falls,
             seed: 7,
             trials: 10,
             valid_trials: 10,
@@ -257,29 +267,25 @@ mod tests {
     #[test]
     fn a_summary_reads_back_as_written_with_its_keys_sorted() {
         let s = falls_summary();
-        let text = serde_json::to_string(&s.to_json()).expect("json");
+        let json = s.to_json();
+        let text = serde_json::to_string(&json).expect("json");
         let back: ExperimentSummary = serde_json::from_str(&text).expect("reads back");
         assert_eq!(back, s);
-        // The fall figures sit at the top level beside the common keys, in
-        // alphabetical order; absent kinds' keys are not written; `None` is `null`.
-        let keys: Vec<&str> = text
-            .split("\":")
-            .filter_map(|k| k.rsplit('"').next())
-            .take(6)
-            .collect();
-        assert_eq!(
-            keys,
-            [
-                "baseline_condition",
-                "conditions",
-                "falls_no_reaction_at_wp",
-                "falls_reflexes_at_wp",
-                "headline_condition",
-                "invalid_reasons"
-            ]
-        );
-        assert!(!text.contains("\"curves\""), "{text}");
-        assert!(text.contains("\"prevented_share_at_wp\":null"), "{text}");
+        // The flattened fall figures sit at the top level among the common keys, all
+        // in alphabetical order (with serde_json's `preserve_order` they would come in
+        // declaration order, and summary.json's bytes would change); absent kinds' keys
+        // are not written; `None` is `null`.
+        let object = json.as_object().expect("object");
+        let keys: Vec<&String> = object.keys().collect();
+        let mut sorted = keys.clone();
+        sorted.sort();
+        assert_eq!(keys, sorted);
+        assert!(object.contains_key("baseline_condition") && !object.contains_key("curves"));
+        assert!(object["prevented_share_at_wp"].is_null());
+        // The tally of a level is flattened too.
+        let level = &object["per_condition"]["no reaction"]["levels"][0];
+        assert_eq!(level["trials"], 10);
+        assert_eq!(level["fall_probability"], 0.2);
     }
 
     #[test]

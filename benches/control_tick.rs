@@ -168,10 +168,12 @@ fn benches(c: &mut Criterion) {
             .kinematics
             .clone()
             .expect("Jupp's kinematics");
+        // What the pipeline runs each tick: the run's own body pass.
+        let mut pass = kin.body_pass().expect("Jupp's body pass");
         let mut k = 0;
         g.bench_function("body_kinematics", |b| {
             b.iter(|| {
-                let body = kin.body_in_trunk(&rec.raw[k % n].joint_positions);
+                let body = pass.body(&rec.raw[k % n].joint_positions);
                 k += 1;
                 body
             })

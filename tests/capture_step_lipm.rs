@@ -20,7 +20,7 @@ use upright_core::{
     Built, Disturbance, GroundTruth, MotionCommand, Pipeline, PluginKind, Push, PushTiming,
     RawReadings, Robot, RobotError, RobotInfo, Run,
 };
-use upright_plugins::lipm_double::{LipmDouble, LipmParams};
+use upright_test_support::lipm_double::{LipmDouble, LipmParams};
 
 const DT: f64 = 0.012;
 

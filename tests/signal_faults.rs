@@ -18,8 +18,8 @@ use upright_core::{
     Built, FootForceReading, GaitReading, ImuReading, Pipeline, PluginKind, RawReadings, Robot,
     RobotInfo, Run, Scenario,
 };
-use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::{AttitudeLearner, LearnerConfig};
+use upright_test_support::lipm_double::{LipmDouble, LipmParams};
 
 const DT: f64 = 0.012;
 

@@ -32,6 +32,7 @@ pub mod signals;
 pub mod step_request;
 pub mod summary;
 pub mod synthetic_robot;
+pub mod tick_shared;
 
 pub use command::{GaitTarget, MotionCommand, StepTarget};
 pub use config::{ConfigError, ConfigSource, Validate};
@@ -47,12 +48,13 @@ pub use readings::{FootForceReading, GaitReading, ImuReading, RawReadings};
 pub use recorder::TimeSeries;
 pub use reflex_output::ReflexOutput;
 pub use registry::{BuildContext, Built, PluginFactory, PluginKind, PluginRegistration, Registry};
-pub use robot::{BodyKinematics, Kinematics, Robot, RobotInfo, SoleGeometry};
+pub use robot::{BodyKinematics, BodyPass, Kinematics, Robot, RobotInfo, SoleGeometry};
 pub use run::{PushTiming, Run, RunEnd};
 pub use scenario::Scenario;
 pub use signals::{SignalId, SignalLayout};
 pub use step_request::{Leg, StepLimits, StepRequest};
 pub use summary::RunSummary;
+pub use tick_shared::TickShared;
 
 /// Re-exported so plugin crates can register without naming `inventory` themselves.
 pub use inventory;

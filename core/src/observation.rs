@@ -4,6 +4,7 @@ use crate::command::MotionCommand;
 use crate::readings::RawReadings;
 use crate::robot::BodyKinematics;
 use crate::signals::SignalId;
+use crate::tick_shared::TickShared;
 
 /// Attitude estimate of the trunk, as produced by an attitude-fusion [`crate::Sensor`].
 /// The paper's sensor set S = {φ_l, φ̇_l, φ_s, φ̇_s}.
@@ -55,6 +56,11 @@ pub struct Observation {
     pub last_command: MotionCommand,
     /// Values of every published signal (see [`crate::SignalLayout`]).
     pub signals: Vec<f64>,
+    /// Quantities several plugins derive from this tick's observation, computed once
+    /// and lent to each (e.g. the ground frame and support of the ZMP and
+    /// capture-point indicators). Shares only in a pipeline's observation; in one
+    /// built by hand every request computes afresh ([`TickShared`]).
+    pub shared: TickShared,
 }
 
 impl Observation {

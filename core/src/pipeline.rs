@@ -11,8 +11,9 @@ use crate::observation::Observation;
 use crate::plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
 use crate::readings::RawReadings;
 use crate::reflex_output::ReflexOutput;
-use crate::robot::{Kinematics, RobotInfo};
+use crate::robot::{BodyPass, Kinematics, RobotInfo};
 use crate::signals::SignalLayout;
+use crate::tick_shared::TickShared;
 
 /// Signals the pipeline itself publishes, before any plugin's: the raw readings and
 /// the previous tick's command. Names are `raw.*` and `cmd.*`.
@@ -59,6 +60,8 @@ pub struct Pipeline {
     command: MotionCommand,
     /// The robot's kinematics when some plugin reads [`Observation::body`].
     body_kinematics: Option<Arc<dyn Kinematics>>,
+    /// This run's evaluator of them, if the robot has one ([`Kinematics::body_pass`]).
+    body_pass: Option<Box<dyn BodyPass>>,
 }
 
 impl Pipeline {
@@ -128,6 +131,7 @@ impl Pipeline {
                 dt: control_dt,
                 tau: vec![0.0; indicators.len()],
                 signals: vec![0.0; layout.len()],
+                shared: TickShared::sharing(),
                 ..Observation::default()
             },
             scratch: Vec::with_capacity(layout.len()),
@@ -138,6 +142,11 @@ impl Pipeline {
             layout,
             command: MotionCommand::default(),
             body_kinematics: robot.kinematics.clone().filter(|_| wants_body),
+            body_pass: robot
+                .kinematics
+                .as_ref()
+                .filter(|_| wants_body)
+                .and_then(|k| k.body_pass()),
         };
         let layout = pipeline.layout.clone();
         macro_rules! init_all {
@@ -233,10 +242,13 @@ impl Pipeline {
         obs.tick = tick;
         obs.t = raw.t;
         obs.raw.clone_from(raw);
-        obs.body = self
-            .body_kinematics
-            .as_ref()
-            .map(|k| k.body_in_trunk(&raw.joint_positions));
+        obs.shared.next_generation();
+        let q = &raw.joint_positions;
+        obs.body = match (&mut self.body_pass, &self.body_kinematics) {
+            (Some(pass), _) => Some(pass.body(q)),
+            (None, Some(k)) => Some(k.body_in_trunk(q)),
+            (None, None) => None,
+        };
         obs.attitude = None;
         obs.last_command = self.command;
         write_builtin(&mut obs.signals, raw, &self.command);
@@ -247,6 +259,9 @@ impl Pipeline {
             s.plugin.update(obs, &mut self.scratch);
             obs.signals[s.range.clone()].copy_from_slice(&self.scratch);
         }
+        // The sensors have written the attitude estimate: values shared from here
+        // on are derived from it.
+        obs.shared.next_generation();
         for (i, s) in self.indicators.iter_mut().enumerate() {
             self.scratch.clear();
             self.scratch.resize(s.range.len() - 2, 0.0);

@@ -32,7 +32,28 @@ pub trait Kinematics: Send + Sync + Debug {
             soles: self.soles_in_trunk(q),
         }
     }
+    /// A run's own evaluator of [`Kinematics::body_in_trunk`], which may keep what it
+    /// needs from one tick to the next (e.g. the link poses whose joint angles did
+    /// not change); `None` (the default) if the robot has none, and the
+    /// [`crate::Pipeline`] calls `body_in_trunk` every tick.
+    fn body_pass(&self) -> Option<Box<dyn BodyPass>> {
+        None
+    }
 }
+
+/// A run's evaluator of a robot's body kinematics, owned by its
+/// [`crate::Pipeline`] (created by [`Kinematics::body_pass`]): per-run state, so
+/// that what it keeps between ticks is neither shared between runs nor hidden in a
+/// thread. Its results are those of [`Kinematics::body_in_trunk`] for the same
+/// angles, bit for bit, whatever it kept; a clone (a trial branching from a warm
+/// state) evaluates exactly as its original.
+pub trait BodyPass: DynClone + Send + Debug {
+    /// The centre of mass and the sole poses for joint angles `q` (rad, in the order
+    /// of [`RobotInfo::joint_names`]), trunk frame.
+    fn body(&mut self, q: &[f64]) -> BodyKinematics;
+}
+
+dyn_clone::clone_trait_object!(BodyPass);
 
 /// The result of [`Kinematics::body_in_trunk`].
 #[derive(Clone, Copy, Debug, PartialEq)]

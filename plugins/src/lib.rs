@@ -3,15 +3,15 @@
 //! The plugins of upright, by concept: attitude fusion ([`fusion`]), the
 //! attitude-model instability indicator ([`attitude`]), the ZMP indicator and the
 //! capture-point check ([`support`]), threshold and ground-truth baselines
-//! ([`baselines`]), the reflexes ([`reflexes`]) and test doubles ([`doubles`]). Each
-//! plugin registers itself with the core registry.
+//! ([`baselines`]) and the reflexes ([`reflexes`]). Each plugin registers itself with
+//! the core registry. The point-mass test double `LipmDouble` lives in the
+//! `upright-test-support` crate (`test-support/`).
 //!
 //! Every module is also reachable at the crate root (`upright_plugins::stop_walk`,
 //! as before the grouping), so code written against 0.3.0 keeps compiling.
 
 pub mod attitude;
 pub mod baselines;
-pub mod doubles;
 pub mod fusion;
 pub mod reflexes;
 pub mod support;
@@ -22,7 +22,6 @@ pub use attitude::{
     speed_grid, symmetry,
 };
 pub use baselines::{capture_point_oracle, tilt_threshold};
-pub use doubles::lipm_double;
 pub use fusion::{attitude_fusion, complementary_filter};
 /// The standstill detector's module under its former name.
 #[deprecated(

@@ -1,5 +1,6 @@
 //! The forward-kinematics pass that runs every control tick: the [`KinematicTree`]
-//! compiled into a flat list of steps, and the per-thread memory of the last pass.
+//! compiled into a flat list of steps, and the memory of a run's last pass
+//! ([`PassMemo`], owned by the run's [`crate::kinematics::JuppBodyPass`]).
 //!
 //! [`KinematicTree::link_poses`] and [`KinematicTree::com_from_poses`] are the
 //! reference. Both compute each link with [`child_pose`] and [`mass_moment`], so the
@@ -7,7 +8,7 @@
 //! step holds what its link needs (parent index, the encoder's half-angle table, the
 //! joint axis classified once instead of compared every pass, the link's constant
 //! parts), the trunk's constant mass moment is computed once, and a link whose angle
-//! and ancestors' angles did not change since the thread's last pass is kept.
+//! and ancestors' angles did not change since the run's last pass is kept.
 
 use nalgebra::{Isometry3, Point3, Unit, UnitQuaternion, Vector3};
 
@@ -118,11 +119,9 @@ struct Step {
     com: Point3<f64>,
 }
 
-/// A [`KinematicTree`] compiled for the per-tick pass ([`CompiledTree::with_pass`]).
+/// A [`KinematicTree`] compiled for the per-tick pass ([`CompiledTree::update`]).
 #[derive(Clone, Debug)]
 pub struct CompiledTree {
-    /// Identifies the tree for the per-thread memory (a clone is the same tree).
-    id: u64,
     /// Steps of links 1.. in the tree's order.
     steps: Vec<Step>,
     /// Number of links (0 only for a tree without links).
@@ -150,40 +149,13 @@ impl CompiledTree {
                 com: Point3::from(l.com),
             })
             .collect();
-        static NEXT_ID: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
         Self {
-            id: NEXT_ID.fetch_add(1, std::sync::atomic::Ordering::Relaxed),
             steps,
             links: tree.links.len(),
             root_moment: tree.links.first().map_or(Vector3::zeros(), |l| {
                 mass_moment(l.mass, &Point3::from(l.com), &Isometry3::identity())
             }),
         }
-    }
-
-    /// Calls `f` with the link poses (trunk frame) and mass moments (kg·m) for the
-    /// joint angles `q`, from this thread's memory of its last pass brought up to date
-    /// (only the links whose angle or an ancestor's changed are recomputed when that
-    /// pass was of this tree). Allocates only on a thread's first call.
-    pub fn with_pass<R>(
-        &self,
-        q: &[f64],
-        f: impl FnOnce(&[Isometry3<f64>], &[Vector3<f64>]) -> R,
-    ) -> R {
-        PASS.with(|cell| match cell.try_borrow_mut() {
-            Ok(mut memo) => {
-                let reuse = memo.owner == self.id;
-                memo.owner = self.id;
-                self.update(q, &mut memo, reuse);
-                f(&memo.poses, &memo.moments)
-            }
-            // Re-entrant call (cannot happen today): a fresh pass.
-            Err(_) => {
-                let mut memo = PassMemo::EMPTY;
-                self.update(q, &mut memo, false);
-                f(&memo.poses, &memo.moments)
-            }
-        })
     }
 
     /// Number of links (the root and one per step).
@@ -199,9 +171,11 @@ impl CompiledTree {
 
     /// Link poses and mass moments for joint angles `q` into `memo`, recomputing only
     /// the links whose joint angle (bit for bit) or an ancestor's changed since the
-    /// pass `memo` holds (`reuse`; false recomputes every link). The numbers are those
-    /// of [`KinematicTree::link_poses`] and of its links' mass moments.
-    fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
+    /// pass `memo` holds (`reuse`, which must be false unless `memo`'s last pass was
+    /// of this tree; false recomputes every link). The numbers are those of
+    /// [`KinematicTree::link_poses`] and of its links' mass moments, whatever `memo`
+    /// held. Allocates only when `memo` is new.
+    pub fn update(&self, q: &[f64], memo: &mut PassMemo, reuse: bool) {
         let n = self.len();
         let reuse = reuse && memo.poses.len() == n;
         if memo.poses.len() != n {
@@ -248,11 +222,10 @@ impl CompiledTree {
     }
 }
 
-/// One forward-kinematics pass, per link.
-#[derive(Debug)]
-struct PassMemo {
-    /// The [`CompiledTree`] id of the pass (0: none yet).
-    owner: u64,
+/// One forward-kinematics pass, per link: what [`CompiledTree::update`] keeps from
+/// one pass to the next.
+#[derive(Clone, Debug)]
+pub struct PassMemo {
     /// Bits of each link's joint angle in the pass.
     angles: Vec<u64>,
     /// Link poses in the trunk frame.
@@ -265,19 +238,22 @@ struct PassMemo {
 
 impl PassMemo {
     /// No pass yet.
-    const EMPTY: Self = Self {
-        owner: 0,
+    pub const EMPTY: Self = Self {
         angles: Vec::new(),
         poses: Vec::new(),
         moments: Vec::new(),
         kept: Vec::new(),
     };
-}
 
-thread_local! {
-    /// Per-thread memory of the last pass (the compiled tree is shared between
-    /// threads by `Arc`).
-    static PASS: std::cell::RefCell<PassMemo> = const { std::cell::RefCell::new(PassMemo::EMPTY) };
+    /// Link poses of the last pass, trunk frame (index: the tree's link index).
+    pub fn poses(&self) -> &[Isometry3<f64>] {
+        &self.poses
+    }
+
+    /// Mass moments (`mass · CoM position`, kg·m, trunk frame) of the last pass.
+    pub fn moments(&self) -> &[Vector3<f64>] {
+        &self.moments
+    }
 }
 
 #[cfg(test)]

@@ -4,10 +4,10 @@
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
-use upright_core::Kinematics;
+use upright_core::{BodyPass, Kinematics};
 
 use crate::error::RobotBuildError;
-use crate::fk_pass::{CompiledTree, JointAxis, child_pose, joint_angle, mass_moment};
+use crate::fk_pass::{CompiledTree, JointAxis, PassMemo, child_pose, joint_angle, mass_moment};
 use crate::jupp_description::{JuppDescription, urdf_pose};
 
 /// One link of the tree, in topological order (parents first).
@@ -358,17 +358,18 @@ pub fn joint_frame(
     }
 }
 
-/// [`Kinematics`] of Jupp from measured joint angles.
-///
-/// Each thread remembers its last pass (link poses and mass moments, with the joint
-/// angles they were computed for) and recomputes only the links whose angle or an
-/// ancestor's angle changed: in walking the arms, trunk pitch and hip yaws often read the
-/// same encoder count as one control tick earlier. The pass runs on the tree compiled
-/// at construction ([`CompiledTree`]); the numbers are bit for bit those of a full pass
+/// [`Kinematics`] of Jupp from measured joint angles, on the tree compiled at
+/// construction ([`CompiledTree`]); the numbers are bit for bit those of a full pass
 /// ([`KinematicTree::link_poses`], [`KinematicTree::com_from_poses`]).
+///
+/// A run evaluates them with its own [`JuppBodyPass`] ([`Kinematics::body_pass`]),
+/// which remembers its last pass and recomputes only the links whose angle or an
+/// ancestor's angle changed: in walking the arms, trunk pitch and hip yaws often read
+/// the same encoder count as one control tick earlier. [`Kinematics::body_in_trunk`]
+/// makes a full pass each call.
 #[derive(Clone, Debug)]
 pub struct JuppKinematics {
-    tree: KinematicTree,
+    tree: Arc<KinematicTree>,
     compiled: Arc<CompiledTree>,
 }
 
@@ -377,13 +378,25 @@ impl JuppKinematics {
     pub fn new(tree: KinematicTree) -> Self {
         Self {
             compiled: Arc::new(CompiledTree::new(&tree)),
-            tree,
+            tree: Arc::new(tree),
         }
     }
 
     /// The tree.
     pub fn tree(&self) -> &KinematicTree {
         &self.tree
+    }
+
+    /// The centre of mass and sole poses of the pass `memo` holds.
+    fn body_of(&self, memo: &PassMemo) -> upright_core::BodyKinematics {
+        let c = self.tree.com_from_moments(memo.moments().iter().copied());
+        upright_core::BodyKinematics {
+            com: [c.x, c.y, c.z],
+            soles: self
+                .tree
+                .feet
+                .map(|f| memo.poses()[f] * self.tree.sole_offset),
+        }
     }
 }
 
@@ -397,13 +410,36 @@ impl Kinematics for JuppKinematics {
     }
 
     fn body_in_trunk(&self, q: &[f64]) -> upright_core::BodyKinematics {
-        self.compiled.with_pass(q, |poses, moments| {
-            let c = self.tree.com_from_moments(moments.iter().copied());
-            upright_core::BodyKinematics {
-                com: [c.x, c.y, c.z],
-                soles: self.tree.feet.map(|f| poses[f] * self.tree.sole_offset),
-            }
-        })
+        let mut memo = PassMemo::EMPTY;
+        self.compiled.update(q, &mut memo, false);
+        self.body_of(&memo)
+    }
+
+    fn body_pass(&self) -> Option<Box<dyn BodyPass>> {
+        Some(Box::new(JuppBodyPass {
+            kinematics: self.clone(),
+            memo: PassMemo::EMPTY,
+            passes: 0,
+        }))
+    }
+}
+
+/// A run's evaluator of [`JuppKinematics`]: its last pass, brought up to date each
+/// tick (allocates on the first tick only).
+#[derive(Clone, Debug)]
+pub struct JuppBodyPass {
+    kinematics: JuppKinematics,
+    memo: PassMemo,
+    /// Passes made so far (the first one recomputes every link).
+    passes: u64,
+}
+
+impl BodyPass for JuppBodyPass {
+    fn body(&mut self, q: &[f64]) -> upright_core::BodyKinematics {
+        let reuse = self.passes > 0;
+        self.passes += 1;
+        self.kinematics.compiled.update(q, &mut self.memo, reuse);
+        self.kinematics.body_of(&self.memo)
     }
 }
 

@@ -167,10 +167,11 @@ fn walking_readings_are_looked_up_in_the_half_angle_tables() {
     );
 }
 
-/// The per-thread memory of the last forward-kinematics pass gives the numbers of a
-/// full pass bit for bit: over walking readings (where some joints read the same
-/// count as one tick earlier, so links are kept), with two kinematics of different
-/// trees called in turn on the same thread (each must not use the other's pass).
+/// A run's body pass (which remembers its last forward-kinematics pass) gives the
+/// numbers of a full pass bit for bit: over walking readings (where some joints read
+/// the same count as one tick earlier, so links are kept), with the passes of two
+/// kinematics of different trees called in turn, and after a pass is cloned (a trial
+/// branching from a warm state).
 #[test]
 fn remembered_passes_equal_full_passes_bit_for_bit() {
     use upright_core::{Kinematics, MotionCommand, Robot};
@@ -184,6 +185,9 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
         upright_robots::JuppKinematics::new(tree.clone()),
         upright_robots::JuppKinematics::new(other_tree),
     ];
+    let mut passes = kin
+        .each_ref()
+        .map(|k| k.body_pass().expect("Jupp has a body pass"));
     let mut robot = upright_robots::JuppRobot::default_robot(upright_robots::JuppOptions {
         seed: 5,
         ..upright_robots::JuppOptions::default()
@@ -214,9 +218,13 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
             1 => &[1, 0],
             _ => &[0],
         };
+        if tick == 150 {
+            passes[0] = passes[0].clone();
+        }
         for &k in order {
             let t = kin[k].tree();
-            let got = kin[k].body_in_trunk(&q);
+            let got = passes[k].body(&q);
+            assert_eq!(got, kin[k].body_in_trunk(&q), "tick {tick} kinematics {k}");
             t.link_poses(&q, &mut poses);
             let com = t.com_from_poses(&poses);
             let soles = t.feet.map(|f| poses[f] * t.sole_offset);

@@ -6,11 +6,10 @@
 //! turned into H, and the support they span ([`estimate_support`]). They are a pure
 //! function of the observation's attitude and accelerometer, the sole poses in the
 //! trunk frame, the sole size, the foot force readings and the support config, so
-//! [`with_ground_support`] remembers the last answer on each thread and gives it to
-//! the second indicator when those arguments are the same bit for bit: the numbers
-//! are always those of [`GroundSupport::compute`].
-
-use std::cell::RefCell;
+//! [`with_ground_support`] shares it through the tick's [`upright_core::TickShared`]:
+//! the second indicator of a tick that asks with the same sole poses, sole size,
+//! readings and config reads the first one's result. The numbers are always those
+//! of [`GroundSupport::compute`].
 
 use nalgebra::Isometry3;
 use upright_core::{FootForceReading, Observation, SoleGeometry};
@@ -53,9 +52,9 @@ impl GroundSupport {
 }
 
 /// Calls `f` with [`GroundSupport::compute`]`(obs, soles_trunk, sole, feet, cfg)`,
-/// remembered for the last arguments seen on this thread (compared bit for bit), so
-/// that the second indicator of a tick reads the first one's result instead of
-/// recomputing it. The result is lent rather than copied out (it is ~0.4 kB).
+/// computed once per tick for equal arguments ([`Observation::shared`]), so that the
+/// second indicator of a tick reads the first one's result instead of recomputing
+/// it. The result is lent rather than copied out (it is ~0.4 kB).
 pub fn with_ground_support<R>(
     obs: &Observation,
     soles_trunk: &[Isometry3<f64>; 2],
@@ -64,91 +63,27 @@ pub fn with_ground_support<R>(
     cfg: &SupportConfig,
     f: impl FnOnce(&GroundSupport) -> R,
 ) -> R {
-    let key = MemoKey::new(obs, soles_trunk, sole, feet, cfg);
-    LAST.with(|cell| {
-        // Compared and written in place; `f` runs while the memo is borrowed, so a
-        // nested call (none in this crate) computes afresh instead of panicking.
-        let Ok(mut last) = cell.try_borrow_mut() else {
-            return f(&GroundSupport::compute(obs, soles_trunk, sole, feet, cfg));
-        };
-        match &mut *last {
-            Some((k, g)) if *k == key => f(g),
-            slot => {
-                let g = GroundSupport::compute(obs, soles_trunk, sole, feet, cfg);
-                f(&slot.insert((key, g)).1)
-            }
-        }
-    })
+    let key = SupportKey {
+        soles_trunk: *soles_trunk,
+        sole,
+        feet: feet.copied(),
+        cfg: cfg.clone(),
+    };
+    obs.shared.with(
+        &key,
+        || GroundSupport::compute(obs, soles_trunk, sole, feet, cfg),
+        f,
+    )
 }
 
-thread_local! {
-    static LAST: RefCell<Option<(MemoKey, GroundSupport)>> = const { RefCell::new(None) };
-}
-
-/// The bits of every input of [`GroundSupport::compute`].
-#[derive(Clone, Copy, PartialEq, Eq)]
-struct MemoKey([u64; KEY_LEN]);
-
-/// Attitude 2, accelerometer 3, soles 2 × 7, sole 2, feet 2 × 3, config 3, flags 1.
-const KEY_LEN: usize = 31;
-
-impl MemoKey {
-    fn new(
-        obs: &Observation,
-        soles_trunk: &[Isometry3<f64>; 2],
-        sole: SoleGeometry,
-        feet: Option<&[FootForceReading; 2]>,
-        cfg: &SupportConfig,
-    ) -> Self {
-        // Destructured, so that a new field cannot be forgotten here.
-        let SoleGeometry { length, width } = sole;
-        let SupportConfig {
-            contact_force,
-            contact_fraction,
-            ground_tolerance,
-            use_foot_sensors,
-        } = *cfg;
-        let imu = &obs.raw.imu;
-        let mut k = [0u64; KEY_LEN];
-        let mut i = 0;
-        let mut put = |v: f64| {
-            k[i] = v.to_bits();
-            i += 1;
-        };
-        // What `GroundFrame::from_observation` reads.
-        let attitude = obs.attitude.map(|a| (a.roll, a.pitch));
-        let (roll, pitch) = attitude.unwrap_or((0.0, 0.0));
-        put(roll);
-        put(pitch);
-        put(imu.accel_x);
-        put(imu.accel_y);
-        put(imu.accel_z.unwrap_or(0.0));
-        for s in soles_trunk {
-            s.translation.vector.iter().for_each(|&v| put(v));
-            s.rotation.coords.iter().for_each(|&v| put(v));
-        }
-        put(length);
-        put(width);
-        for f in feet.map_or([FootForceReading::default(); 2], |f| *f) {
-            let FootForceReading {
-                normal_force,
-                cop_x,
-                cop_y,
-            } = f;
-            put(normal_force);
-            put(cop_x);
-            put(cop_y);
-        }
-        put(contact_force);
-        put(contact_fraction);
-        put(ground_tolerance);
-        debug_assert_eq!(i, KEY_LEN - 1);
-        k[KEY_LEN - 1] = u64::from(feet.is_some())
-            | (u64::from(use_foot_sensors) << 1)
-            | (u64::from(attitude.is_some()) << 2)
-            | (u64::from(imu.accel_z.is_some()) << 3);
-        Self(k)
-    }
+/// What a tick's [`GroundSupport`] depends on besides the observation: the
+/// arguments of [`GroundSupport::compute`].
+#[derive(Clone, Debug, PartialEq)]
+struct SupportKey {
+    soles_trunk: [Isometry3<f64>; 2],
+    sole: SoleGeometry,
+    feet: Option<[FootForceReading; 2]>,
+    cfg: SupportConfig,
 }
 
 #[cfg(test)]
@@ -157,11 +92,13 @@ mod tests {
     use crate::support_estimate::tests::{SOLE, sole_at};
     use upright_core::AttitudeEstimate;
 
-    /// The remembered answer is always the computed one, whatever the order of calls
-    /// (attitudes, accelerometer readings, configs, force readings and poses changing
-    /// between them).
+    /// The shared answer is always the computed one: in a pipeline's observation
+    /// (sharing, a new generation whenever the observation changes) whatever the
+    /// order of calls within a tick (configs, force readings changing between them),
+    /// and in one built by hand (attitudes, accelerometer readings and poses
+    /// changing between calls, no generation).
     #[test]
-    fn memo_gives_the_computed_answer() {
+    fn shared_answer_is_the_computed_one() {
         let feet_a = [
             FootForceReading {
                 normal_force: 12.0,
@@ -203,7 +140,13 @@ mod tests {
             }),
         ];
         let mut calls = 0;
-        for step in 0..40 {
+        for step in 0..80 {
+            // The first half as a pipeline's observation, the second as one by hand.
+            if step == 0 {
+                obs.shared = upright_core::TickShared::sharing();
+            } else if step == 40 {
+                obs.shared = upright_core::TickShared::default();
+            }
             let z = -0.3 + 0.001 * f64::from(step % 7);
             let soles = [
                 sole_at(0.0, 0.05, -0.3, 0.0),
@@ -217,6 +160,7 @@ mod tests {
             obs.attitude = attitudes[step as usize % attitudes.len()];
             obs.raw.imu.accel_x = 0.3 * f64::from(step % 2);
             obs.raw.imu.accel_z = (step % 3 != 0).then_some(9.81);
+            obs.shared.next_generation();
             for cfg in [&cfg_a, &cfg_b, &cfg_a, &cfg_c] {
                 for feet in [Some(&feet_a), Some(&feet_b), None, Some(&feet_a)] {
                     for _ in 0..2 {
@@ -229,13 +173,16 @@ mod tests {
                 }
             }
         }
-        assert_eq!(calls, 40 * 4 * 4 * 2);
+        assert_eq!(calls, 80 * 4 * 4 * 2);
     }
 
-    /// A nested call while the memo is lent computes afresh (and agrees).
+    /// A nested call while the shared value is lent computes afresh (and agrees).
     #[test]
     fn nested_calls_compute_afresh() {
-        let obs = Observation::default();
+        let obs = Observation {
+            shared: upright_core::TickShared::sharing(),
+            ..Observation::default()
+        };
         let soles = [
             sole_at(0.0, 0.05, -0.3, 0.0),
             sole_at(0.0, -0.05, -0.3, 0.0),

@@ -120,7 +120,7 @@ impl SupportEstimate {
 /// Estimates the support from the soles' poses in H (`[left, right]`), the sole size
 /// and the foot force readings (if the robot has them). Returns `None` if a pose or
 /// reading needed is not finite. Allocation-free and a pure function of its
-/// arguments; [`crate::ground_support::with_ground_support`] remembers it, with the
+/// arguments; [`crate::ground_support::with_ground_support`] shares it, with the
 /// ground frame and the soles in H, for the ZMP and capture-point indicators of one
 /// tick.
 pub fn estimate_support(

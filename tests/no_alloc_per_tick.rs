@@ -4,11 +4,6 @@
 //! `attitude_no_alloc.rs`), nor the whole pipeline's tick. Counted with a global allocator that counts
 //! the allocations of the current thread only, so parallel tests do not interfere.
 
-// A counting allocator needs `unsafe impl GlobalAlloc`; it only forwards to System.
-#![allow(unsafe_code)]
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
 use std::path::Path;
 
 use upright_core::{
@@ -17,41 +12,15 @@ use upright_core::{
 };
 use upright_plugins::attitude_fusion::{AttitudeFusionConfig, AttitudeFusionSensor};
 use upright_plugins::capture_point::{CapturePointConfig, CapturePointIndicator};
-use upright_plugins::lipm_double::{LipmDouble, LipmParams};
 use upright_plugins::slow_down::{SlowDown, SlowDownConfig};
 use upright_plugins::stop_walk::{StopWalk, StopWalkConfig};
 use upright_plugins::tilt_threshold::{TiltThreshold, TiltThresholdConfig};
 use upright_plugins::zmp::{ZmpConfig, ZmpIndicator};
-
-thread_local! {
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-struct Counting;
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
-        // SAFETY: forwarded unchanged to the system allocator.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
+use upright_test_support::lipm_double::{LipmDouble, LipmParams};
+use upright_test_support::{CountingAllocator, allocations};
 
 #[global_allocator]
-static GLOBAL: Counting = Counting;
-
-fn allocations() -> usize {
-    ALLOCATIONS.with(Cell::get)
-}
+static GLOBAL: CountingAllocator = CountingAllocator;
 
 #[test]
 fn indicators_do_not_allocate_per_tick() {
@@ -153,8 +122,36 @@ fn indicators_do_not_allocate_per_tick() {
 /// every stage, the combination of the reflexes) does not allocate either.
 #[test]
 fn pipeline_tick_does_not_allocate() {
-    let dt = 0.012;
-    let mut robot = LipmDouble::new(LipmParams::default());
+    let robot = LipmDouble::new(LipmParams::default());
+    assert_eq!(
+        pipeline_allocations(Box::new(robot)),
+        0,
+        "allocations in 299 pipeline ticks"
+    );
+}
+
+/// On Jupp too, whose kinematics the pipeline evaluates with the run's own body pass
+/// (`JuppBodyPass`, which keeps its last pass), with the ground support shared
+/// between the ZMP and capture-point indicators through `Observation::shared`.
+#[test]
+fn pipeline_tick_on_jupp_does_not_allocate() {
+    let robot = upright_robots::JuppRobot::default_robot(upright_robots::JuppOptions {
+        seed: 5,
+        ..upright_robots::JuppOptions::default()
+    })
+    .expect("robot");
+    assert_eq!(
+        pipeline_allocations(Box::new(robot)),
+        0,
+        "allocations in 299 pipeline ticks"
+    );
+}
+
+/// Allocations in 299 ticks of a pipeline (fusion; ZMP, capture point, tilt; slow
+/// down, stop walk) on 300 readings of `robot` walking, after a first tick that sizes
+/// every buffer.
+fn pipeline_allocations(mut robot: Box<dyn Robot>) -> usize {
+    let dt = 0.012; // the control period of both robots here
     let info = robot.info().clone();
     let mut ticks = Vec::new();
     for _ in 0..300 {
@@ -216,5 +213,5 @@ fn pipeline_tick_does_not_allocate() {
         assert!(cmd.speed_scale.is_finite());
     }
     assert!(pipeline.tau().iter().all(|t| t.is_finite()));
-    assert_eq!(during, 0, "allocations in 299 pipeline ticks");
+    during
 }

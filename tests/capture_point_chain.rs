@@ -15,9 +15,9 @@ use upright_plugins::com_estimator::ComEstimatorConfig;
 use upright_plugins::estimation_error::{
     AttitudeFeed, ErrorPlan, TruthFrame, format_summary, measure_estimation_error,
 };
-use upright_plugins::lipm_double::{LipmDouble, LipmParams, lipm_truth_frame};
 use upright_plugins::support_estimate::SupportConfig;
 use upright_plugins::zmp::{ZmpConfig, ZmpIndicator};
+use upright_test_support::lipm_double::{LipmDouble, LipmParams, lipm_truth_frame};
 
 const DT: f64 = 0.012;
 

@@ -27,7 +27,7 @@ use upright_core::{
     RawReadings, Robot, RobotError, RobotInfo, SoleGeometry, StepLimits,
 };
 
-use crate::support_polygon::{SupportPolygon, sole_part_below};
+use upright_plugins::support_polygon::{SupportPolygon, sole_part_below};
 
 /// Parameters of the double.
 #[derive(Clone, Debug, PartialEq)]
@@ -584,6 +584,6 @@ pub fn lipm_truth_frame(d: &LipmDouble) -> (Point3<f64>, f64) {
     let t = d.trunk_pose();
     (
         Point3::from(t.translation.vector),
-        crate::ground_frame::heading(&t),
+        upright_plugins::ground_frame::heading(&t),
     )
 }

@@ -30,8 +30,12 @@ pub struct StepPlacementConfig {
     /// the stop's step by itself (its signal `placement` stays 0).
     pub indicator: String,
     /// Gain on the capture point's deviation, `[sagittal, lateral]` (default
-    /// `[0.0, 2.0]`; the measurements behind it were not recorded: the probe is
-    /// `tools/src/bin/place_probe.rs`).
+    /// `[0.0, 2.0]`). A stop has no following step, so its last step is shifted past
+    /// the capture point's deviation (twice it) and the capture point ends inside
+    /// the support rather than at the new sole's outer edge: with the capture step and the dynamic crouch, on 288 front and sideways
+    /// pushes at three speeds, 85 falls at 2, 90 at 1, 95 at 0 (p = 0.021), the
+    /// sideways pushes making the difference (results/stop_lateral_gain/). The
+    /// probe it was first chosen with is `tools/src/bin/place_probe.rs`.
     pub gain: [f64; 2],
     /// Largest shift asked for per axis, m (default `[0.05, 0.1]`).
     pub max_shift: [f64; 2],

@@ -132,12 +132,10 @@ pub struct CaptureStepConfig {
     pub steady_s: f64,
     /// How far the gait speed `[x m/s, y m/s, θ rad/s]` may move from where a steady
     /// stretch began and still count as steady (default `[0.03, 0.03, 0.1]`). The
-    /// capture point leads the centre of mass by its velocity over ω, so a speed
-    /// change Δv moves its course by Δv/ω: 0.03 m/s is 4.9 mm on Jupp (ω ≈ 6.1 /s at
-    /// its 0.26 m CoM height), below half the 15 mm trigger. Without a tolerance,
-    /// the small, graded speed changes of `slow_down` (which acts from τ = 0.3,
-    /// reached in undisturbed backward walking on Jupp) kept the reflex from ever
-    /// learning at three of `falls_speeds.ron`'s four speeds (docs/experiments.md).
+    /// capture point leads the CoM by v/ω, so 0.03 m/s moves its course by 4.9 mm on
+    /// Jupp (ω ≈ 6.1 /s), a third of `trigger`; without a tolerance `slow_down`'s small
+    /// speed changes kept the reflex from learning at three of `falls_speeds.ron`'s four
+    /// speeds (docs/experiments.md).
     pub steady_tolerance: [f64; 3],
     /// After a capture step, learning waits this long, s (default 2.0), so the
     /// recovery is not learned as undisturbed walking.
@@ -151,79 +149,56 @@ pub struct CaptureStepConfig {
     /// against the 0.26 s swing).
     pub rate_ticks: usize,
     /// Follow the deviation during the swing, re-planning each tick until the gait's
-    /// re-plan limit (default true; false keeps the first plan of each step).
-    /// Measured on sideways pushes at command 0.5 (72 pushes): 14 falls
-    /// re-planning, 26 keeping the first plan, 36 without reaction
-    /// (examples/capture_step/README.md).
+    /// re-plan limit (default true; false keeps the first plan of each step): the
+    /// deviation a push leaves is still changing when the first plan is made
+    /// (measurements: examples/capture_step/README.md, "The variants").
     pub replan: bool,
     /// A step is planned only this close to its touchdown (at the gait's own
-    /// timing), s (default 0.12, about half of Jupp's 0.257 s swing). Right after a
-    /// push the deviation's rate is impulsive, and the ankles and the gait take
-    /// part of the push back within 0.1–0.2 s: planned at once, the steps
-    /// overshoot (measured on 72 sideways pushes at command 0.5: 33 falls
-    /// planning at once, 14 at 0.12 s, 36 without reaction;
-    /// examples/capture_step/README.md).
+    /// timing), s (default 0.12, about half of Jupp's 0.257 s swing): right after a
+    /// push the deviation's rate is the push's, and the ankles and the gait take part
+    /// of it back within 0.1–0.2 s, so steps planned at once overshoot (measurements:
+    /// examples/capture_step/README.md, "The variants").
     pub decide_before_s: f64,
     /// Which sagittal deviations the reflex steps for (default
     /// [`SagittalSteps::Forward`]: lateral ones and those towards the toes, as a push
-    /// from behind makes; with `sagittal_growth: Pendulum` it cuts the falls of
-    /// pushes from behind by 28–83% at each of five speeds, and on falls.ron's 6,480
-    /// pushes 325 that fell stand and 20 that stood fall). `Both` throws pushes from
-    /// the front, whose deviation the stop's placed last step takes; `Off` steps for
-    /// lateral deviations only.
-    /// Measurements: docs/experiments.md, "Forward capture steps".
+    /// from behind makes). `Both` throws pushes from the front, whose deviation the
+    /// stop's placed last step takes better; `Off` steps for lateral deviations only
+    /// (measurements: docs/experiments.md, "Forward capture steps").
     pub sagittal: SagittalSteps,
     /// How a sagittal deviation is carried to the touchdown (default
-    /// [`SagittalGrowth::Pendulum`]). The step is decided within 0.1 s of a push from
-    /// behind, while the push still acts and the body pitches on its stiff legs, so
-    /// the measured rate is the push's, not the pendulum's: carried with it, forward
-    /// steps overshot and threw small pushes that walking on caught (on 420 pushes
-    /// from behind at five speeds: 104 falls measured, 86 pendulum, 130 held, 184
-    /// lateral steps only; results/sagittal_growth/).
+    /// [`SagittalGrowth::Pendulum`]): a forward step is decided within 0.1 s of a push
+    /// from behind, while the push still acts, so the measured rate is the push's, not
+    /// the pendulum's, and steps carried with it overshot (measurements:
+    /// results/sagittal_growth/).
     pub sagittal_growth: SagittalGrowth,
-    /// A push towards the swinging leg rolls the body onto it, and its foot touches
-    /// down early, before the gait's own touchdown (on Jupp about 0.1 s early after a
-    /// sideways push of 0.4 N·s at command 0.5, the trunk rolled by 0.14 rad): such a
-    /// step is planned as soon as the push is found, not `decide_before_s` before the
-    /// gait's touchdown, which comes after the real one (default false: on the 144
-    /// sideways pushes of `scenarios/lateral.ron` it prevents the early falls of the
-    /// large pushes but makes the small ones fall, and falls as often in all;
-    /// examples/capture_step/README.md, "What still falls").
+    /// Plan a step towards the swinging leg as soon as the push is found, not
+    /// `decide_before_s` before the gait's touchdown (default false). Such a push rolls
+    /// the body onto the swinging foot, which lands about 0.1 s early on Jupp; planned
+    /// at once the large pushes stop falling early but the small ones fall, as many in
+    /// all (measurements: examples/capture_step/README.md, "What still falls").
     pub outward_at_once: bool,
-    /// While the capture point's deviation is beyond `trigger` and no capture step is
-    /// planned, ask for the next step at its undisturbed landing relative to the
-    /// standing sole: it brings the feet back to the gait's own width
-    /// after a capture step, and a stop (which begins only when no step is asked
-    /// for) waits until the robot is back on its course instead of freezing the gait
-    /// while the body still rocks from side to side (default false: no better on
-    /// `scenarios/lateral.ron`; examples/capture_step/README.md).
+    /// While the deviation is beyond `trigger` and no capture step is planned, ask for
+    /// the next step at its undisturbed landing, so that the feet come back to the
+    /// gait's own width and a stop waits until the robot is back on course (default
+    /// false: no better on `scenarios/lateral.ron`; examples/capture_step/README.md).
     pub walk_on: bool,
     /// Capture steps per disturbance (steps asked for with less than
-    /// `relearn_after_s` between them count as one disturbance; default 4). After a
-    /// large push the body rocks from side to side for several steps and this
-    /// bound ends the capture steps before the rocking ends; a larger one is
-    /// measured in examples/capture_step/README.md.
+    /// `relearn_after_s` between them count as one; default 4): after a large push the
+    /// body rocks from side to side for several steps, and stepping on for each swing
+    /// was no better (measurements: examples/capture_step/README.md).
     pub max_steps: u32,
     /// After walking starts or resumes after a stop, no step is planned for this
-    /// long, s (default 1.5: Jupp's gait ramps its stepping amplitude in over
-    /// `GaitParams::resume_ramp_s` = 1.5 s, and while it does the capture point's
-    /// course is not the learned one of steady walking, so its deviation is the
-    /// ramp's, not a push's; a robot whose gait ramps in longer needs more). Measured
-    /// on falls.ron's pushes: a stopped robot that walked on had capture steps asked
-    /// for by the ramp, and 93 of the pushes fell more than 3 s after the push
-    /// against 5 with the dynamic crouch alone; with it, 88 of falls.ron's 6,480
-    /// pushes that fell stand and none falls that stood
-    /// (examples/capture_step/README.md).
+    /// long, s (default 1.5, Jupp's `GaitParams::resume_ramp_s`): while the gait ramps
+    /// its stepping in, the capture point's deviation from steady walking is the
+    /// ramp's, not a push's; a robot whose gait ramps in longer needs more
+    /// (measurements: examples/capture_step/README.md).
     pub after_start_s: f64,
-    /// While re-planning (`replan`), follow the deviation back as well: when it
-    /// falls back within `trigger` during the swing, the step is re-planned towards
-    /// the undisturbed landing (the planner without its threshold) instead of
-    /// keeping the last, wider plan (default true). The gait keeps a placement it
-    /// was given until asked for another, so a step asked for on a deviation the
-    /// ankles then took back lands as wide as first planned. On all 6,480 of
-    /// falls.ron's pushes with `after_start_s`: 12 pushes that fell stand, 10 of
-    /// them arm pushes from behind, none falls that stood
-    /// (examples/capture_step/README.md).
+    /// While re-planning, follow the deviation back as well: when it falls back
+    /// within `trigger` during the swing, re-plan towards the undisturbed landing
+    /// instead of keeping the last, wider plan (default true): the gait keeps a
+    /// placement until asked for another, so a step asked for on a deviation the
+    /// ankles then took back would land as wide as first planned
+    /// (measurements: examples/capture_step/README.md).
     pub follow_back: bool,
 }
 

@@ -200,3 +200,39 @@ fn experiments_too_large_to_run_are_refused_with_the_figure() {
     );
     refused(&sweep, &["1.020e4 variants", "at most 10000"]);
 }
+
+/// An optional struct spelled `Some((…))` in a plugin's config, in a condition and in
+/// the scenario's own reflex list, is refused with the place and a hint naming the
+/// spellings RON takes; the spelling without `Some` passes.
+#[test]
+fn some_of_a_struct_in_a_plugin_config_gets_a_hint() {
+    let pushes = r#"(points: ["trunk_left"], impulses: List([0.3]), phases: [Double])"#;
+    let cond = |config: &str| {
+        format!(
+            r#"[(name: "stop", reflexes: [(id: "stop", type: "stop_walk", config: (indicator: "tilt", {config}))])]"#
+        )
+    };
+    refused(
+        &scenario(pushes, &cond("placement: Some((gain: (0.0, 1.0)))")),
+        &[
+            "s.ron:",
+            "stop_walk",
+            "Expected identifier",
+            "`Some(field: …)`",
+        ],
+    );
+    let (code, err) = check_text(&scenario(pushes, &cond("placement: (gain: (0.0, 1.0))")));
+    assert_eq!(code, 0, "{err}");
+    let single = scenario(pushes, &cond("")).replace(
+        r#"(id: "slow", type: "slow_down", config: (indicator: "tilt"))"#,
+        r#"(id: "stop", type: "stop_walk", config: (placement: Some((gain: (0.0, 1.0)))))"#,
+    );
+    assert!(
+        single.contains("Some((gain"),
+        "the scenario's reflex list was edited"
+    );
+    refused(
+        &single,
+        &["s.ron:6:", "Expected identifier", "without `Some`"],
+    );
+}

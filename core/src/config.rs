@@ -109,6 +109,49 @@ pub fn ron_options() -> ron::Options {
         .with_default_extension(Extensions::UNWRAP_VARIANT_NEWTYPES)
 }
 
+/// The message of a RON parse error `e` in `text`, with a hint where RON's own
+/// message does not say what to write. With the extensions of [`ron_options`], an
+/// optional struct spelled `Some((field: …))` fails with "Expected identifier"
+/// (`Some` is read as a newtype variant whose struct is written without its own
+/// parentheses); the hint names the two spellings that work.
+pub fn ron_error_message(text: &str, e: &ron::error::SpannedError) -> String {
+    let message = e.code.to_string();
+    if !matches!(e.code, ron::Error::ExpectedIdentifier) {
+        return message;
+    }
+    let Some(at) = byte_offset(text, e.span.start.line, e.span.start.col) else {
+        return message;
+    };
+    let before = text[..at].trim_end();
+    let inner_struct = text[at..].trim_start().starts_with('(');
+    let after_some = before
+        .strip_suffix('(')
+        .is_some_and(|b| b.trim_end().ends_with("Some"));
+    if inner_struct && after_some {
+        format!(
+            "{message}: an optional struct is written without `Some`, `(field: …)`, or \
+             as `Some(field: …)`, not `Some((field: …))`"
+        )
+    } else {
+        message
+    }
+}
+
+/// Byte offset in `text` of the 1-based `line` and `col` (in characters).
+fn byte_offset(text: &str, line: usize, col: usize) -> Option<usize> {
+    let start: usize = text
+        .split_inclusive('\n')
+        .take(line.checked_sub(1)?)
+        .map(str::len)
+        .sum();
+    let rest = text.get(start..)?;
+    let within = rest
+        .char_indices()
+        .nth(col.checked_sub(1)?)
+        .map_or(rest.len(), |(i, _)| i);
+    Some(start + within)
+}
+
 /// Parses a typed config from `src`: an empty text gives `C::default()`. The result
 /// is validated.
 ///
@@ -129,7 +172,7 @@ where
                     line: e.span.start.line,
                     col: e.span.start.col,
                 },
-                message: e.code.to_string(),
+                message: ron_error_message(&src.text, &e),
             })?
     };
     cfg.validate()?;
@@ -206,6 +249,52 @@ pub mod check {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// An optional struct spelled `Some((…))` gets a hint naming the spellings that
+    /// work, located where RON stops; other errors keep RON's message; both
+    /// spellings the hint names parse.
+    #[test]
+    fn some_of_a_struct_gets_a_hint() {
+        #[derive(Debug, Default, serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        struct Inner {
+            gain: [f64; 2],
+        }
+        #[derive(Debug, Default, serde::Deserialize)]
+        #[serde(deny_unknown_fields, default)]
+        struct Outer {
+            x: f64,
+            inner: Option<Inner>,
+        }
+        let parse = |t: &str| ron_options().from_str::<Outer>(t);
+        let text = "(x: 1.0,\n inner: Some( (gain: (0.0, 1.0))))";
+        let e = parse(text).expect_err("Some((…)) is refused");
+        let m = ron_error_message(text, &e);
+        assert!(m.starts_with("Expected identifier: "), "{m}");
+        assert!(m.contains("`Some(field: …)`"), "{m}");
+        for ok in [
+            "(inner: (gain: (0.0, 1.0)))",
+            "(inner: Some(gain: (0.0, 1.0)))",
+        ] {
+            let o = parse(ok).expect(ok);
+            assert_eq!(o.inner.map(|i| i.gain), Some([0.0, 1.0]), "{ok}");
+        }
+        let text = "(x: 1.0, y: 2.0)";
+        let e = parse(text).expect_err("unknown field");
+        assert_eq!(ron_error_message(text, &e), e.code.to_string());
+        let text = "(x: 1.0, inner: Some(1.0))";
+        let e = parse(text).expect_err("not a struct");
+        assert!(!ron_error_message(text, &e).contains("optional struct"));
+    }
+
+    #[test]
+    fn byte_offsets_of_lines_and_columns() {
+        let t = "ab\nçd\nef";
+        assert_eq!(byte_offset(t, 1, 1), Some(0));
+        assert_eq!(byte_offset(t, 2, 2), Some(5));
+        assert_eq!(byte_offset(t, 3, 3), Some(t.len()));
+        assert_eq!(byte_offset(t, 0, 1), None);
+    }
 
     #[derive(Debug, Default, PartialEq, serde::Deserialize)]
     #[serde(deny_unknown_fields, default)]

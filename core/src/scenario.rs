@@ -361,7 +361,7 @@ impl Scenario {
                     col: e.span.start.col,
                 },
                 String::new(),
-                e.code.to_string(),
+                crate::config::ron_error_message(text, &e),
             )
         })?;
 
@@ -637,7 +637,7 @@ pub fn plugin_spec(
                 col: e.span.start.col,
             }),
             context: format!("{section}: "),
-            message: e.code.to_string(),
+            message: crate::config::ron_error_message(entry.get_ron(), &e),
         })?;
     Ok(PluginSpec {
         id: p.id.unwrap_or_else(|| p.type_name.clone()),

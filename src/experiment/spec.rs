@@ -405,7 +405,7 @@ fn parse_part<'a, T: Deserialize<'a>>(
                 col: e.span.start.col,
             }),
             context: format!("{what}: "),
-            message: e.code.to_string(),
+            message: upright_core::config::ron_error_message(raw.get_ron(), &e),
         })
 }
 
@@ -428,7 +428,7 @@ impl ExperimentSpec {
                     line: e.span.start.line,
                     col: e.span.start.col,
                 }),
-                e.code.to_string(),
+                upright_core::config::ron_error_message(&src.text, &e),
             )
         })?;
         let mut conditions = Vec::new();

@@ -289,6 +289,22 @@ impl Validate for JuppDescription {
             });
         }
         for (i, p) in self.push_points.iter().enumerate() {
+            // Names are the keys a `Push` picks a point by: one given twice would
+            // leave the second unreachable.
+            if p.name.trim().is_empty() {
+                return Err(FieldError::new(
+                    format!("push_points[{i}].name"),
+                    &p.name,
+                    "must not be empty",
+                ));
+            }
+            if let Some(first) = self.push_points[..i].iter().position(|q| q.name == p.name) {
+                return Err(FieldError::new(
+                    format!("push_points[{i}].name"),
+                    &p.name,
+                    format!("given twice: already the name of push_points[{first}]"),
+                ));
+            }
             let d = Vector3::new(p.direction.0, p.direction.1, p.direction.2);
             let field = format!("push_points[{i}].direction");
             if !d.iter().all(|v| v.is_finite()) || d.norm() <= 1e-9 {
@@ -655,6 +671,29 @@ mod description_check_tests {
                 "{e}"
             );
         }
+    }
+
+    /// A push point's name is its key: given twice or empty, the description is
+    /// refused with the field.
+    #[test]
+    fn push_point_names_are_unique_and_not_empty() {
+        let mut d = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+        d.validate().expect("shipped description");
+        let mut again = d.push_points[2].clone();
+        again.point.0 += 0.01;
+        d.push_points.push(again);
+        let e = d.validate().expect_err("twice").to_string();
+        assert!(
+            e.contains("push_points[6].name") && e.contains("already the name of push_points[2]"),
+            "{e}"
+        );
+        d.push_points.pop();
+        d.push_points[0].name = " ".into();
+        let e = d.validate().expect_err("empty").to_string();
+        assert!(
+            e.contains("push_points[0].name") && e.contains("must not be empty"),
+            "{e}"
+        );
     }
 
     #[test]

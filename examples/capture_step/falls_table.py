@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The capture-step issue's figures on the full falls.ron: the trials of a new
 condition (examples/capture_step/falls_capture_step.ron) joined with the committed
-run's (results/falls/trials.csv.gz) on the same pushes (a trial's seed depends on its
+run's (results/falls_0.3.0/trials.csv.gz) on the same pushes (a trial's seed depends on its
 push only, checked here), and
 
 - the working point (where "no reaction" falls 10% of the time, linear between

@@ -2,7 +2,6 @@
 
 use std::ops::Range;
 use std::path::Path;
-use std::sync::Arc;
 
 use crate::command::{GaitTarget, MotionCommand};
 use crate::error::PluginError;
@@ -11,7 +10,7 @@ use crate::observation::Observation;
 use crate::plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
 use crate::readings::RawReadings;
 use crate::reflex_output::ReflexOutput;
-use crate::robot::{BodyPass, Kinematics, RobotInfo};
+use crate::robot::{BodyPass, EveryPass, RobotInfo};
 use crate::signals::SignalLayout;
 use crate::tick_shared::TickShared;
 
@@ -58,9 +57,8 @@ pub struct Pipeline {
     scratch: Vec<f64>,
     reflex_outputs: Vec<ReflexOutput>,
     command: MotionCommand,
-    /// The robot's kinematics when some plugin reads [`Observation::body`].
-    body_kinematics: Option<Arc<dyn Kinematics>>,
-    /// This run's evaluator of them, if the robot has one ([`Kinematics::body_pass`]).
+    /// This run's evaluator of the robot's kinematics ([`crate::Kinematics::body_pass`], else
+    /// [`EveryPass`]) when some plugin reads [`Observation::body`].
     body_pass: Option<Box<dyn BodyPass>>,
 }
 
@@ -141,12 +139,10 @@ impl Pipeline {
             reflexes,
             layout,
             command: MotionCommand::default(),
-            body_kinematics: robot.kinematics.clone().filter(|_| wants_body),
-            body_pass: robot
-                .kinematics
-                .as_ref()
-                .filter(|_| wants_body)
-                .and_then(|k| k.body_pass()),
+            body_pass: robot.kinematics.as_ref().filter(|_| wants_body).map(|k| {
+                k.body_pass()
+                    .unwrap_or_else(|| Box::new(EveryPass(k.clone())))
+            }),
         };
         let layout = pipeline.layout.clone();
         macro_rules! init_all {
@@ -243,12 +239,10 @@ impl Pipeline {
         obs.t = raw.t;
         obs.raw.clone_from(raw);
         obs.shared.next_generation();
-        let q = &raw.joint_positions;
-        obs.body = match (&mut self.body_pass, &self.body_kinematics) {
-            (Some(pass), _) => Some(pass.body(q)),
-            (None, Some(k)) => Some(k.body_in_trunk(q)),
-            (None, None) => None,
-        };
+        obs.body = self
+            .body_pass
+            .as_mut()
+            .map(|pass| pass.body(&raw.joint_positions));
         obs.attitude = None;
         obs.last_command = self.command;
         write_builtin(&mut obs.signals, raw, &self.command);

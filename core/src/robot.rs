@@ -35,9 +35,20 @@ pub trait Kinematics: Send + Sync + Debug {
     /// A run's own evaluator of [`Kinematics::body_in_trunk`], which may keep what it
     /// needs from one tick to the next (e.g. the link poses whose joint angles did
     /// not change); `None` (the default) if the robot has none, and the
-    /// [`crate::Pipeline`] calls `body_in_trunk` every tick.
+    /// [`crate::Pipeline`] evaluates with [`EveryPass`] instead.
     fn body_pass(&self) -> Option<Box<dyn BodyPass>> {
         None
+    }
+}
+
+/// The [`BodyPass`] of a robot without its own: [`Kinematics::body_in_trunk`] at
+/// every call, nothing kept.
+#[derive(Clone, Debug)]
+pub struct EveryPass(pub Arc<dyn Kinematics>);
+
+impl BodyPass for EveryPass {
+    fn body(&mut self, q: &[f64]) -> BodyKinematics {
+        self.0.body_in_trunk(q)
     }
 }
 

@@ -81,26 +81,23 @@ impl TickShared {
         };
         let kind = TypeId::of::<(K, V)>();
         let generation = self.generation;
-        let fresh = slots.iter().position(|s| {
-            s.kind == kind
-                && s.generation == generation
-                && s.value
-                    .downcast_ref::<(K, V)>()
-                    .is_some_and(|(k, _)| k == key)
-        });
-        if let Some(i) = fresh {
-            let (_, v) = slots[i]
-                .value
-                .downcast_ref::<(K, V)>()
-                .expect("kind checked");
-            return f(v);
+        // One scan: this generation's value for `key`, else a stale slot of the kind
+        // to overwrite (no allocation), else a new slot.
+        let mut stale = None;
+        for (i, s) in slots.iter().enumerate() {
+            if s.kind != kind {
+                continue;
+            }
+            if s.generation != generation {
+                stale = stale.or(Some(i));
+            } else if let Some((k, v)) = s.value.downcast_ref::<(K, V)>()
+                && k == key
+            {
+                return f(v);
+            }
         }
         let value = (key.clone(), compute());
-        // Reuse a stale slot of the same kind (no allocation), else add one.
-        let i = match slots
-            .iter()
-            .position(|s| s.kind == kind && s.generation != generation)
-        {
+        let i = match stale {
             Some(i) => {
                 *slots[i]
                     .value

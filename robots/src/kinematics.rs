@@ -419,7 +419,6 @@ impl Kinematics for JuppKinematics {
         Some(Box::new(JuppBodyPass {
             kinematics: self.clone(),
             memo: PassMemo::EMPTY,
-            passes: 0,
         }))
     }
 }
@@ -429,16 +428,14 @@ impl Kinematics for JuppKinematics {
 #[derive(Clone, Debug)]
 pub struct JuppBodyPass {
     kinematics: JuppKinematics,
+    /// The last pass, always of `kinematics`' tree (empty before the first, which
+    /// [`CompiledTree::update`] then makes in full).
     memo: PassMemo,
-    /// Passes made so far (the first one recomputes every link).
-    passes: u64,
 }
 
 impl BodyPass for JuppBodyPass {
     fn body(&mut self, q: &[f64]) -> upright_core::BodyKinematics {
-        let reuse = self.passes > 0;
-        self.passes += 1;
-        self.kinematics.compiled.update(q, &mut self.memo, reuse);
+        self.kinematics.compiled.update(q, &mut self.memo, true);
         self.kinematics.body_of(&self.memo)
     }
 }

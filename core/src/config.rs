@@ -189,6 +189,19 @@ pub fn to_ron<C: Serialize>(cfg: &C) -> String {
 pub mod check {
     use crate::error::FieldError;
 
+    /// The first item whose `key` repeats an earlier item's, as `(its index, the
+    /// earlier one's)`; `None` if every key is unique. For lists whose items are
+    /// looked up by a key (names, factor levels): the caller words the error.
+    pub fn first_repeat<'a, T, K: PartialEq>(
+        items: &'a [T],
+        key: impl Fn(&'a T) -> K,
+    ) -> Option<(usize, usize)> {
+        items.iter().enumerate().find_map(|(i, x)| {
+            let k = key(x);
+            items[..i].iter().position(|y| key(y) == k).map(|j| (i, j))
+        })
+    }
+
     /// `value` must be finite and > 0.
     ///
     /// # Errors
@@ -285,6 +298,17 @@ mod tests {
         let text = "(x: 1.0, inner: Some(1.0))";
         let e = parse(text).expect_err("not a struct");
         assert!(!ron_error_message(text, &e).contains("optional struct"));
+    }
+
+    #[test]
+    fn first_repeat_finds_the_first_key_given_twice() {
+        assert_eq!(check::first_repeat(&[1, 2, 3], |x| *x), None);
+        assert_eq!(check::first_repeat(&[1, 2, 1, 2], |x| *x), Some((2, 0)));
+        assert_eq!(
+            check::first_repeat(&["a", "B", "b"], |x| x.to_lowercase()),
+            Some((2, 1))
+        );
+        assert_eq!(check::first_repeat(&[0u8; 0], |x| *x), None);
     }
 
     #[test]

@@ -288,9 +288,10 @@ impl Validate for JuppDescription {
                 ),
             });
         }
+        // Names are the keys a `Push` picks a point by: one given twice would leave
+        // the second unreachable.
+        let repeat = check::first_repeat(&self.push_points, |p| &p.name);
         for (i, p) in self.push_points.iter().enumerate() {
-            // Names are the keys a `Push` picks a point by: one given twice would
-            // leave the second unreachable.
             if p.name.trim().is_empty() {
                 return Err(FieldError::new(
                     format!("push_points[{i}].name"),
@@ -298,7 +299,7 @@ impl Validate for JuppDescription {
                     "must not be empty",
                 ));
             }
-            if let Some(first) = self.push_points[..i].iter().position(|q| q.name == p.name) {
+            if let Some((_, first)) = repeat.filter(|&(r, _)| r == i) {
                 return Err(FieldError::new(
                     format!("push_points[{i}].name"),
                     &p.name,

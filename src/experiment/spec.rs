@@ -682,18 +682,16 @@ impl ExperimentSpec {
 /// the results, so the trials of both would merge into one row (and, with the same
 /// push seeds, count the same pushes twice).
 fn unique<T: PartialEq + std::fmt::Debug>(field: &str, items: &[T]) -> Result<(), FieldError> {
-    for (i, x) in items.iter().enumerate() {
-        if let Some(j) = items[..i].iter().position(|y| y == x) {
-            return Err(FieldError::new(
-                format!("{field}[{i}]"),
-                x,
-                format!(
-                    "{field}[{j}] has this value too; give each level once (the results of the two would merge)"
-                ),
-            ));
-        }
+    match check::first_repeat(items, |x| x) {
+        Some((i, j)) => Err(FieldError::new(
+            format!("{field}[{i}]"),
+            &items[i],
+            format!(
+                "{field}[{j}] has this value too; give each level once (the results of the two would merge)"
+            ),
+        )),
+        None => Ok(()),
     }
-    Ok(())
 }
 
 impl Validate for ExperimentSpec {
@@ -792,14 +790,12 @@ impl Validate for ExperimentSpec {
             check::positive("held_end", s)?;
         }
         // Condition names key the result rows: two of one name would merge.
-        for (i, c) in self.conditions.iter().enumerate() {
-            if let Some(j) = self.conditions[..i].iter().position(|d| d.name == c.name) {
-                return Err(FieldError::new(
-                    format!("conditions[{i}].name"),
-                    &c.name,
-                    format!("conditions[{j}] has this name too; condition names must be unique"),
-                ));
-            }
+        if let Some((i, j)) = check::first_repeat(&self.conditions, |c| &c.name) {
+            return Err(FieldError::new(
+                format!("conditions[{i}].name"),
+                &self.conditions[i].name,
+                format!("conditions[{j}] has this name too; condition names must be unique"),
+            ));
         }
         if let Some(b) = &self.baseline
             && !self.conditions.iter().any(|c| &c.name == b)

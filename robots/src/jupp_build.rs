@@ -37,45 +37,158 @@ fn urdf_err(urdf_file: &str, m: String) -> RobotBuildError {
     }
 }
 
-/// The readings-order index of each joint by its role.
-pub(crate) struct JointIndices {
+/// How each joint is driven: the readings-order index of each leg joint, of each
+/// arm joint the robot has with the sense of its URDF axis, of the trunk joint if
+/// any, and the joints that hold their rest angle.
+#[derive(Clone, Debug)]
+pub(crate) struct JointMap {
     /// Leg joints `[left, right][hip yaw, hip roll, hip pitch, knee, ankle pitch,
     /// ankle roll]`.
     pub(crate) leg: [[usize; 6]; 2],
-    /// Arm joints `[left, right][shoulder pitch, shoulder roll, elbow]`.
-    pub(crate) arm: [[usize; 3]; 2],
-    /// The trunk pitch joint.
-    pub(crate) trunk: usize,
+    /// Arm joints `[left, right][shoulder pitch, shoulder roll, elbow]`, where the
+    /// robot has them.
+    pub(crate) arm: [[Option<Drive>; 3]; 2],
+    /// The trunk joint, if the robot has one.
+    pub(crate) trunk: Option<Drive>,
+    /// Joints that hold their rest angle: index and angle, rad.
+    pub(crate) hold: Vec<(usize, f64)>,
 }
 
-/// The readings-order index of each leg, arm and trunk joint of `desc`.
-pub(crate) fn joint_indices(desc: &JuppDescription) -> Result<JointIndices, RobotBuildError> {
-    let idx = |role: JointRole| {
-        desc.joint_index(role).ok_or_else(|| {
-            RobotBuildError::field(
-                desc.source_name(),
-                "joints",
-                format!("no joint with role {role:?}"),
-            )
+/// One joint the gait's angle drives: `goal = ±angle + rest`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Drive {
+    /// Readings-order index.
+    pub(crate) index: usize,
+    /// Whether the URDF axis points against the gait's (−x or −y), so the angle is
+    /// negated.
+    pub(crate) flip: bool,
+    /// [`crate::jupp_description::JointSpec::rest`], rad.
+    pub(crate) rest: f64,
+}
+
+impl Drive {
+    /// The goal for the gait's angle `a`, rad (exactly `a` for an unflipped joint
+    /// without rest angle).
+    fn goal(&self, a: f64) -> f64 {
+        let a = if self.flip { -a } else { a };
+        if self.rest != 0.0 { a + self.rest } else { a }
+    }
+}
+
+/// The gait's axis of each arm joint in the trunk frame at the zero pose.
+const ARM_AXES: [Vector3<f64>; 3] = [
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(1.0, 0.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+];
+
+impl JointMap {
+    /// The joints of `desc` by role, with the sense of each arm and trunk joint
+    /// read from `tree` (the URDF `file`).
+    ///
+    /// # Errors
+    /// A missing leg role, or an arm or trunk joint whose axis, at the zero pose,
+    /// is not along the gait's (naming the joint and the file).
+    pub(crate) fn new(
+        desc: &JuppDescription,
+        tree: &KinematicTree,
+        file: &str,
+    ) -> Result<Self, RobotBuildError> {
+        let idx = |role: JointRole| {
+            desc.joint_index(role).ok_or_else(|| {
+                RobotBuildError::field(
+                    desc.source_name(),
+                    "joints",
+                    format!("no joint with role {role:?}"),
+                )
+            })
+        };
+        let mut zero = Vec::new();
+        tree.link_poses(&vec![0.0; desc.joints.len()], &mut zero);
+        let drive =
+            |role: JointRole, axis: Vector3<f64>| -> Result<Option<Drive>, RobotBuildError> {
+                let Some(index) = desc.joint_index(role) else {
+                    return Ok(None);
+                };
+                let link = tree.links.iter().position(|l| l.joint == Some(index));
+                let Some(link) = link else {
+                    return Err(urdf_err(
+                        file,
+                        format!("joint `{}` not in the tree", desc.joints[index].name),
+                    ));
+                };
+                let a = zero[link].rotation * tree.links[link].axis.into_inner();
+                let dot = a.dot(&axis);
+                if (dot.abs() - 1.0).abs() > 1e-6 {
+                    return Err(urdf_err(
+                        file,
+                        format!(
+                            "joint `{}` (role {role:?}) turns about ({:.3}, {:.3}, {:.3}) in the \
+                         trunk frame at the zero pose; the gait moves it about ({}, {}, {}) \
+                         or the opposite: give it role Hold if the gait should not move it",
+                            desc.joints[index].name, a.x, a.y, a.z, axis.x, axis.y, axis.z
+                        ),
+                    ));
+                }
+                Ok(Some(Drive {
+                    index,
+                    flip: dot < 0.0,
+                    rest: desc.joints[index].rest,
+                }))
+            };
+        let mut leg = [[0; 6]; 2];
+        let mut arm = [[None; 3]; 2];
+        for k in 0..6 {
+            leg[0][k] = idx(JointRole::LeftLeg(LegJoint::ALL[k]))?;
+            leg[1][k] = idx(JointRole::RightLeg(LegJoint::ALL[k]))?;
+        }
+        for k in 0..3 {
+            arm[0][k] = drive(JointRole::LeftArm(ArmJoint::ALL[k]), ARM_AXES[k])?;
+            arm[1][k] = drive(JointRole::RightArm(ArmJoint::ALL[k]), ARM_AXES[k])?;
+        }
+        let trunk = drive(JointRole::TrunkPitch, Vector3::y())?;
+        let hold = desc
+            .joints
+            .iter()
+            .enumerate()
+            .filter(|(_, j)| j.role == JointRole::Hold)
+            .map(|(i, j)| (i, j.rest))
+            .collect();
+        Ok(Self {
+            leg,
+            arm,
+            trunk,
+            hold,
         })
-    };
-    let (lj, aj) = (LegJoint::ALL, ArmJoint::ALL);
-    let mut leg_idx = [[0; 6]; 2];
-    let mut arm_idx = [[0; 3]; 2];
-    for k in 0..6 {
-        leg_idx[0][k] = idx(JointRole::LeftLeg(lj[k]))?;
-        leg_idx[1][k] = idx(JointRole::RightLeg(lj[k]))?;
     }
-    for k in 0..3 {
-        arm_idx[0][k] = idx(JointRole::LeftArm(aj[k]))?;
-        arm_idx[1][k] = idx(JointRole::RightArm(aj[k]))?;
+
+    /// Writes the joint goals (readings order) of the gait posture `out` to `goals`.
+    pub(crate) fn write_goals(&self, legs: &LegKinematics, out: &GaitOutput, goals: &mut [f64]) {
+        // Without a trunk joint the pelvis is the trunk: the gait's trunk angle is
+        // not the legs' to make up.
+        let trunk = if self.trunk.is_some() {
+            out.trunk_joint
+        } else {
+            0.0
+        };
+        for side in 0..2 {
+            let q = legs.leg_joints(side, &out.legs[side], out.lean, trunk);
+            for k in 0..6 {
+                goals[self.leg[side][k]] = q[k];
+            }
+            for k in 0..3 {
+                if let Some(d) = self.arm[side][k] {
+                    goals[d.index] = d.goal(out.arms[side][k]);
+                }
+            }
+        }
+        if let Some(d) = self.trunk {
+            goals[d.index] = d.goal(out.trunk_joint);
+        }
+        for &(i, rest) in &self.hold {
+            goals[i] = rest;
+        }
     }
-    let trunk_idx = idx(JointRole::TrunkPitch)?;
-    Ok(JointIndices {
-        leg: leg_idx,
-        arm: arm_idx,
-        trunk: trunk_idx,
-    })
 }
 
 /// The leg geometry the gait places targeted steps with: hip–ankle length and the hip
@@ -85,31 +198,6 @@ pub(crate) fn step_geometry(legs: &LegKinematics) -> StepGeometry {
         leg_length: 0.5 * (legs.legs[0].length() + legs.legs[1].length()),
         hip_y: [legs.legs[0].hip.y, legs.legs[1].hip.y],
     }
-}
-
-/// The `n` joint goals (readings order) of the gait posture `out`, before the
-/// robot's `Shared` exists.
-pub(crate) fn standing_goals(
-    legs: &LegKinematics,
-    out: &GaitOutput,
-    leg_idx: &[[usize; 6]; 2],
-    arm_idx: &[[usize; 3]; 2],
-    trunk_idx: usize,
-    n: usize,
-) -> Vec<f64> {
-    // The same as `posture_goals`, without a `Shared`.
-    let mut goals = vec![0.0; n];
-    for side in 0..2 {
-        let q = legs.leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
-        for k in 0..6 {
-            goals[leg_idx[side][k]] = q[k];
-        }
-        for k in 0..3 {
-            goals[arm_idx[side][k]] = out.arms[side][k];
-        }
-    }
-    goals[trunk_idx] = out.trunk_joint;
-    goals
 }
 
 /// The trunk height that puts the soles on the ground (the lowest sole corner
@@ -122,8 +210,8 @@ pub(crate) fn stand_height(
 ) -> f64 {
     let (sl, sw) = desc.sole_size;
     let mut min_z = f64::INFINITY;
-    for f in tree.feet {
-        let sole = poses[f] * tree.sole_offset;
+    for (f, offset) in tree.feet.iter().zip(&tree.sole_offset) {
+        let sole = poses[*f] * offset;
         for (x, y) in [
             (sl / 2.0, sw / 2.0),
             (-sl / 2.0, sw / 2.0),
@@ -262,7 +350,7 @@ pub(crate) fn collider_parts(
 ) -> (Vec<(ColliderHandle, Part)>, [Vec<ColliderHandle>; 2]) {
     let mut parts = Vec::new();
     let mut leg_colliders: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
-    for (i, l) in tree.links.iter().enumerate() {
+    for i in 0..tree.links.len() {
         // The legs' colliders, for measuring how close the legs come to each
         // other (the robot does not simulate leg-to-leg contact: see
         // `legs_distance`).
@@ -271,13 +359,11 @@ pub(crate) fn collider_parts(
         {
             leg_colliders[side].extend(rb.colliders().iter().copied());
         }
+        // The legs' links touch the ground in a stumble; the trunk, pelvis, arms and
+        // head touching it is a fall.
         let kind = if tree.feet.contains(&i) {
             Part::Sole
-        } else if i == 0
-            || l.name.contains("pelvis")
-            || l.name.contains("arm")
-            || l.name.contains("shoulder")
-        {
+        } else if leg_side(tree, i).is_none() {
             Part::Fall
         } else {
             Part::Limb
@@ -457,6 +543,7 @@ pub(crate) fn push_points(
 /// The robot's [`RobotInfo`], with the standing centre-of-mass height from the link
 /// poses `poses`, the trunk at `stand_height` rotated by `trunk_rot`.
 pub(crate) fn robot_info(
+    name: &str,
     desc: &JuppDescription,
     opts: &JuppOptions,
     tree: &KinematicTree,
@@ -471,7 +558,7 @@ pub(crate) fn robot_info(
         stand_height + (trunk_rot * c).z
     };
     RobotInfo {
-        name: "jupp".into(),
+        name: name.into(),
         model_key: desc.model_key.clone(),
         joint_names: desc.joints.iter().map(|j| j.name.clone()).collect(),
         push_points: desc.push_points.iter().map(|p| p.name.clone()).collect(),
@@ -523,12 +610,65 @@ mod tests {
 
     #[test]
     fn a_missing_joint_role_names_the_description_file() {
-        let mut desc = JuppDescription::parse(JUPP_RON, "my.ron").expect("ron");
-        desc.joints.retain(|j| j.role != JointRole::TrunkPitch);
-        let e = joint_indices(&desc).err().expect("no trunk joint");
+        let desc = JuppDescription::parse(JUPP_RON, "my.ron").expect("ron");
+        let urdf = crate::jupp_description::parse_urdf(JUPP_URDF, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
+        let mut desc = desc;
+        desc.joints
+            .retain(|j| j.role != JointRole::RightLeg(LegJoint::Knee));
+        let e = JointMap::new(&desc, &tree, "x.urdf")
+            .err()
+            .expect("no knee");
         assert_eq!(
             e.to_string(),
-            "my.ron: field `joints`: no joint with role TrunkPitch"
+            "my.ron: field `joints`: no joint with role RightLeg(Knee)"
+        );
+    }
+
+    #[test]
+    fn the_shipped_arms_and_trunk_turn_the_gaits_way_and_an_arm_about_z_is_refused() {
+        let desc = JuppDescription::parse(JUPP_RON, "my.ron").expect("ron");
+        let urdf = crate::jupp_description::parse_urdf(JUPP_URDF, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
+        let map = JointMap::new(&desc, &tree, "x.urdf").expect("map");
+        for d in map.arm.iter().flatten().chain([&map.trunk]) {
+            let d = d.expect("Jupp has every arm joint and a trunk joint");
+            assert!(!d.flip && d.rest == 0.0);
+            assert_eq!(d.goal(-0.0_f64).to_bits(), (-0.0_f64).to_bits());
+        }
+        assert!(map.hold.is_empty());
+        let turned = JUPP_URDF.replacen(r#"<axis xyz="0 1 0"/>"#, r#"<axis xyz="0 -1 0"/>"#, 1);
+        let urdf = crate::jupp_description::parse_urdf(&turned, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
+        let map = JointMap::new(&desc, &tree, "x.urdf").expect("flipped trunk");
+        assert!(map.trunk.expect("trunk").flip);
+        assert_eq!(map.trunk.expect("trunk").goal(0.25), -0.25);
+        let elbow = desc
+            .joints
+            .iter()
+            .position(|j| j.role == JointRole::LeftArm(ArmJoint::Elbow))
+            .expect("elbow");
+        let name = &desc.joints[elbow].name;
+        let at = JUPP_URDF
+            .find(&format!("<joint name=\"{name}\""))
+            .expect("elbow joint");
+        let axis = at + JUPP_URDF[at..].find("<axis").expect("axis");
+        let end = axis + JUPP_URDF[axis..].find("/>").expect("end") + 2;
+        let sideways = format!(
+            "{}<axis xyz=\"0 0 1\"/>{}",
+            &JUPP_URDF[..axis],
+            &JUPP_URDF[end..]
+        );
+        let urdf = crate::jupp_description::parse_urdf(&sideways, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
+        let e = JointMap::new(&desc, &tree, "x.urdf")
+            .err()
+            .expect("elbow about z");
+        assert!(
+            e.to_string().contains(&format!(
+                "joint `{name}` (role LeftArm(Elbow)) turns about (0.000, 0.000, 1.000)"
+            )),
+            "{e}"
         );
     }
 }

@@ -19,6 +19,10 @@ use crate::servo::ServoSpec;
 pub const JUPP_URDF: &str = include_str!("../data/jupp.urdf");
 /// The default RON description, embedded.
 pub const JUPP_RON: &str = include_str!("../data/jupp.ron");
+/// The OP3's URDF, embedded.
+pub const OP3_URDF: &str = include_str!("../data/op3.urdf");
+/// The OP3's RON description, embedded.
+pub const OP3_RON: &str = include_str!("../data/op3.ron");
 
 /// One of the six leg joints, in kinematic order from the hip.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
@@ -92,6 +96,17 @@ pub enum JointRole {
     RightArm(ArmJoint),
     /// The trunk joint (pitch between trunk and pelvis; positive bends the trunk forward).
     TrunkPitch,
+    /// A joint the gait does not move (a head pan or tilt, a wrist, an elbow that
+    /// bends sideways): it holds its [`JointSpec::rest`] angle. Any number of joints
+    /// may have it.
+    Hold,
+}
+
+impl JointRole {
+    /// Whether the role belongs to one joint only (every role but [`Self::Hold`]).
+    pub fn is_unique(self) -> bool {
+        self != Self::Hold
+    }
 }
 
 /// A joint of the description.
@@ -102,6 +117,12 @@ pub struct JointSpec {
     pub name: String,
     /// Role for the gait engine.
     pub role: JointRole,
+    /// Angle added to what the gait asks of an arm, trunk or held joint, rad, in the
+    /// URDF joint's own sense (default 0): a robot whose zero pose has the arms
+    /// stretched out sideways gives its shoulder roll the angle that brings them
+    /// down. Refused for leg joints, whose angles the leg IK sets. In [−π, π].
+    #[serde(default)]
+    pub rest: f64,
 }
 
 /// A named point where a push may act.
@@ -133,7 +154,8 @@ pub struct JuppDescription {
     pub trunk_link: String,
     /// Left and right foot links; the first collision shape of each is the sole.
     pub feet: (String, String),
-    /// Sole frame origin (centre of the sole's bottom face) in the foot link frame, m.
+    /// Sole frame origin (centre of the sole's bottom face) in the left foot link
+    /// frame, m; the right foot's is mirrored (y negated).
     pub sole_offset: (f64, f64, f64),
     /// Sole length (x) and width (y), m.
     pub sole_size: (f64, f64),
@@ -146,7 +168,7 @@ pub struct JuppDescription {
     pub joint_damping: f64,
     /// Servo of every leg joint and of the trunk joint.
     pub leg_servo: ServoSpec,
-    /// Servo of every arm joint.
+    /// Servo of every arm joint and every held joint ([`JointRole::Hold`]).
     pub arm_servo: ServoSpec,
     /// IMU position in the trunk link frame, m.
     pub imu_position: (f64, f64, f64),
@@ -168,11 +190,11 @@ pub struct JuppDescription {
 }
 
 impl JuppDescription {
-    /// The servo of a joint with this role: [`Self::arm_servo`] for the arm joints,
-    /// [`Self::leg_servo`] for the others.
+    /// The servo of a joint with this role: [`Self::arm_servo`] for the arm and held
+    /// joints, [`Self::leg_servo`] for the legs and the trunk joint.
     pub fn servo(&self, role: JointRole) -> ServoSpec {
         match role {
-            JointRole::LeftArm(_) | JointRole::RightArm(_) => self.arm_servo,
+            JointRole::LeftArm(_) | JointRole::RightArm(_) | JointRole::Hold => self.arm_servo,
             _ => self.leg_servo,
         }
     }
@@ -237,15 +259,12 @@ impl JuppDescription {
     }
 }
 
-/// Every joint role, 19: six per leg, three per arm and the trunk.
-fn all_roles() -> impl Iterator<Item = JointRole> {
-    let legs = LegJoint::ALL
+/// The roles every description must give, 12: six per leg (the gait's leg IK
+/// needs them all; arm joints and the trunk joint are optional).
+fn required_roles() -> impl Iterator<Item = JointRole> {
+    LegJoint::ALL
         .into_iter()
-        .flat_map(|j| [JointRole::LeftLeg(j), JointRole::RightLeg(j)]);
-    let arms = ArmJoint::ALL
-        .into_iter()
-        .flat_map(|j| [JointRole::LeftArm(j), JointRole::RightArm(j)]);
-    legs.chain(arms).chain([JointRole::TrunkPitch])
+        .flat_map(|j| [JointRole::LeftLeg(j), JointRole::RightLeg(j)])
 }
 
 impl Validate for JuppDescription {
@@ -265,6 +284,24 @@ impl Validate for JuppDescription {
             .map_err(|e| e.within("arm_servo"))?;
         let mut seen = std::collections::HashMap::new();
         for (i, j) in self.joints.iter().enumerate() {
+            let leg = matches!(j.role, JointRole::LeftLeg(_) | JointRole::RightLeg(_));
+            if leg && j.rest != 0.0 {
+                return Err(FieldError::new(
+                    format!("joints[{i}].rest"),
+                    j.rest,
+                    "a leg joint's angle is the leg IK's; give the rest angle only to \
+                     arm, trunk and held joints",
+                ));
+            }
+            check::in_range(
+                &format!("joints[{i}].rest"),
+                j.rest,
+                -std::f64::consts::PI,
+                std::f64::consts::PI,
+            )?;
+            if !j.role.is_unique() {
+                continue;
+            }
             if let Some(first) = seen.insert(j.role, i) {
                 return Err(FieldError::new(
                     format!("joints[{i}].role"),
@@ -273,17 +310,16 @@ impl Validate for JuppDescription {
                 ));
             }
         }
-        let missing: Vec<String> = all_roles()
+        let missing: Vec<String> = required_roles()
             .filter(|r| !seen.contains_key(r))
             .map(|r| format!("{r:?}"))
             .collect();
         if !missing.is_empty() {
-            let need = all_roles().count();
             return Err(FieldError {
                 field: "joints".into(),
                 value: format!("{} roles", seen.len()),
                 reason: format!(
-                    "needs all {need} roles (6 per leg, 3 per arm, trunk); missing: {}",
+                    "needs the six joints of each leg (the gait's leg IK); missing: {}",
                     missing.join(", ")
                 ),
             });
@@ -708,12 +744,51 @@ mod description_check_tests {
         );
         let mut d = shipped();
         d.joints
-            .retain(|j| j.role != JointRole::LeftArm(ArmJoint::Elbow));
+            .retain(|j| j.role != JointRole::LeftLeg(LegJoint::AnkleRoll));
         let e = d.validate().expect_err("missing");
         assert_eq!(e.field, "joints");
         assert_eq!(e.value, "18 roles");
-        assert!(e.reason.ends_with("missing: LeftArm(Elbow)"), "{e}");
-        assert_eq!(all_roles().count(), 19);
+        assert!(e.reason.ends_with("missing: LeftLeg(AnkleRoll)"), "{e}");
+        assert_eq!(required_roles().count(), 12);
+    }
+
+    #[test]
+    fn arms_and_trunk_are_optional_and_held_joints_may_repeat() {
+        let mut d = shipped();
+        d.joints.retain(|j| {
+            !matches!(
+                j.role,
+                JointRole::LeftArm(_) | JointRole::RightArm(_) | JointRole::TrunkPitch
+            )
+        });
+        for name in ["head_pan", "head_tilt"] {
+            d.joints.push(JointSpec {
+                name: name.into(),
+                role: JointRole::Hold,
+                rest: 0.1,
+            });
+        }
+        d.validate().expect("legs and two held joints");
+    }
+
+    #[test]
+    fn a_rest_angle_is_refused_for_a_leg_joint_and_out_of_range() {
+        let mut d = shipped();
+        d.joints[3].rest = 0.2;
+        let e = d.validate().expect_err("leg rest").to_string();
+        assert!(
+            e.starts_with("field `joints[3].rest` = 0.2: a leg joint's"),
+            "{e}"
+        );
+        let mut d = shipped();
+        let arm = d
+            .joints
+            .iter()
+            .position(|j| j.role == JointRole::LeftArm(ArmJoint::ShoulderRoll))
+            .expect("arm");
+        d.joints[arm].rest = 4.0;
+        let e = d.validate().expect_err("range").to_string();
+        assert!(e.contains(&format!("joints[{arm}].rest")), "{e}");
     }
 
     #[test]

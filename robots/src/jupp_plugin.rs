@@ -9,7 +9,7 @@ use upright_core::{
 };
 
 use crate::gait_engine::GaitParams;
-use crate::jupp_description::{JUPP_RON, JUPP_URDF, JuppDescription};
+use crate::jupp_description::{JUPP_RON, JUPP_URDF, JuppDescription, OP3_RON, OP3_URDF};
 use crate::jupp_robot::{JuppOptions, JuppRobot};
 
 /// Config of the `jupp` robot.
@@ -97,19 +97,54 @@ fn fnv(text: &str) -> u64 {
     h
 }
 
+/// A shipped robot: the description and URDF a robot type builds from when the
+/// config names no files of its own.
+#[derive(Clone, Copy, Debug)]
+pub struct Preset {
+    /// The RON description's text and the name errors give it.
+    pub ron: (&'static str, &'static str),
+    /// The URDF's text and the name errors give it.
+    pub urdf: (&'static str, &'static str),
+}
+
+/// Jupp: `robots/data/jupp.ron` and `jupp.urdf`.
+pub const JUPP: Preset = Preset {
+    ron: (JUPP_RON, "<embedded jupp.ron>"),
+    urdf: (JUPP_URDF, "<embedded jupp.urdf>"),
+};
+
+/// The ROBOTIS OP3: `robots/data/op3.ron` and `op3.urdf`.
+pub const OP3: Preset = Preset {
+    ron: (OP3_RON, "<embedded op3.ron>"),
+    urdf: (OP3_URDF, "<embedded op3.urdf>"),
+};
+
 impl JuppConfig {
-    /// Builds the robot.
+    /// Builds Jupp, or the robot the config's files describe.
     ///
     /// # Errors
     /// [`ConfigError::Other`] naming the file and field at fault.
     pub fn build_robot(&self, ctx: &BuildContext<'_>) -> Result<JuppRobot, ConfigError> {
+        self.build_preset(ctx, JUPP)
+    }
+
+    /// Builds the robot of `preset`, with the config's description and URDF files in
+    /// place of the preset's where it names them.
+    ///
+    /// # Errors
+    /// [`ConfigError::Other`] naming the file and field at fault.
+    pub fn build_preset(
+        &self,
+        ctx: &BuildContext<'_>,
+        preset: Preset,
+    ) -> Result<JuppRobot, ConfigError> {
         let (ron_text, ron_file) = match &self.description {
             Some(p) => read(ctx.base_dir, p, "description")?,
-            None => (JUPP_RON.to_string(), "<embedded jupp.ron>".to_string()),
+            None => (preset.ron.0.to_string(), preset.ron.1.to_string()),
         };
         let (urdf_text, urdf_file) = match &self.urdf {
             Some(p) => read(ctx.base_dir, p, "urdf")?,
-            None => (JUPP_URDF.to_string(), "<embedded jupp.urdf>".to_string()),
+            None => (preset.urdf.0.to_string(), preset.urdf.1.to_string()),
         };
         let mut desc = JuppDescription::parse(&ron_text, &ron_file)
             .map_err(|e| ConfigError::Other(e.to_string()))?;
@@ -171,3 +206,20 @@ impl PluginFactory for JuppFactory {
 }
 
 inventory::submit!(PluginRegistration::of::<JuppFactory>());
+
+/// Factory of the `op3` robot: the same simulated humanoid as `jupp`, built from the
+/// OP3's description (its config is `jupp`'s).
+pub struct Op3Factory;
+
+impl PluginFactory for Op3Factory {
+    const NAME: &'static str = "op3";
+    const DESCRIPTION: &'static str = "simulated ROBOTIS OP3 (rapier3d multibody, 20 servos, Behnke gait, trunk IMU, foot sensors; built from its published figures)";
+    type Config = JuppConfig;
+    type Output = Box<dyn Robot>;
+
+    fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        Ok(Box::new(config.build_preset(ctx, OP3)?))
+    }
+}
+
+inventory::submit!(PluginRegistration::of::<Op3Factory>());

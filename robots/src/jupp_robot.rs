@@ -92,9 +92,8 @@ pub(crate) enum Part {
 struct Shared {
     desc: JuppDescription,
     legs: LegKinematics,
-    leg_idx: [[usize; 6]; 2],
-    arm_idx: [[usize; 3]; 2],
-    trunk_idx: usize,
+    /// How each joint is driven.
+    joints: build::JointMap,
     specs: Vec<ServoSpec>,
     /// Multibody link id of each joint in readings order.
     joint_links: Vec<usize>,
@@ -111,7 +110,7 @@ struct Shared {
     leg_colliders: [Vec<ColliderHandle>; 2],
     mb: MultibodyIndex,
     push_points: Vec<(usize, Point3<f64>, Vector3<f64>)>,
-    sole_offset: Isometry3<f64>,
+    sole_offset: [Isometry3<f64>; 2],
     imu_pose: Isometry3<f64>,
     stand_height: f64,
     substeps: u32,
@@ -179,18 +178,7 @@ fn rv(v: &Vector3<f64>) -> Vector {
 
 /// Gait posture → joint goals (readings order).
 fn posture_goals(sh: &Shared, out: &GaitOutput, goals: &mut [f64]) {
-    for side in 0..2 {
-        let q = sh
-            .legs
-            .leg_joints(side, &out.legs[side], out.lean, out.trunk_joint);
-        for k in 0..6 {
-            goals[sh.leg_idx[side][k]] = q[k];
-        }
-        for k in 0..3 {
-            goals[sh.arm_idx[side][k]] = out.arms[side][k];
-        }
-    }
-    goals[sh.trunk_idx] = out.trunk_joint;
+    sh.joints.write_goals(&sh.legs, out, goals);
 }
 
 impl JuppRobot {
@@ -207,11 +195,7 @@ impl JuppRobot {
         let urdf = crate::jupp_description::parse_urdf(urdf_text, urdf_file)?;
         let tree = KinematicTree::new(&urdf, &desc, urdf_file)?;
         let legs = LegKinematics::new(&tree, &desc, urdf_file)?;
-        let build::JointIndices {
-            leg: leg_idx,
-            arm: arm_idx,
-            trunk: trunk_idx,
-        } = build::joint_indices(&desc)?;
+        let joints = build::JointMap::new(&desc, &tree, urdf_file)?;
         let specs: Vec<ServoSpec> = desc.joints.iter().map(|j| desc.servo(j.role)).collect();
         let n = desc.joints.len();
 
@@ -219,7 +203,8 @@ impl JuppRobot {
         let mut gait = GaitEngine::new(desc.gait);
         gait.set_geometry(build::step_geometry(&legs));
         let out = gait.posture();
-        let goals = build::standing_goals(&legs, &out, &leg_idx, &arm_idx, trunk_idx, n);
+        let mut goals = vec![0.0; n];
+        joints.write_goals(&legs, &out, &mut goals);
         let mut poses = Vec::new();
         tree.link_poses(&goals, &mut poses);
         let trunk_rot = UnitQuaternion::from_euler_angles(0.0, out.lean, 0.0);
@@ -256,7 +241,15 @@ impl JuppRobot {
 
         // Push points, the robot's info, sensors and servos.
         let push_points = build::push_points(&desc, &tree)?;
-        let info = build::robot_info(&desc, &opts, &tree, &poses, stand_height, trunk_rot);
+        let info = build::robot_info(
+            &urdf.name,
+            &desc,
+            &opts,
+            &tree,
+            &poses,
+            stand_height,
+            trunk_rot,
+        );
         let substeps = ((opts.control_dt / opts.physics_dt).round() as u32).max(1);
         let imu = ImuModel::new(desc.imu, opts.noise, opts.seed);
         let imu_pose = desc.imu_pose();
@@ -265,9 +258,7 @@ impl JuppRobot {
         let sh = Shared {
             desc,
             legs,
-            leg_idx,
-            arm_idx,
-            trunk_idx,
+            joints,
             specs,
             joint_links,
             link_bodies,
@@ -481,7 +472,7 @@ impl JuppRobot {
         self.world
             .bodies
             .get(self.sh.foot_bodies[side])
-            .map(|b| iso(b.position()) * self.sh.sole_offset)
+            .map(|b| iso(b.position()) * self.sh.sole_offset[side])
             .unwrap_or_else(Isometry3::identity)
     }
 

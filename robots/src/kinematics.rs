@@ -46,8 +46,9 @@ pub struct KinematicTree {
     pub total_mass: f64,
     /// Link indices of the left and right foot.
     pub feet: [usize; 2],
-    /// Sole frame in the foot link frame.
-    pub sole_offset: Isometry3<f64>,
+    /// Sole frame in the foot link frame, `[left, right]` (the description's
+    /// [`JuppDescription::sole_offset`], mirrored in y for the right foot).
+    pub sole_offset: [Isometry3<f64>; 2],
     /// Per joint (readings order), the half-angle table of its encoder, if it has a
     /// finite resolution (joints with the same resolution share one table).
     half_angles: Vec<Option<HalfAngleTable>>,
@@ -279,7 +280,11 @@ impl KinematicTree {
             links,
             total_mass,
             feet,
-            sole_offset: Isometry3::translation(x, y, z),
+            sole_offset: [
+                Isometry3::translation(x, y, z),
+                // Mirrored (a zero y stays +0.0, so a centred sole is the same bits).
+                Isometry3::translation(x, if y == 0.0 { y } else { -y }, z),
+            ],
             half_angles,
         })
     }
@@ -392,10 +397,7 @@ impl JuppKinematics {
         let c = self.tree.com_from_moments(memo.moments().iter().copied());
         upright_core::BodyKinematics {
             com: [c.x, c.y, c.z],
-            soles: self
-                .tree
-                .feet
-                .map(|f| memo.poses()[f] * self.tree.sole_offset),
+            soles: [0, 1].map(|k| memo.poses()[self.tree.feet[k]] * self.tree.sole_offset[k]),
         }
     }
 }

@@ -6,7 +6,7 @@
 //! intersecting axes at the ankle point. The IK is the closed form of Kajita et al.
 //! (ankle-to-hip vector in the foot frame).
 
-use nalgebra::{Isometry3, Matrix3, Rotation3, Vector3};
+use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::RobotBuildError;
 use crate::jupp_description::{JointRole, JuppDescription, LegJoint};
@@ -64,8 +64,11 @@ pub struct LegKinematics {
     pub legs: [LegGeometry; 2],
     /// Pelvis frame in the trunk frame at trunk-joint angle 0.
     pub pelvis_origin: Isometry3<f64>,
-    /// Sole centre in the foot (ankle) frame, m.
-    pub sole_offset: Vector3<f64>,
+    /// Sole centre in the foot link frame, `[left, right]`, m.
+    pub sole_offset: [Vector3<f64>; 2],
+    /// Per leg and joint (kinematic order from the hip), whether the URDF axis
+    /// points against the IK's, so the IK's angle is negated.
+    pub flip: [[bool; 6]; 2],
 }
 
 /// Rotation about x.
@@ -81,12 +84,51 @@ pub fn rot_z(a: f64) -> Matrix3<f64> {
     *Rotation3::from_axis_angle(&Vector3::z_axis(), a).matrix()
 }
 
+/// How far a leg's hip yaw axis may pass from the hip point (where the hip roll and
+/// pitch axes meet), m: the IK turns the leg about the hip point, so a yaw axis off it
+/// by `d` puts a turned foot up to `d` off its target (the OP3's misses by 0.1 mm).
+pub const HIP_YAW_MISS_M: f64 = 2e-3;
+/// Tolerance of the other axis intersections and alignments the IK needs, m or
+/// (for directions) the sine of the angle.
+const ALIGN_TOL: f64 = 1e-6;
+
+/// The IK's axis of each leg joint in the trunk frame at the zero pose: hip yaw z,
+/// hip roll x, hip pitch y, knee y, ankle pitch y, ankle roll x.
+const LEG_AXES: [Vector3<f64>; 6] = [
+    Vector3::new(0.0, 0.0, 1.0),
+    Vector3::new(1.0, 0.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(0.0, 1.0, 0.0),
+    Vector3::new(1.0, 0.0, 0.0),
+];
+
+/// `a ∘ b` of two joint frames, without the rotation product when `b` has none (so
+/// that an unrotated chain's points are exactly the sums of its offsets).
+fn then(a: &Isometry3<f64>, b: &Isometry3<f64>, b_rotated: bool) -> Isometry3<f64> {
+    if b_rotated {
+        a * b
+    } else {
+        Isometry3::from_parts(
+            nalgebra::Translation3::from(a.translation.vector + a.rotation * b.translation.vector),
+            a.rotation,
+        )
+    }
+}
+
 impl LegKinematics {
     /// Reads the leg geometry from the kinematic tree and checks that the chain has
-    /// the structure the closed-form IK needs.
+    /// the structure the closed-form IK needs: from the pelvis (the trunk joint's
+    /// link, or the trunk itself for a robot without one) the six joints in order
+    /// (fixed links between them allowed), at the zero pose turning about ±z, ±x,
+    /// ±y, ±y, ±y, ±x of the trunk frame however their frames are rotated, the hip
+    /// roll and pitch axes meeting at the hip point (the yaw axis within
+    /// [`HIP_YAW_MISS_M`] of it), the ankle axes meeting at the ankle point, and hip,
+    /// knee axis and ankle in a vertical line with the knee and ankle below the hip.
+    /// A joint turning about the negative axis gets its angle negated.
     ///
     /// # Errors
-    /// [`RobotBuildError::Urdf`] naming the joint that does not fit.
+    /// [`RobotBuildError::Urdf`] naming the joint or link that does not fit.
     pub fn new(
         tree: &KinematicTree,
         desc: &JuppDescription,
@@ -105,21 +147,36 @@ impl LegKinematics {
                 .position(|l| l.joint == Some(j))
                 .ok_or_else(|| err(format!("joint with role {role:?} not in tree")))
         };
-        let trunk = link_of(JointRole::TrunkPitch)?;
-        let pelvis_origin = tree.links[trunk].origin;
+        // The pelvis: the link the legs hang from. Its frame for the IK is the
+        // trunk's orientation at its origin (turned by the trunk joint about y).
+        let (pelvis, pelvis_origin, pelvis_rot) = match desc.joint_index(JointRole::TrunkPitch) {
+            Some(_) => {
+                let t = link_of(JointRole::TrunkPitch)?;
+                let o = tree.links[t].origin;
+                if tree.links[t].parent != Some(0) {
+                    return Err(err(format!(
+                        "the trunk joint's link `{}` must hang from the trunk link `{}`",
+                        tree.links[t].name, tree.links[0].name
+                    )));
+                }
+                if tree.links[t].origin_rotated {
+                    (
+                        t,
+                        Isometry3::from_parts(o.translation, UnitQuaternion::identity()),
+                        Some(o.rotation),
+                    )
+                } else {
+                    (t, o, None)
+                }
+            }
+            None => (0, Isometry3::identity(), None),
+        };
         let mut legs = [LegGeometry {
             hip: Vector3::zeros(),
             thigh: 0.0,
             shank: 0.0,
         }; 2];
-        let axes = [
-            Vector3::z(),
-            Vector3::x(),
-            Vector3::y(),
-            Vector3::y(),
-            Vector3::y(),
-            Vector3::x(),
-        ];
+        let mut flip = [[false; 6]; 2];
         for (side, leg) in legs.iter_mut().enumerate() {
             let role = |j: LegJoint| {
                 if side == 0 {
@@ -131,32 +188,132 @@ impl LegKinematics {
             let mut ids = [0; 6];
             for (k, j) in LegJoint::ALL.iter().enumerate() {
                 ids[k] = link_of(role(*j))?;
+            }
+            // Each joint's link below the previous one (the pelvis for the hip yaw),
+            // with only unactuated links between: the zero pose of each relative to
+            // the previous, composed from the joint frames.
+            let mut rel = [Isometry3::identity(); 6];
+            for k in 0..6 {
+                let above = if k == 0 { pelvis } else { ids[k - 1] };
+                let mut path = vec![ids[k]];
+                let mut at = ids[k];
+                while let Some(p) = tree.links[at].parent {
+                    if p == above {
+                        break;
+                    }
+                    if tree.links[p].joint.is_some() || p == 0 {
+                        return Err(err(format!(
+                            "the {} leg's {:?} joint (link `{}`) must hang from {} \
+                             through fixed joints only; it hangs from link `{}`",
+                            ["left", "right"][side],
+                            LegJoint::ALL[k],
+                            tree.links[ids[k]].name,
+                            if k == 0 {
+                                format!("the pelvis link `{}`", tree.links[above].name)
+                            } else {
+                                format!(
+                                    "the {:?} joint's link `{}`",
+                                    LegJoint::ALL[k - 1],
+                                    tree.links[above].name
+                                )
+                            },
+                            tree.links[p].name
+                        )));
+                    }
+                    path.push(p);
+                    at = p;
+                }
+                let mut pose = tree.links[path[path.len() - 1]].origin;
+                for &l in path.iter().rev().skip(1) {
+                    pose = then(&pose, &tree.links[l].origin, tree.links[l].origin_rotated);
+                }
+                rel[k] = pose;
+            }
+            // Zero-pose poses in the pelvis frame, then trunk-aligned.
+            let mut abs = [Isometry3::identity(); 6];
+            abs[0] = rel[0];
+            for k in 1..6 {
+                let rotated = rel[k].rotation.coords != UnitQuaternion::<f64>::identity().coords;
+                abs[k] = then(&abs[k - 1], &rel[k], rotated);
+            }
+            if let Some(r) = pelvis_rot {
+                for a in &mut abs {
+                    *a = Isometry3::from_parts(
+                        nalgebra::Translation3::from(r * a.translation.vector),
+                        r * a.rotation,
+                    );
+                }
+            }
+            for k in 0..6 {
                 let l = &tree.links[ids[k]];
-                if (l.axis.into_inner() - axes[k]).norm() > 1e-6 || l.origin.rotation.angle() > 1e-9
-                {
+                let a = abs[k].rotation * l.axis.into_inner();
+                let dot = a.dot(&LEG_AXES[k]);
+                if (a - LEG_AXES[k] * dot.signum()).norm() > ALIGN_TOL {
                     return Err(err(format!(
-                        "joint of link `{}` must turn about {:?} with no rotated origin for the leg IK",
-                        l.name, axes[k]
+                        "joint of link `{}` ({:?} of the {} leg) turns about ({:.3}, {:.3}, {:.3}) \
+                         in the trunk frame at the zero pose; the leg IK needs ({}, {}, {}) or \
+                         the opposite",
+                        l.name,
+                        LegJoint::ALL[k],
+                        ["left", "right"][side],
+                        a.x,
+                        a.y,
+                        a.z,
+                        LEG_AXES[k].x,
+                        LEG_AXES[k].y,
+                        LEG_AXES[k].z
                     )));
                 }
+                flip[side][k] = dot < 0.0;
             }
-            if tree.links[ids[0]].parent != Some(trunk) {
-                return Err(err("hip yaw must be attached to the pelvis".into()));
+            let p = abs.map(|a| a.translation.vector);
+            let name = |k: usize| tree.links[ids[k]].name.clone();
+            // Hip point: where the roll axis (along x through p[1]) meets the pitch
+            // axis (along y through p[2]).
+            if (p[1].z - p[2].z).abs() > ALIGN_TOL {
+                return Err(err(format!(
+                    "hip roll and hip pitch axes must intersect: links `{}` and `{}` are \
+                     {:.6} m apart in height",
+                    name(1),
+                    name(2),
+                    (p[1].z - p[2].z).abs()
+                )));
             }
-            for k in [1, 2, 5] {
-                if tree.links[ids[k]].origin.translation.vector.norm() > 1e-9 {
-                    return Err(err(format!(
-                        "hip and ankle axes must intersect (link `{}` has an offset)",
-                        tree.links[ids[k]].name
-                    )));
-                }
+            let hip = Vector3::new(p[2].x, p[1].y, p[1].z);
+            let miss = ((hip.x - p[0].x).powi(2) + (hip.y - p[0].y).powi(2)).sqrt();
+            if miss > HIP_YAW_MISS_M {
+                return Err(err(format!(
+                    "the hip yaw axis (link `{}`) passes {miss:.4} m from the hip point, \
+                     where hip roll and pitch meet; at most {HIP_YAW_MISS_M} m",
+                    name(0)
+                )));
             }
-            let knee = tree.links[ids[3]].origin.translation.vector;
-            let ankle = tree.links[ids[4]].origin.translation.vector;
-            if knee.x.abs() + knee.y.abs() + ankle.x.abs() + ankle.y.abs() > 1e-9 {
+            // Ankle point: where the ankle pitch axis (along y through p[4]) meets the
+            // roll axis (along x through p[5]).
+            if (p[4].z - p[5].z).abs() > ALIGN_TOL {
+                return Err(err(format!(
+                    "ankle pitch and ankle roll axes must intersect: links `{}` and `{}` are \
+                     {:.6} m apart in height",
+                    name(4),
+                    name(5),
+                    (p[4].z - p[5].z).abs()
+                )));
+            }
+            let ankle_y = p[5].y;
+            // Knee and ankle straight below the hip: the knee axis (along y) at the
+            // hip's x, the ankle point at the hip's x and y.
+            let straight =
+                (p[3].x - hip.x).abs() + (p[4].x - hip.x).abs() + (ankle_y - hip.y).abs();
+            if straight > ALIGN_TOL {
                 return Err(err("knee and ankle must lie straight below the hip".into()));
             }
-            let (thigh, shank) = (-knee.z, -ankle.z);
+            // The segment lengths from each joint's own offset, so that a chain
+            // without offsets at the hip and ankle reads them exactly.
+            // Each segment's drop from its joint's own offset (exact sums for a
+            // chain without offsets at the hip and ankle).
+            let down = |k: usize| -(abs[k - 1].rotation * rel[k].translation.vector).z;
+            let thigh = down(3) + (hip.z - p[2].z);
+            let shank = down(4);
             for (what, v, link) in [("hip to knee", thigh, 3), ("knee to ankle", shank, 4)] {
                 if !(v.is_finite() && (MIN_LEG_SEGMENT_M..=MAX_LEG_SEGMENT_M).contains(&v)) {
                     return Err(err(format!(
@@ -168,16 +325,13 @@ impl LegKinematics {
                     )));
                 }
             }
-            *leg = LegGeometry {
-                hip: tree.links[ids[0]].origin.translation.vector,
-                thigh,
-                shank,
-            };
+            *leg = LegGeometry { hip, thigh, shank };
         }
         Ok(Self {
             legs,
             pelvis_origin,
-            sole_offset: tree.sole_offset.translation.vector,
+            sole_offset: tree.sole_offset.map(|o| o.translation.vector),
+            flip,
         })
     }
 
@@ -219,7 +373,13 @@ impl LegKinematics {
         let rp = pelvis.rotation.to_rotation_matrix();
         let ankle_p = pelvis.inverse() * nalgebra::Point3::from(ankle_t);
         let foot_p = rp.matrix().transpose() * foot_t;
-        self.ik(side, &ankle_p.coords, &foot_p)
+        let mut q = self.ik(side, &ankle_p.coords, &foot_p);
+        for (q, &f) in q.iter_mut().zip(&self.flip[side]) {
+            if f {
+                *q = -*q;
+            }
+        }
+        q
     }
 
     /// Closed-form IK: joint angles for the ankle point at `ankle` and the foot

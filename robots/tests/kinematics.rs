@@ -15,9 +15,24 @@ fn setup() -> (JuppDescription, KinematicTree, LegKinematics) {
     (desc, tree, legs)
 }
 
-#[test]
-fn ik_then_fk_reaches_the_leg_interface_target() {
-    let (desc, tree, legs) = setup();
+/// Description, tree and legs of a shipped robot.
+fn robot(ron: &str, urdf: &str) -> (JuppDescription, KinematicTree, LegKinematics) {
+    let desc = JuppDescription::parse(ron, "robot.ron").expect("ron");
+    let urdf = parse_urdf(urdf, "robot.urdf").expect("urdf");
+    let tree = KinematicTree::new(&urdf, &desc, "robot.urdf").expect("tree");
+    let legs = LegKinematics::new(&tree, &desc, "robot.urdf").expect("legs");
+    (desc, tree, legs)
+}
+
+/// The IK's joint angles put each foot, by the URDF's forward kinematics, where the
+/// leg interface asks: the ankle point (where the ankle axes meet, wherever the foot
+/// link's origin is) at the target, the foot turned as asked from its zero-pose
+/// orientation. Returns the worst position error, m.
+fn ik_then_fk_error(desc: &JuppDescription, tree: &KinematicTree, legs: &LegKinematics) -> f64 {
+    let n = desc.joints.len();
+    let trunk_joint = desc.joint_index(JointRole::TrunkPitch);
+    let mut zero = Vec::new();
+    tree.link_poses(&vec![0.0; n], &mut zero);
     let mut poses = Vec::new();
     let mut worst: f64 = 0.0;
     for (k, li) in [
@@ -45,9 +60,14 @@ fn ik_then_fk_reaches_the_leg_interface_target() {
     .enumerate()
     {
         for side in 0..2 {
-            let (lean, trunk) = (0.05 * k as f64, 0.1 * k as f64);
+            let lean = 0.05 * k as f64;
+            let trunk = if trunk_joint.is_some() {
+                0.1 * k as f64
+            } else {
+                0.0
+            };
             let q6 = legs.leg_joints(side, li, lean, trunk);
-            let mut q = vec![0.0; desc.joints.len()];
+            let mut q = vec![0.0; n];
             for (j, role) in LegJoint::ALL.iter().enumerate() {
                 let r = if side == 0 {
                     JointRole::LeftLeg(*role)
@@ -56,24 +76,65 @@ fn ik_then_fk_reaches_the_leg_interface_target() {
                 };
                 q[desc.joint_index(r).expect("role")] = q6[j];
             }
-            q[desc.joint_index(JointRole::TrunkPitch).expect("trunk")] = trunk;
+            if let Some(t) = trunk_joint {
+                q[t] = trunk;
+            }
             tree.link_poses(&q, &mut poses);
-            // Expected ankle position in the trunk frame.
+            let g = &legs.legs[side];
+            // The ankle point in the foot link's frame, from the zero pose (legs
+            // straight below the hips).
+            let ankle0 =
+                legs.pelvis_in_trunk(0.0) * Point3::from(g.hip - Vector3::z() * g.length());
+            let foot0 = zero[tree.feet[side]];
+            let ankle_in_foot = foot0.inverse() * ankle0;
+            // Expected ankle position and foot rotation in the trunk frame.
             let (ankle_l, foot_l) = legs.interface_to_ankle(side, li);
-            let hip = legs.pelvis_in_trunk(trunk) * Point3::from(legs.legs[side].hip);
+            let hip = legs.pelvis_in_trunk(trunk) * Point3::from(g.hip);
             let want = hip.coords + rot_y(-lean) * ankle_l;
             let foot = poses[tree.feet[side]];
-            let got = foot.translation.vector;
+            let got = (foot * ankle_in_foot).coords;
             worst = worst.max((got - want).norm());
             let want_rot = rot_y(-lean) * foot_l;
-            let err = (foot.rotation.to_rotation_matrix().matrix() - want_rot).norm();
+            let turned = foot.rotation * foot0.rotation.inverse();
+            let err = (turned.to_rotation_matrix().matrix() - want_rot).norm();
             assert!(
                 err < 1e-9,
                 "side {side} case {k}: foot rotation off by {err}"
             );
         }
     }
+    worst
+}
+
+#[test]
+fn ik_then_fk_reaches_the_leg_interface_target() {
+    let (desc, tree, legs) = setup();
+    let worst = ik_then_fk_error(&desc, &tree, &legs);
     assert!(worst < 1e-9, "ankle position off by {worst} m");
+}
+
+/// The OP3's legs: axes against the IK's on several joints, hip roll and ankle roll
+/// links offset from the hip and ankle points, no trunk joint. Its hip yaw axis passes
+/// 0.1 mm from the hip point, which bounds what a turned leg can be off by.
+#[test]
+fn the_op3_legs_read_from_its_urdf_and_their_ik_reaches_its_targets() {
+    use upright_robots::jupp_description::{OP3_RON, OP3_URDF};
+    let (desc, tree, legs) = robot(OP3_RON, OP3_URDF);
+    for (side, sign) in [(0, 1.0), (1, -1.0)] {
+        let g = &legs.legs[side];
+        assert!(
+            (g.hip - Vector3::new(0.0001, 0.035 * sign, -0.0285)).norm() < 1e-12,
+            "{:?}",
+            g.hip
+        );
+        assert!((g.thigh - 0.11015).abs() < 1e-12 && (g.shank - 0.11).abs() < 1e-12);
+    }
+    // Yaw (about −z) and roll (−x) against the IK's on both legs; the pitch joints
+    // against it on the right (hip, knee) and on the left (ankle).
+    assert_eq!(legs.flip[0], [true, true, false, false, true, false]);
+    assert_eq!(legs.flip[1], [true, true, true, true, false, false]);
+    let worst = ik_then_fk_error(&desc, &tree, &legs);
+    assert!(worst < 2e-4, "ankle position off by {worst} m");
 }
 
 #[test]
@@ -227,7 +288,7 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
             assert_eq!(got, kin[k].body_in_trunk(&q), "tick {tick} kinematics {k}");
             t.link_poses(&q, &mut poses);
             let com = t.com_from_poses(&poses);
-            let soles = t.feet.map(|f| poses[f] * t.sole_offset);
+            let soles = [0, 1].map(|k| poses[t.feet[k]] * t.sole_offset[k]);
             assert_eq!(
                 bits(&got.com),
                 bits(&[com.x, com.y, com.z]),
@@ -251,5 +312,95 @@ fn remembered_passes_equal_full_passes_bit_for_bit() {
     assert!(
         repeated > 1000,
         "only {repeated} repeated readings: the memory is not exercised"
+    );
+}
+
+/// `urdf` with the `<origin .../>` and `<axis .../>` of joint `joint` replaced.
+fn with_joint(urdf: &str, joint: &str, origin: &str, axis: &str) -> String {
+    let at = urdf
+        .find(&format!("<joint name=\"{joint}\""))
+        .expect("joint");
+    let end = at + urdf[at..].find("</joint>").expect("end");
+    let mut body = String::new();
+    for line in urdf[at..end].lines() {
+        let t = line.trim_start();
+        if t.starts_with("<origin") {
+            body.push_str(&format!("    <origin {origin}/>\n"));
+        } else if t.starts_with("<axis") {
+            body.push_str(&format!("    <axis xyz=\"{axis}\"/>\n"));
+        } else {
+            body.push_str(line);
+            body.push('\n');
+        }
+    }
+    format!("{}{}{}", &urdf[..at], body.trim_start(), &urdf[end..])
+}
+
+/// A leg whose joint frames are turned by `rpy` (as CAD exports write them) walks
+/// the same: the knee's frame turned a quarter about z with its axis along its own
+/// x (the trunk's y), and the ankle's turned back.
+#[test]
+fn joint_frames_turned_by_rpy_are_read_at_the_zero_pose() {
+    let q = std::f64::consts::FRAC_PI_2;
+    let urdf = with_joint(
+        JUPP_URDF,
+        "l_knee",
+        &format!("xyz=\"0 0 -0.13\" rpy=\"0 0 {q}\""),
+        "1 0 0",
+    );
+    let urdf = with_joint(
+        &urdf,
+        "l_ankle_pitch",
+        &format!("xyz=\"0 0 -0.13\" rpy=\"0 0 -{q}\""),
+        "0 1 0",
+    );
+    let (desc, tree, legs) = robot(JUPP_RON, &urdf);
+    let (_, _, plain) = setup();
+    assert_eq!(legs.flip, plain.flip);
+    assert!((legs.legs[0].thigh - plain.legs[0].thigh).abs() < 1e-12);
+    let worst = ik_then_fk_error(&desc, &tree, &legs);
+    assert!(worst < 1e-9, "ankle position off by {worst} m");
+}
+
+#[test]
+fn a_leg_the_closed_form_ik_cannot_drive_is_refused_naming_the_joint() {
+    let desc = JuppDescription::parse(JUPP_RON, "jupp.ron").expect("ron");
+    let legs_of = |urdf: &str| {
+        let u = parse_urdf(urdf, "x.urdf").expect("urdf");
+        let tree = KinematicTree::new(&u, &desc, "x.urdf").expect("tree");
+        LegKinematics::new(&tree, &desc, "x.urdf")
+            .err()
+            .expect("refused")
+            .to_string()
+    };
+    let e = legs_of(&with_joint(
+        JUPP_URDF,
+        "l_knee",
+        "xyz=\"0 0 -0.13\" rpy=\"0 0 0\"",
+        "0 0 1",
+    ));
+    assert!(
+        e.starts_with("x.urdf: joint of link `l_shank` (Knee of the left leg) turns about (0.000, 0.000, 1.000)"),
+        "{e}"
+    );
+    let e = legs_of(&with_joint(
+        JUPP_URDF,
+        "l_hip_pitch",
+        "xyz=\"0 0 -0.01\" rpy=\"0 0 0\"",
+        "0 1 0",
+    ));
+    assert!(
+        e.contains("hip roll and hip pitch axes must intersect"),
+        "{e}"
+    );
+    let e = legs_of(&with_joint(
+        JUPP_URDF,
+        "l_knee",
+        "xyz=\"0.02 0 -0.13\" rpy=\"0 0 0\"",
+        "0 1 0",
+    ));
+    assert!(
+        e.contains("knee and ankle must lie straight below the hip"),
+        "{e}"
     );
 }

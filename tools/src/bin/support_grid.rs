@@ -5,8 +5,8 @@
 //! `cargo run --release -p upright-tools --bin support_grid [-- SECONDS [INDICES]]`
 //!
 //! `PHYSICS_DT=0.002` simulates at another physics step (the physics-step study,
-//! `examples/physics_step/README.md`); `JUPP_RON` and `GAIT` replace the description
-//! and the gait parameters.
+//! `examples/physics_step/README.md`); `ROBOT=op3` walks the shipped OP3 instead of
+//! Jupp; `JUPP_RON` and `GAIT` replace the description and the gait parameters.
 
 use upright_core::MotionCommand;
 use upright_robots::walk_stats::walk;
@@ -58,22 +58,23 @@ fn main() {
                             physics_dt,
                             ..JuppOptions::default()
                         };
-                        let mut r = match std::env::var("JUPP_RON") {
-                            Ok(path) => {
-                                let d = upright_robots::JuppDescription::load(
-                                    std::path::Path::new(&path),
-                                )
-                                .expect("JUPP_RON");
-                                JuppRobot::new(
-                                    d,
-                                    upright_robots::jupp_description::JUPP_URDF,
-                                    "jupp.urdf",
-                                    opts,
-                                )
-                                .expect("robot")
-                            }
-                            Err(_) => JuppRobot::default_robot(opts).expect("robot"),
+                        let preset = match std::env::var("ROBOT").as_deref() {
+                            Ok("op3") => upright_robots::jupp_plugin::OP3,
+                            Ok("jupp") | Err(_) => upright_robots::jupp_plugin::JUPP,
+                            Ok(other) => panic!("ROBOT={other}: jupp or op3"),
                         };
+                        let d = match std::env::var("JUPP_RON") {
+                            Ok(path) => {
+                                upright_robots::JuppDescription::load(std::path::Path::new(&path))
+                                    .expect("JUPP_RON")
+                            }
+                            Err(_) => {
+                                upright_robots::JuppDescription::parse(preset.ron.0, preset.ron.1)
+                                    .expect("shipped description")
+                            }
+                        };
+                        let mut r =
+                            JuppRobot::new(d, preset.urdf.0, preset.urdf.1, opts).expect("robot");
                         if let Ok(text) = std::env::var("GAIT") {
                             let p: upright_robots::GaitParams = ron::from_str(&text).expect("GAIT");
                             r.set_gait_params(p);

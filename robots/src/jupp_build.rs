@@ -452,8 +452,17 @@ pub(crate) fn joint_links(
     Ok(joint_links)
 }
 
+/// Every joint's passive dynamics: viscous damping (N·m·s/rad), reflected rotor
+/// inertia (kg·m²) and dry friction (N·m), from the description.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct JointPassive {
+    pub(crate) damping: f64,
+    pub(crate) armature: f64,
+    pub(crate) friction: f64,
+}
+
 /// Puts the multibody `mb` at the joint angles `goals` (readings order, joint `i` at
-/// link `joint_links[i]`) with the description's joint damping and the servos'
+/// link `joint_links[i]`) with the description's passive joint dynamics and the servos'
 /// motors (`specs`, at physics step `physics_dt`) holding them, and moves its bodies
 /// there.
 #[allow(clippy::too_many_arguments)]
@@ -463,7 +472,7 @@ pub(crate) fn pose_multibody(
     joint_links: &[usize],
     goals: &[f64],
     specs: &[ServoSpec],
-    joint_damping: f64,
+    passive: JointPassive,
     physics_dt: f64,
     urdf_file: &str,
 ) -> Result<(), RobotBuildError> {
@@ -484,7 +493,15 @@ pub(crate) fn pose_multibody(
     for &l in joint_links {
         if let Some(link) = mbody.link(l) {
             let k = link.assembly_id();
-            mbody.damping_mut()[k] = joint_damping as Real;
+            mbody.damping_mut()[k] = passive.damping as Real;
+            // Zero by default: set only when given, so a robot without them is
+            // simulated as before.
+            if passive.armature != 0.0 {
+                mbody.armature_mut()[k] = passive.armature as Real;
+            }
+            if passive.friction != 0.0 {
+                mbody.frictions_mut()[k] = passive.friction as Real;
+            }
         }
     }
     set_servo_motors(mbody, joint_links, goals, specs, physics_dt);

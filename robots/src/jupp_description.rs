@@ -166,6 +166,15 @@ pub struct JuppDescription {
     /// servo's damping (default 0; rapier's own default would be 0.1).
     #[serde(default)]
     pub joint_damping: f64,
+    /// Reflected rotor inertia of every joint (the servo's motor turning through its
+    /// gearbox, MuJoCo's `armature`), kg·m², added to the joint's own inertia
+    /// (default 0). A geared servo's rotor can outweigh the small links it turns.
+    #[serde(default)]
+    pub joint_armature: f64,
+    /// Dry friction of every joint (gearbox), the largest torque it resists motion
+    /// with, N·m (MuJoCo's `frictionloss`; default 0).
+    #[serde(default)]
+    pub joint_friction: f64,
     /// Servo of every leg joint and of the trunk joint.
     pub leg_servo: ServoSpec,
     /// Servo of every arm joint and every held joint ([`JointRole::Hold`]).
@@ -276,6 +285,8 @@ impl Validate for JuppDescription {
         check::positive("sole_size.1", self.sole_size.1)?;
         check::non_negative("sole_friction", self.sole_friction)?;
         check::non_negative("joint_damping", self.joint_damping)?;
+        check::non_negative("joint_armature", self.joint_armature)?;
+        check::non_negative("joint_friction", self.joint_friction)?;
         self.leg_servo
             .validate()
             .map_err(|e| e.within("leg_servo"))?;

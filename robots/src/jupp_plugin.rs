@@ -119,6 +119,9 @@ pub const OP3: Preset = Preset {
     urdf: (OP3_URDF, "<embedded op3.urdf>"),
 };
 
+/// The shipped robots, by their robot type name.
+pub const PRESETS: [(&str, Preset); 2] = [("jupp", JUPP), ("op3", OP3)];
+
 impl JuppConfig {
     /// Builds Jupp, or the robot the config's files describe.
     ///

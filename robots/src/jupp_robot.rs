@@ -234,7 +234,11 @@ impl JuppRobot {
             &joint_links,
             &goals,
             &specs,
-            desc.joint_damping,
+            build::JointPassive {
+                damping: desc.joint_damping,
+                armature: desc.joint_armature,
+                friction: desc.joint_friction,
+            },
             opts.physics_dt,
             urdf_file,
         )?;

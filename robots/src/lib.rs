@@ -44,6 +44,7 @@ pub mod kinematics;
 pub mod leg_ik;
 pub mod physics_world;
 pub mod push;
+pub mod robot_summary;
 pub mod servo;
 
 pub use error::RobotBuildError;

@@ -123,9 +123,7 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
         None => LearnSpec::default(),
     };
     if let Some(r) = &opts.robot {
-        s.robot.type_name = r.clone();
-        s.robot.id = r.clone();
-        s.robot.config = Default::default();
+        s.replace_robot(r);
     }
     if let Some(seed) = opts.seed {
         s.seed = seed;

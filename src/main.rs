@@ -73,6 +73,10 @@ enum Command {
         /// whole duration instead of ending once the robot is stable again.
         #[arg(long)]
         no_shortcuts: bool,
+        /// Robot type replacing the scenario's (e.g. op3), with its default config;
+        /// the default output directory becomes out/<scenario name>_<robot>/.
+        #[arg(long)]
+        robot: Option<String>,
     },
     /// Learn an attitude model: walk the gait test sequence and write the model file.
     Learn {
@@ -109,6 +113,9 @@ enum Command {
         /// scenario's.
         #[arg(long)]
         seed: Option<u64>,
+        /// The robot type the shards were run with (`--robot` of `upright run`).
+        #[arg(long)]
+        robot: Option<String>,
     },
     /// Plots.
     Plot {
@@ -185,7 +192,7 @@ macro_rules! out {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
-        None => cmd_run(None, None, None, false, None, (None, None), false),
+        None => cmd_run(RunArgs::default()),
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
         Some(Command::Run {
@@ -197,15 +204,18 @@ fn main() -> ExitCode {
             shard,
             shards,
             no_shortcuts,
-        }) => cmd_run(
+            robot,
+        }) => cmd_run(RunArgs {
             scenario,
             out,
             seed,
             quick,
             threads,
-            (shard, shards),
+            shard,
+            shards,
             no_shortcuts,
-        ),
+            robot,
+        }),
         Some(Command::Learn {
             scenario,
             robot,
@@ -219,7 +229,8 @@ fn main() -> ExitCode {
             out,
             quick,
             seed,
-        }) => cmd_merge(&scenario, &dirs, &out, quick, seed),
+            robot,
+        }) => cmd_merge(&scenario, &dirs, &out, quick, seed, robot.as_deref()),
         Some(Command::Plot { what }) => match what {
             PlotCommand::Run { dirs, out } => cmd_plot_run(&dirs, out),
             PlotCommand::Experiment {
@@ -284,6 +295,26 @@ fn cmd_list(configs: bool) -> Result<ExitCode, AppError> {
             }
         }
     }
+    outln!("shipped robots (robot type, standing height, mass, joints, model key):");
+    for (name, preset) in upright_robots::jupp_plugin::PRESETS {
+        match upright_robots::robot_summary::summarize(preset) {
+            Ok(s) => {
+                let j = s.joints;
+                outln!(
+                    "  {name:<22} {:.2} m, {:.2} kg, {} joints ({} leg, {} arm, {} trunk, {} held), model key {}",
+                    s.height_m,
+                    s.mass_kg,
+                    j.total(),
+                    j.leg,
+                    j.arm,
+                    j.trunk,
+                    j.held,
+                    s.model_key
+                );
+            }
+            Err(e) => outln!("  {name:<22} does not build: {e}"),
+        }
+    }
     Ok(ExitCode::SUCCESS)
 }
 
@@ -340,16 +371,36 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((k, n))
 }
 
-fn cmd_run(
+/// The arguments of `upright run` (see [`Command::Run`]).
+#[derive(Default)]
+struct RunArgs {
     scenario: Option<PathBuf>,
     out: Option<PathBuf>,
     seed: Option<u64>,
     quick: bool,
     threads: Option<usize>,
-    (shard, shards): (Option<(usize, usize)>, Option<usize>),
+    shard: Option<(usize, usize)>,
+    shards: Option<usize>,
     no_shortcuts: bool,
-) -> Result<ExitCode, AppError> {
-    let s = load_scenario(scenario.as_deref())?;
+    robot: Option<String>,
+}
+
+fn cmd_run(args: RunArgs) -> Result<ExitCode, AppError> {
+    let RunArgs {
+        scenario,
+        out,
+        seed,
+        quick,
+        threads,
+        shard,
+        shards,
+        no_shortcuts,
+        robot,
+    } = args;
+    let mut s = load_scenario(scenario.as_deref())?;
+    if let Some(r) = &robot {
+        s.replace_robot(r);
+    }
     if s.experiment.is_some() {
         let shard = upright::shard::resolve(shard, shards, |k| std::env::var(k).ok())
             .map_err(AppError::Message)?;
@@ -454,10 +505,14 @@ fn cmd_merge(
     out: &std::path::Path,
     quick: bool,
     seed: Option<u64>,
+    robot: Option<&str>,
 ) -> Result<ExitCode, AppError> {
     let mut s = load_scenario(Some(scenario))?;
     if let Some(seed) = seed {
         s.seed = seed;
+    }
+    if let Some(r) = robot {
+        s.replace_robot(r);
     }
     let summary = merge(&s, dirs, out, quick)?;
     outln!(

@@ -141,8 +141,18 @@ fn list_names_every_registered_plugin() {
         "sensor plugins:",
         "indicator plugins:",
         "reflex plugins:",
+        "shipped robots",
     ] {
         assert!(text.contains(kind), "{text}");
+    }
+    // Every shipped robot with its size, mass and joints.
+    for (name, joints) in [("jupp", "19 joints"), ("op3", "20 joints")] {
+        assert!(
+            text.lines().any(|l| l.trim_start().starts_with(name)
+                && l.contains(" kg, ")
+                && l.contains(joints)),
+            "{name} missing from the shipped robots:\n{text}"
+        );
     }
 }
 

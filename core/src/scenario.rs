@@ -327,6 +327,18 @@ struct RawPlugin<'a> {
 }
 
 impl Scenario {
+    /// Puts robot type `type_name` with its default config in place of the
+    /// scenario's robot (`--robot` on the command line: the same pushes, speeds and
+    /// plugins on another body), and appends `_<type_name>` to the name, so that the
+    /// default output directory is the robot's own. The robot's config in the file is
+    /// dropped with it: it was written for the file's robot.
+    pub fn replace_robot(&mut self, type_name: &str) {
+        self.robot.type_name = type_name.to_string();
+        self.robot.id = type_name.to_string();
+        self.robot.config = ConfigSource::default();
+        self.name = format!("{}_{type_name}", self.name);
+    }
+
     /// Reads and parses a scenario file.
     ///
     /// # Errors

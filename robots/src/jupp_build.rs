@@ -138,9 +138,9 @@ impl JointMap {
             };
         let mut leg = [[0; 6]; 2];
         let mut arm = [[None; 3]; 2];
-        for k in 0..6 {
-            leg[0][k] = idx(JointRole::LeftLeg(LegJoint::ALL[k]))?;
-            leg[1][k] = idx(JointRole::RightLeg(LegJoint::ALL[k]))?;
+        for (k, j) in LegJoint::ALL.into_iter().enumerate() {
+            leg[0][k] = idx(JointRole::LeftLeg(j))?;
+            leg[1][k] = idx(JointRole::RightLeg(j))?;
         }
         for k in 0..3 {
             arm[0][k] = drive(JointRole::LeftArm(ArmJoint::ALL[k]), ARM_AXES[k])?;
@@ -350,12 +350,12 @@ pub(crate) fn collider_parts(
 ) -> (Vec<(ColliderHandle, Part)>, [Vec<ColliderHandle>; 2]) {
     let mut parts = Vec::new();
     let mut leg_colliders: [Vec<ColliderHandle>; 2] = [Vec::new(), Vec::new()];
-    for i in 0..tree.links.len() {
+    for (i, &body) in link_bodies.iter().enumerate() {
         // The legs' colliders, for measuring how close the legs come to each
         // other (the robot does not simulate leg-to-leg contact: see
         // `legs_distance`).
         if let Some(side) = leg_side(tree, i)
-            && let Some(rb) = world.bodies.get(link_bodies[i])
+            && let Some(rb) = world.bodies.get(body)
         {
             leg_colliders[side].extend(rb.colliders().iter().copied());
         }
@@ -368,7 +368,7 @@ pub(crate) fn collider_parts(
         } else {
             Part::Limb
         };
-        if let Some(rb) = world.bodies.get(link_bodies[i]) {
+        if let Some(rb) = world.bodies.get(body) {
             for (k, c) in rb.colliders().iter().enumerate() {
                 let kind = if kind == Part::Sole && k > 0 {
                     Part::Limb
@@ -633,9 +633,7 @@ mod tests {
         let mut desc = desc;
         desc.joints
             .retain(|j| j.role != JointRole::RightLeg(LegJoint::Knee));
-        let e = JointMap::new(&desc, &tree, "x.urdf")
-            .err()
-            .expect("no knee");
+        let e = JointMap::new(&desc, &tree, "x.urdf").expect_err("no knee");
         assert_eq!(
             e.to_string(),
             "my.ron: field `joints`: no joint with role RightLeg(Knee)"
@@ -678,9 +676,7 @@ mod tests {
         );
         let urdf = crate::jupp_description::parse_urdf(&sideways, "x.urdf").expect("urdf");
         let tree = KinematicTree::new(&urdf, &desc, "x.urdf").expect("tree");
-        let e = JointMap::new(&desc, &tree, "x.urdf")
-            .err()
-            .expect("elbow about z");
+        let e = JointMap::new(&desc, &tree, "x.urdf").expect_err("elbow about z");
         assert!(
             e.to_string().contains(&format!(
                 "joint `{name}` (role LeftArm(Elbow)) turns about (0.000, 0.000, 1.000)"

@@ -117,6 +117,10 @@ mod tests {
         assert_eq!((op3.joints.trunk, op3.joints.held), (0, 4));
         assert!((op3.mass_kg - 3.15).abs() < 0.01, "{}", op3.mass_kg);
         // 0.51 m with straight legs; the gait stands with the knees bent.
-        assert!(op3.height_m > 0.45 && op3.height_m < 0.52, "{}", op3.height_m);
+        assert!(
+            op3.height_m > 0.45 && op3.height_m < 0.52,
+            "{}",
+            op3.height_m
+        );
     }
 }

@@ -369,8 +369,7 @@ fn a_leg_the_closed_form_ik_cannot_drive_is_refused_naming_the_joint() {
         let u = parse_urdf(urdf, "x.urdf").expect("urdf");
         let tree = KinematicTree::new(&u, &desc, "x.urdf").expect("tree");
         LegKinematics::new(&tree, &desc, "x.urdf")
-            .err()
-            .expect("refused")
+            .expect_err("refused")
             .to_string()
     };
     let e = legs_of(&with_joint(

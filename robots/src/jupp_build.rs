@@ -9,6 +9,7 @@
 use std::sync::Arc;
 
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use rapier3d::geometry::MeshConverter;
 use rapier3d::prelude::*;
 use rapier3d_urdf::urdf_rs;
 use rapier3d_urdf::{UrdfLoaderOptions, UrdfMultibodyOptions, UrdfRobot, UrdfRobotHandles};
@@ -268,6 +269,10 @@ pub(crate) fn insert_urdf(
         enable_joint_collisions: false,
         shift,
         collider_blueprint: ColliderBuilder::default().density(0.0).friction(mu),
+        // A collision mesh is simulated as its convex hull: a triangle mesh has no
+        // inside for the contact solver, and a link's collision shape is meant to
+        // be its outline (meshes are resolved to paths by `urdf_prepare::prepare`).
+        mesh_converter: Some(MeshConverter::ConvexHull),
         ..UrdfLoaderOptions::default()
     };
     let urdf_robot = UrdfRobot::from_robot(urdf, options, std::path::Path::new("."));
@@ -309,6 +314,26 @@ pub(crate) fn link_bodies(
         .iter()
         .map(|l| body_of(urdf, handles, urdf_file, &l.name))
         .collect::<Result<Vec<_>, _>>()?;
+    // Every collision shape of the URDF became a collider (a mesh file the loader
+    // cannot read would leave its link without one, silently).
+    for (l, &h) in tree.links.iter().zip(&link_bodies) {
+        let want = urdf
+            .links
+            .iter()
+            .find(|u| u.name == l.name)
+            .map_or(0, |u| u.collision.len());
+        let got = world.bodies.get(h).map_or(0, |b| b.colliders().len());
+        if got < want {
+            return Err(urdf_err(
+                urdf_file,
+                format!(
+                    "link `{}`: {want} collision shapes in the file, {got} loaded (a mesh \
+                     that is not a readable STL file?)",
+                    l.name
+                ),
+            ));
+        }
+    }
     // A robot never sleeps: rapier would put a still (standing, crouched) robot's
     // bodies to sleep, and changed motor targets do not wake them, so the robot
     // would freeze in place when the gait resumes.

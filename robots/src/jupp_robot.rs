@@ -192,7 +192,12 @@ impl JuppRobot {
         urdf_file: &str,
         opts: JuppOptions,
     ) -> Result<Self, RobotBuildError> {
-        let urdf = crate::jupp_description::parse_urdf(urdf_text, urdf_file)?;
+        let urdf = crate::urdf_prepare::prepare(
+            crate::jupp_description::parse_urdf(urdf_text, urdf_file)?,
+            &desc.trunk_link,
+            urdf_file,
+        )?;
+        crate::urdf_prepare::check_soles(&urdf, &desc, urdf_file)?;
         let tree = KinematicTree::new(&urdf, &desc, urdf_file)?;
         let legs = LegKinematics::new(&tree, &desc, urdf_file)?;
         let joints = build::JointMap::new(&desc, &tree, urdf_file)?;

@@ -46,6 +46,7 @@ pub mod physics_world;
 pub mod push;
 pub mod robot_summary;
 pub mod servo;
+pub mod urdf_prepare;
 
 pub use error::RobotBuildError;
 /// The error type under its former name.

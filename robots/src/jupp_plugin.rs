@@ -226,3 +226,41 @@ impl PluginFactory for Op3Factory {
 }
 
 inventory::submit!(PluginRegistration::of::<Op3Factory>());
+
+/// Factory of the `humanoid` robot: any URDF biped, from the config's `description`
+/// and `urdf` files (docs/adding_a_robot.md); its config is `jupp`'s, both files
+/// required.
+pub struct HumanoidFactory;
+
+impl PluginFactory for HumanoidFactory {
+    const NAME: &'static str = "humanoid";
+    const DESCRIPTION: &'static str = "simulated URDF biped of your own: `description` (RON) and `urdf` files required (see docs/adding_a_robot.md)";
+    type Config = JuppConfig;
+    type Output = Box<dyn Robot>;
+
+    fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+        let missing: Vec<&str> = [
+            ("description", config.description.is_none()),
+            ("urdf", config.urdf.is_none()),
+        ]
+        .into_iter()
+        .filter_map(|(f, m)| m.then_some(f))
+        .collect();
+        if !missing.is_empty() {
+            return Err(ConfigError::Other(format!(
+                "robot type `humanoid` needs its robot's files: field{} {} missing (the RON \
+                 description and the URDF, relative to the scenario; see \
+                 docs/adding_a_robot.md)",
+                if missing.len() > 1 { "s" } else { "" },
+                missing
+                    .iter()
+                    .map(|f| format!("`{f}`"))
+                    .collect::<Vec<_>>()
+                    .join(" and ")
+            )));
+        }
+        Ok(Box::new(config.build_preset(ctx, JUPP)?))
+    }
+}
+
+inventory::submit!(PluginRegistration::of::<HumanoidFactory>());

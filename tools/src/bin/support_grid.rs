@@ -6,7 +6,8 @@
 //!
 //! `PHYSICS_DT=0.002` simulates at another physics step (the physics-step study,
 //! `examples/physics_step/README.md`); `ROBOT=op3` walks the shipped OP3 instead of
-//! Jupp; `JUPP_RON` and `GAIT` replace the description and the gait parameters.
+//! Jupp; `JUPP_RON`, `URDF` and `GAIT` replace the description, the URDF and the gait
+//! parameters (a robot of your own: `JUPP_RON=my.ron URDF=my.urdf`).
 
 use upright_core::MotionCommand;
 use upright_robots::walk_stats::walk;
@@ -73,8 +74,16 @@ fn main() {
                                     .expect("shipped description")
                             }
                         };
-                        let mut r =
-                            JuppRobot::new(d, preset.urdf.0, preset.urdf.1, opts).expect("robot");
+                        let urdf = std::env::var("URDF").ok().map(|p| {
+                            let text = std::fs::read_to_string(&p).expect("URDF: a readable file");
+                            (text, p)
+                        });
+                        let (urdf_text, urdf_file) = match &urdf {
+                            Some((t, p)) => (t.as_str(), p.as_str()),
+                            None => preset.urdf,
+                        };
+                        let mut r = JuppRobot::new(d, urdf_text, urdf_file, opts)
+                            .unwrap_or_else(|e| panic!("{e}"));
                         if let Ok(text) = std::env::var("GAIT") {
                             let p: upright_robots::GaitParams = ron::from_str(&text).expect("GAIT");
                             r.set_gait_params(p);

@@ -252,6 +252,21 @@ impl KinematicTree {
                 desc.source_name(),
             )));
         }
+        // A moving joint of the URDF that the description does not list would be
+        // simulated without a servo, swinging freely.
+        if let Some(j) = urdf.joints.iter().find(|j| {
+            !matches!(j.joint_type, rapier3d_urdf::urdf_rs::JointType::Fixed)
+                && !desc.joints.iter().any(|s| s.name == j.name)
+        }) {
+            return Err(desc_err(
+                "joints".into(),
+                format!(
+                    "joint `{}` ({:?}) is not listed, so it would swing without a servo; \
+                     give it a role (Hold keeps it at its rest angle)",
+                    j.name, j.joint_type
+                ),
+            ));
+        }
         for (i, s) in desc.joints.iter().enumerate() {
             if !links.iter().any(|l| l.joint == Some(i)) {
                 return Err(desc_err(

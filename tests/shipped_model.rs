@@ -1,9 +1,10 @@
-//! The attitude model shipped for Jupp (`robots/data/jupp_attitude_model.ron`):
-//! `upright learn` with the built-in learning scenario reproduces it byte for byte,
-//! and with it the `attitude` indicator stays quiet on undisturbed walking at the
+//! The attitude models shipped for Jupp (`robots/data/jupp_attitude_model.ron`) and the
+//! OP3 (`robots/data/op3_attitude_model.ron`): `upright learn` with the built-in
+//! learning scenario and `scenarios/learn_op3.ron` reproduces each byte for byte,
+//! and with Jupp's the `attitude` indicator stays quiet on undisturbed walking at the
 //! speeds the experiments use.
 //!
-//! Both take minutes, so the README's test command skips them; `.ci/run` runs them
+//! They take minutes, so the README's test command skips them; `.ci/run` runs them
 //! (`cargo test --release --test shipped_model -- --ignored`).
 
 use std::path::PathBuf;
@@ -15,27 +16,30 @@ fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-#[test]
-#[ignore = "long reproduction (minutes; both tests of this file about 3 min on 2 cores): run with --ignored, as .ci/run does"]
-fn upright_learn_reproduces_the_shipped_model_exactly() {
-    let dir = std::env::temp_dir().join(format!("upright_shipped_{}", std::process::id()));
+/// `upright learn` (on the learning scenario `scenario`, or the built-in one) writes
+/// the shipped model `shipped` byte for byte.
+fn learn_reproduces(scenario: Option<&str>, shipped: &str) {
+    let dir = std::env::temp_dir().join(format!(
+        "upright_shipped_{}_{}",
+        std::process::id(),
+        scenario.unwrap_or("default").replace('/', "_")
+    ));
     std::fs::create_dir_all(&dir).expect("temp dir");
     let out = dir.join("model.ron");
-    let status = Command::new(env!("CARGO_BIN_EXE_upright"))
-        .current_dir(repo())
-        .args(["learn", "--out"])
-        .arg(&out)
-        .output()
-        .expect("run upright learn");
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_upright"));
+    cmd.current_dir(repo()).arg("learn");
+    if let Some(s) = scenario {
+        cmd.arg(s);
+    }
+    let status = cmd.arg("--out").arg(&out).output().expect("run upright learn");
     assert!(
         status.status.success(),
         "upright learn failed: {}",
         String::from_utf8_lossy(&status.stderr)
     );
     let learned = std::fs::read(&out).expect("learned model");
-    let shipped =
-        std::fs::read(repo().join("robots/data/jupp_attitude_model.ron")).expect("shipped model");
-    let same = learned == shipped;
+    let shipped_bytes = std::fs::read(repo().join(shipped)).expect("shipped model");
+    let same = learned == shipped_bytes;
     if !same {
         // Keep the learned file for a diff.
         eprintln!("learned model left at {}", out.display());
@@ -44,9 +48,24 @@ fn upright_learn_reproduces_the_shipped_model_exactly() {
     }
     assert!(
         same,
-        "upright learn no longer reproduces robots/data/jupp_attitude_model.ron: \
-         re-learn it (`upright learn --out robots/data/jupp_attitude_model.ron`) if the \
-         change to the robot, the fusion or the learner is intended"
+        "upright learn no longer reproduces {shipped}: re-learn it (`upright learn {} --out \
+         {shipped}`) if the change to the robot, the fusion or the learner is intended",
+        scenario.unwrap_or("")
+    );
+}
+
+#[test]
+#[ignore = "long reproduction (minutes; both tests of this file about 3 min on 2 cores): run with --ignored, as .ci/run does"]
+fn upright_learn_reproduces_the_shipped_model_exactly() {
+    learn_reproduces(None, "robots/data/jupp_attitude_model.ron");
+}
+
+#[test]
+#[ignore = "long reproduction (about 3 min on 2 cores): run with --ignored, as .ci/run does"]
+fn upright_learn_reproduces_the_shipped_op3_model_exactly() {
+    learn_reproduces(
+        Some("scenarios/learn_op3.ron"),
+        "robots/data/op3_attitude_model.ron",
     );
 }
 

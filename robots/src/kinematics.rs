@@ -252,7 +252,16 @@ impl KinematicTree {
                 desc.source_name(),
             )));
         }
-        // A moving joint of the URDF that the description does not list would be
+        for (i, s) in desc.joints.iter().enumerate() {
+            if !links.iter().any(|l| l.joint == Some(i)) {
+                return Err(desc_err(
+                    format!("joints[{i}].name"),
+                    format!("joint `{}` is not a joint of the URDF", s.name),
+                ));
+            }
+        }
+        // A moving joint of the URDF that the description does not list (a name
+        // misspelt in the description is named above) would be
         // simulated without a servo, swinging freely.
         if let Some(j) = urdf.joints.iter().find(|j| {
             !matches!(j.joint_type, rapier3d_urdf::urdf_rs::JointType::Fixed)
@@ -266,14 +275,6 @@ impl KinematicTree {
                     j.name, j.joint_type
                 ),
             ));
-        }
-        for (i, s) in desc.joints.iter().enumerate() {
-            if !links.iter().any(|l| l.joint == Some(i)) {
-                return Err(desc_err(
-                    format!("joints[{i}].name"),
-                    format!("joint `{}` is not a joint of the URDF", s.name),
-                ));
-            }
         }
         let foot = |k: usize, n: &str| {
             links.iter().position(|l| l.name == n).ok_or_else(|| {

@@ -16,7 +16,8 @@
 //!                        the shipped model)
 //!   --noise-seed N       noise seed of the first speed; speed k gets N + k (default
 //!                        1000)
-//!   --robot RON          jupp config, e.g. "(noise: false)"
+//!   --robot RON          robot config, e.g. "(noise: false)"
+//!   --robot-type TYPE    robot type (default jupp; op3 for the OP3)
 //!   --fusion RON         attitude_fusion config, e.g. "(yaw_rate_from_gait: false)"
 //!   --indicator FIELDS   more attitude config fields, e.g. "a: 3.5"
 //!   --csv FILE           also write the table as CSV (each row as its speed
@@ -62,9 +63,12 @@ struct Args {
     /// Noise seed of the first speed (speed k: + k).
     #[arg(long, default_value_t = 1000)]
     noise_seed: u64,
-    /// jupp robot config (RON).
+    /// Robot config (RON).
     #[arg(long, default_value = "")]
     robot: String,
+    /// Robot type (jupp, op3).
+    #[arg(long, default_value = "jupp")]
+    robot_type: String,
     /// attitude_fusion config (RON).
     #[arg(long, default_value = "")]
     fusion: String,
@@ -189,6 +193,7 @@ fn main() {
     };
     let opts = QualityOptions {
         model,
+        robot_type: args.robot_type.clone(),
         robot_config: args.robot.clone(),
         fusion_config: args.fusion.clone(),
         indicator_fields: args.indicator.clone(),

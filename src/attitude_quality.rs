@@ -44,7 +44,9 @@ pub enum ModelChoice {
 pub struct QualityOptions {
     /// The indicator's model.
     pub model: ModelChoice,
-    /// RON config of the `jupp` robot (empty: defaults).
+    /// Robot type (default `jupp`; `op3` for the OP3).
+    pub robot_type: String,
+    /// RON config of the robot (empty: defaults).
     pub robot_config: String,
     /// RON config of `attitude_fusion` (empty: defaults).
     pub fusion_config: String,
@@ -72,6 +74,7 @@ impl Default for QualityOptions {
     fn default() -> Self {
         Self {
             model: ModelChoice::Default,
+            robot_type: "jupp".into(),
             robot_config: String::new(),
             fusion_config: String::new(),
             indicator_fields: String::new(),
@@ -167,12 +170,13 @@ pub fn scenario_text(speed: [f64; 3], opts: &QualityOptions) -> String {
     let [x, y, t] = speed;
     let total = opts.settle_s + opts.measure_s;
     format!(
-        "Scenario(\n    name: \"attitude_quality\",\n    robot: (type: \"jupp\"{robot}),\n    \
+        "Scenario(\n    name: \"attitude_quality\",\n    robot: (type: {robot_type:?}{robot}),\n    \
          sensors: [(id: \"fusion\", type: \"attitude_fusion\"{fusion})],\n    {indicator}\n    \
          command: [\n        (t: 0.0, target: (0.0, 0.0, 0.0)),\n        \
          (t: {start:?}, target: (0.0, 0.0, 0.0)),\n        \
          (t: {ramp:?}, target: ({x:?}, {y:?}, {t:?})),\n    ],\n    \
          duration: {total:?},\n    seed: {seed},\n)\n",
+        robot_type = opts.robot_type,
         robot = cfg(&opts.robot_config),
         fusion = cfg(&opts.fusion_config),
         start = opts.start_s,

@@ -31,7 +31,11 @@ fn learn_reproduces(scenario: Option<&str>, shipped: &str) {
     if let Some(s) = scenario {
         cmd.arg(s);
     }
-    let status = cmd.arg("--out").arg(&out).output().expect("run upright learn");
+    let status = cmd
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run upright learn");
     assert!(
         status.status.success(),
         "upright learn failed: {}",

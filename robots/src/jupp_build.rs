@@ -20,7 +20,7 @@ use crate::gait_engine::{GaitOutput, StepGeometry};
 use crate::jupp_description::{ArmJoint, JointRole, JuppDescription, LegJoint};
 use crate::jupp_robot::{JuppOptions, Part};
 use crate::kinematics::{JuppKinematics, KinematicTree};
-use crate::leg_ik::LegKinematics;
+use crate::leg_ik::{LegKinematics, axis_sense};
 use crate::physics_world::PhysicsWorld3;
 use crate::servo::{ServoSpec, ServoState};
 
@@ -119,8 +119,7 @@ impl JointMap {
                     ));
                 };
                 let a = zero[link].rotation * tree.links[link].axis.into_inner();
-                let dot = a.dot(&axis);
-                if (dot.abs() - 1.0).abs() > 1e-6 {
+                let Some(flip) = axis_sense(&a, &axis) else {
                     return Err(urdf_err(
                         file,
                         format!(
@@ -130,10 +129,10 @@ impl JointMap {
                             desc.joints[index].name, a.x, a.y, a.z, axis.x, axis.y, axis.z
                         ),
                     ));
-                }
+                };
                 Ok(Some(Drive {
                     index,
-                    flip: dot < 0.0,
+                    flip,
                     rest: desc.joints[index].rest,
                 }))
             };

@@ -252,6 +252,14 @@ impl JuppDescription {
         Self::parse(&text, &path.display().to_string())
     }
 
+    /// The sole frame origins `[left, right]` in their foot link frames, m:
+    /// [`Self::sole_offset`] and its mirror in y (a zero y stays +0.0, so a centred
+    /// sole is the same bits on both feet).
+    pub fn sole_offsets(&self) -> [(f64, f64, f64); 2] {
+        let (x, y, z) = self.sole_offset;
+        [(x, y, z), (x, if y == 0.0 { y } else { -y }, z)]
+    }
+
     /// Index of the joint with `role` in the readings order.
     pub fn joint_index(&self, role: JointRole) -> Option<usize> {
         self.joints.iter().position(|j| j.role == role)

@@ -194,38 +194,44 @@ impl JuppConfig {
     }
 }
 
-/// Factory of the `jupp` robot.
-pub struct JuppFactory;
+/// A factory of a shipped robot: robot type `$name` builds `$preset` (or the files
+/// its config names instead), with the config of `jupp`.
+macro_rules! preset_factory {
+    ($(#[$doc:meta])* $factory:ident, $name:literal, $description:literal, $preset:expr) => {
+        $(#[$doc])*
+        pub struct $factory;
 
-impl PluginFactory for JuppFactory {
-    const NAME: &'static str = "jupp";
-    const DESCRIPTION: &'static str = "simulated Jupp KidSize humanoid (rapier3d multibody, 19 servos, Behnke gait, trunk IMU, foot sensors)";
-    type Config = JuppConfig;
-    type Output = Box<dyn Robot>;
+        impl PluginFactory for $factory {
+            const NAME: &'static str = $name;
+            const DESCRIPTION: &'static str = $description;
+            type Config = JuppConfig;
+            type Output = Box<dyn Robot>;
 
-    fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
-        Ok(Box::new(config.build_robot(ctx)?))
-    }
+            fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
+                Ok(Box::new(config.build_preset(ctx, $preset)?))
+            }
+        }
+
+        inventory::submit!(PluginRegistration::of::<$factory>());
+    };
 }
 
-inventory::submit!(PluginRegistration::of::<JuppFactory>());
+preset_factory!(
+    /// Factory of the `jupp` robot.
+    JuppFactory,
+    "jupp",
+    "simulated Jupp KidSize humanoid (rapier3d multibody, 19 servos, Behnke gait, trunk IMU, foot sensors)",
+    JUPP
+);
 
-/// Factory of the `op3` robot: the same simulated humanoid as `jupp`, built from the
-/// OP3's description (its config is `jupp`'s).
-pub struct Op3Factory;
-
-impl PluginFactory for Op3Factory {
-    const NAME: &'static str = "op3";
-    const DESCRIPTION: &'static str = "simulated ROBOTIS OP3 (rapier3d multibody, 20 servos, Behnke gait, trunk IMU, foot sensors; built from its published figures)";
-    type Config = JuppConfig;
-    type Output = Box<dyn Robot>;
-
-    fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
-        Ok(Box::new(config.build_preset(ctx, OP3)?))
-    }
-}
-
-inventory::submit!(PluginRegistration::of::<Op3Factory>());
+preset_factory!(
+    /// Factory of the `op3` robot: the same simulated humanoid as `jupp`, built from
+    /// the OP3's description.
+    Op3Factory,
+    "op3",
+    "simulated ROBOTIS OP3 (rapier3d multibody, 20 servos, Behnke gait, trunk IMU, foot sensors; built from its published figures)",
+    OP3
+);
 
 /// Factory of the `humanoid` robot: any URDF biped, from the config's `description`
 /// and `urdf` files (docs/adding_a_robot.md); its config is `jupp`'s, both files
@@ -239,24 +245,17 @@ impl PluginFactory for HumanoidFactory {
     type Output = Box<dyn Robot>;
 
     fn build(config: JuppConfig, ctx: &BuildContext<'_>) -> Result<Self::Output, ConfigError> {
-        let missing: Vec<&str> = [
-            ("description", config.description.is_none()),
-            ("urdf", config.urdf.is_none()),
-        ]
-        .into_iter()
-        .filter_map(|(f, m)| m.then_some(f))
-        .collect();
-        if !missing.is_empty() {
+        let missing = match (&config.description, &config.urdf) {
+            (Some(_), Some(_)) => None,
+            (None, Some(_)) => Some("field `description`"),
+            (Some(_), None) => Some("field `urdf`"),
+            (None, None) => Some("fields `description` and `urdf`"),
+        };
+        if let Some(missing) = missing {
             return Err(ConfigError::Other(format!(
-                "robot type `humanoid` needs its robot's files: field{} {} missing (the RON \
+                "robot type `humanoid` needs its robot's files: {missing} missing (the RON \
                  description and the URDF, relative to the scenario; see \
-                 docs/adding_a_robot.md)",
-                if missing.len() > 1 { "s" } else { "" },
-                missing
-                    .iter()
-                    .map(|f| format!("`{f}`"))
-                    .collect::<Vec<_>>()
-                    .join(" and ")
+                 docs/adding_a_robot.md)"
             )));
         }
         Ok(Box::new(config.build_preset(ctx, JUPP)?))

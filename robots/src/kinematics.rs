@@ -286,7 +286,6 @@ impl KinematicTree {
         };
         let feet = [foot(0, &desc.feet.0)?, foot(1, &desc.feet.1)?];
         let total_mass = links.iter().map(|l| l.mass).sum();
-        let (x, y, z) = desc.sole_offset;
         let half_angles = half_angle_tables(
             desc.joints
                 .iter()
@@ -296,11 +295,9 @@ impl KinematicTree {
             links,
             total_mass,
             feet,
-            sole_offset: [
-                Isometry3::translation(x, y, z),
-                // Mirrored (a zero y stays +0.0, so a centred sole is the same bits).
-                Isometry3::translation(x, if y == 0.0 { y } else { -y }, z),
-            ],
+            sole_offset: desc
+                .sole_offsets()
+                .map(|(x, y, z)| Isometry3::translation(x, y, z)),
             half_angles,
         })
     }

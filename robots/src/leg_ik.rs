@@ -10,7 +10,7 @@ use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 
 use crate::error::RobotBuildError;
 use crate::jupp_description::{JointRole, JuppDescription, LegJoint};
-use crate::kinematics::KinematicTree;
+use crate::kinematics::{KinematicTree, has_rotation, joint_frame};
 
 /// Behnke's leg interface for one leg, relative to a *level hip frame*: origin at the
 /// hip point, axes those of the trunk rotated back by the trunk lean (so x forward
@@ -103,17 +103,12 @@ const LEG_AXES: [Vector3<f64>; 6] = [
     Vector3::new(1.0, 0.0, 0.0),
 ];
 
-/// `a ∘ b` of two joint frames, without the rotation product when `b` has none (so
-/// that an unrotated chain's points are exactly the sums of its offsets).
-fn then(a: &Isometry3<f64>, b: &Isometry3<f64>, b_rotated: bool) -> Isometry3<f64> {
-    if b_rotated {
-        a * b
-    } else {
-        Isometry3::from_parts(
-            nalgebra::Translation3::from(a.translation.vector + a.rotation * b.translation.vector),
-            a.rotation,
-        )
-    }
+/// Whether `axis` (unit) lies along `canonical` or against it: `Some(true)` against
+/// (the joint's angle is negated), `Some(false)` along, `None` neither (within the
+/// sine [`ALIGN_TOL`]).
+pub(crate) fn axis_sense(axis: &Vector3<f64>, canonical: &Vector3<f64>) -> Option<bool> {
+    let dot = axis.dot(canonical);
+    ((axis - canonical * dot.signum()).norm() <= ALIGN_TOL).then_some(dot < 0.0)
 }
 
 impl LegKinematics {
@@ -225,7 +220,7 @@ impl LegKinematics {
                 }
                 let mut pose = tree.links[path[path.len() - 1]].origin;
                 for &l in path.iter().rev().skip(1) {
-                    pose = then(&pose, &tree.links[l].origin, tree.links[l].origin_rotated);
+                    pose = joint_frame(&pose, &tree.links[l].origin, tree.links[l].origin_rotated);
                 }
                 rel[k] = pose;
             }
@@ -233,8 +228,7 @@ impl LegKinematics {
             let mut abs = [Isometry3::identity(); 6];
             abs[0] = rel[0];
             for k in 1..6 {
-                let rotated = rel[k].rotation.coords != UnitQuaternion::<f64>::identity().coords;
-                abs[k] = then(&abs[k - 1], &rel[k], rotated);
+                abs[k] = joint_frame(&abs[k - 1], &rel[k], has_rotation(&rel[k]));
             }
             if let Some(r) = pelvis_rot {
                 for a in &mut abs {
@@ -247,8 +241,7 @@ impl LegKinematics {
             for k in 0..6 {
                 let l = &tree.links[ids[k]];
                 let a = abs[k].rotation * l.axis.into_inner();
-                let dot = a.dot(&LEG_AXES[k]);
-                if (a - LEG_AXES[k] * dot.signum()).norm() > ALIGN_TOL {
+                let Some(against) = axis_sense(&a, &LEG_AXES[k]) else {
                     return Err(err(format!(
                         "joint of link `{}` ({:?} of the {} leg) turns about ({:.3}, {:.3}, {:.3}) \
                          in the trunk frame at the zero pose; the leg IK needs ({}, {}, {}) or \
@@ -263,21 +256,24 @@ impl LegKinematics {
                         LEG_AXES[k].y,
                         LEG_AXES[k].z
                     )));
-                }
-                flip[side][k] = dot < 0.0;
+                };
+                flip[side][k] = against;
             }
             let p = abs.map(|a| a.translation.vector);
             let name = |k: usize| tree.links[ids[k]].name.clone();
             // Hip point: where the roll axis (along x through p[1]) meets the pitch
-            // axis (along y through p[2]).
-            if (p[1].z - p[2].z).abs() > ALIGN_TOL {
-                return Err(err(format!(
-                    "hip roll and hip pitch axes must intersect: links `{}` and `{}` are \
-                     {:.6} m apart in height",
-                    name(1),
-                    name(2),
-                    (p[1].z - p[2].z).abs()
-                )));
+            // axis (along y through p[2]); the ankle point likewise, pitch (p[4])
+            // and roll (p[5]): an x-line and a y-line meet where they share z.
+            for (joint, a, b) in [("hip", 1, 2), ("ankle", 5, 4)] {
+                let apart = (p[a].z - p[b].z).abs();
+                if apart > ALIGN_TOL {
+                    return Err(err(format!(
+                        "{joint} roll and {joint} pitch axes must intersect: links `{}` and \
+                         `{}` are {apart:.6} m apart in height",
+                        name(a),
+                        name(b),
+                    )));
+                }
             }
             let hip = Vector3::new(p[2].x, p[1].y, p[1].z);
             let miss = ((hip.x - p[0].x).powi(2) + (hip.y - p[0].y).powi(2)).sqrt();
@@ -288,17 +284,6 @@ impl LegKinematics {
                     name(0)
                 )));
             }
-            // Ankle point: where the ankle pitch axis (along y through p[4]) meets the
-            // roll axis (along x through p[5]).
-            if (p[4].z - p[5].z).abs() > ALIGN_TOL {
-                return Err(err(format!(
-                    "ankle pitch and ankle roll axes must intersect: links `{}` and `{}` are \
-                     {:.6} m apart in height",
-                    name(4),
-                    name(5),
-                    (p[4].z - p[5].z).abs()
-                )));
-            }
             let ankle_y = p[5].y;
             // Knee and ankle straight below the hip: the knee axis (along y) at the
             // hip's x, the ankle point at the hip's x and y.
@@ -307,8 +292,6 @@ impl LegKinematics {
             if straight > ALIGN_TOL {
                 return Err(err("knee and ankle must lie straight below the hip".into()));
             }
-            // The segment lengths from each joint's own offset, so that a chain
-            // without offsets at the hip and ankle reads them exactly.
             // Each segment's drop from its joint's own offset (exact sums for a
             // chain without offsets at the hip and ankle).
             let down = |k: usize| -(abs[k - 1].rotation * rel[k].translation.vector).z;

@@ -162,9 +162,9 @@ pub fn check_soles(
                 o.rpy.0
             )));
         }
-        let mirror = if side == 0 { 1.0 } else { -1.0 };
         let (x, y, z) = desc.sole_offset;
-        let want = [x, mirror * y, z];
+        let (wx, wy, wz) = desc.sole_offsets()[side];
+        let want = [wx, wy, wz];
         let got = [o.xyz.0[0], o.xyz.0[1], o.xyz.0[2] - 0.5 * size[2]];
         let off = (0..3).map(|k| (want[k] - got[k]).abs()).fold(0.0, f64::max);
         let size_off = (desc.sole_size.0 - size[0])
@@ -243,33 +243,22 @@ pub fn check_inertia(link: &urdf_rs::Link) -> Result<(), String> {
     }
     let o = link.inertial.origin.xyz.0;
     let com = Vector3::new(o[0], o[1], o[2]);
-    let reach = link
-        .collision
-        .iter()
-        .map(|c| {
-            let x = c.origin.xyz.0;
-            let at = (Vector3::new(x[0], x[1], x[2]) - com).norm();
-            let radius = match &c.geometry {
-                Geometry::Box { size } => {
-                    0.5 * Vector3::new(size.0[0], size.0[1], size.0[2]).norm()
-                }
-                Geometry::Cylinder { radius, length } => {
-                    (radius * radius + 0.25 * length * length).sqrt()
-                }
-                Geometry::Capsule { radius, length } => radius + 0.5 * length,
-                Geometry::Sphere { radius } => *radius,
-                Geometry::Mesh { .. } => f64::NAN,
-            };
-            at + radius
-        })
-        .fold(0.0_f64, |a, r| {
-            if r.is_nan() || a.is_nan() {
-                f64::NAN
-            } else {
-                a.max(r)
+    // The farthest reach of the collision shapes from the centre of mass, m; `None`
+    // for a link with a mesh, whose size is not read here.
+    let reach = link.collision.iter().try_fold(0.0_f64, |far, c| {
+        let radius = match &c.geometry {
+            Geometry::Box { size } => 0.5 * Vector3::new(size.0[0], size.0[1], size.0[2]).norm(),
+            Geometry::Cylinder { radius, length } => {
+                (radius * radius + 0.25 * length * length).sqrt()
             }
-        });
-    if reach.is_finite() && reach > 0.0 {
+            Geometry::Capsule { radius, length } => radius + 0.5 * length,
+            Geometry::Sphere { radius } => *radius,
+            Geometry::Mesh { .. } => return None,
+        };
+        let x = c.origin.xyz.0;
+        Some(far.max((Vector3::new(x[0], x[1], x[2]) - com).norm() + radius))
+    });
+    if let Some(reach) = reach.filter(|r| *r > 0.0) {
         let ratio = p[2] / (m * reach * reach);
         let bound = m * reach * reach;
         if ratio > MAX_INERTIA_RATIO {

@@ -6,7 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use upright::error::AppError;
 use upright::experiment::report::format_experiment;
 use upright::experiment::{ExperimentOptions, merge, run_experiment};
@@ -42,42 +42,7 @@ enum Command {
     },
     /// Run a scenario: print a summary and write signals.csv, summary.json and
     /// run.png into the output directory.
-    Run {
-        /// Scenario file (default: the built-in demo scenario).
-        scenario: Option<PathBuf>,
-        /// Output directory (default out/<scenario name>/).
-        #[arg(long)]
-        out: Option<PathBuf>,
-        /// Seed overriding the scenario's.
-        #[arg(long)]
-        seed: Option<u64>,
-        /// Experiments: run the small version (for CI and trying it out).
-        #[arg(long)]
-        quick: bool,
-        /// Experiments: worker threads (default, and 0: all cores; more than the cores
-        /// are capped to them).
-        #[arg(long)]
-        threads: Option<usize>,
-        /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
-        /// Without it, a Slurm array task runs its own shard (from
-        /// SLURM_ARRAY_TASK_ID and the array's size), and so does a Kubernetes
-        /// indexed job's pod with --shards (from JOB_COMPLETION_INDEX).
-        #[arg(long, value_parser = parse_shard)]
-        shard: Option<(usize, usize)>,
-        /// Experiments: the number of shards, the shard number coming from the batch
-        /// scheduler's environment (SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX).
-        #[arg(long)]
-        shards: Option<usize>,
-        /// Experiments: no shortcuts, for measuring what they save: every trial walks
-        /// its own warm-up instead of branching from a shared warm state, and runs its
-        /// whole duration instead of ending once the robot is stable again.
-        #[arg(long)]
-        no_shortcuts: bool,
-        /// Robot type replacing the scenario's (e.g. op3), with its default config;
-        /// the default output directory becomes out/<scenario name>_<robot>/.
-        #[arg(long)]
-        robot: Option<String>,
-    },
+    Run(RunArgs),
     /// Learn an attitude model: walk the gait test sequence and write the model file.
     Learn {
         /// Learning scenario (default: the built-in one for Jupp,
@@ -195,27 +160,7 @@ fn main() -> ExitCode {
         None => cmd_run(RunArgs::default()),
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
-        Some(Command::Run {
-            scenario,
-            out,
-            seed,
-            quick,
-            threads,
-            shard,
-            shards,
-            no_shortcuts,
-            robot,
-        }) => cmd_run(RunArgs {
-            scenario,
-            out,
-            seed,
-            quick,
-            threads,
-            shard,
-            shards,
-            no_shortcuts,
-            robot,
-        }),
+        Some(Command::Run(args)) => cmd_run(args),
         Some(Command::Learn {
             scenario,
             robot,
@@ -371,17 +316,42 @@ fn parse_shard(s: &str) -> Result<(usize, usize), String> {
     Ok((k, n))
 }
 
-/// The arguments of `upright run` (see [`Command::Run`]).
-#[derive(Default)]
+/// The arguments of `upright run`.
+#[derive(Args, Default)]
 struct RunArgs {
+    /// Scenario file (default: the built-in demo scenario).
     scenario: Option<PathBuf>,
+    /// Output directory (default out/<scenario name>/).
+    #[arg(long)]
     out: Option<PathBuf>,
+    /// Seed overriding the scenario's.
+    #[arg(long)]
     seed: Option<u64>,
+    /// Experiments: run the small version (for CI and trying it out).
+    #[arg(long)]
     quick: bool,
+    /// Experiments: worker threads (default, and 0: all cores; more than the cores
+    /// are capped to them).
+    #[arg(long)]
     threads: Option<usize>,
+    /// Experiments: run only shard K of N (e.g. 2/8); join with `upright merge`.
+    /// Without it, a Slurm array task runs its own shard (from
+    /// SLURM_ARRAY_TASK_ID and the array's size), and so does a Kubernetes
+    /// indexed job's pod with --shards (from JOB_COMPLETION_INDEX).
+    #[arg(long, value_parser = parse_shard)]
     shard: Option<(usize, usize)>,
+    /// Experiments: the number of shards, the shard number coming from the batch
+    /// scheduler's environment (SLURM_ARRAY_TASK_ID or JOB_COMPLETION_INDEX).
+    #[arg(long)]
     shards: Option<usize>,
+    /// Experiments: no shortcuts, for measuring what they save: every trial walks
+    /// its own warm-up instead of branching from a shared warm state, and runs its
+    /// whole duration instead of ending once the robot is stable again.
+    #[arg(long)]
     no_shortcuts: bool,
+    /// Robot type replacing the scenario's (e.g. op3), with its default config;
+    /// the default output directory becomes out/<scenario name>_<robot>/.
+    #[arg(long)]
     robot: Option<String>,
 }
 

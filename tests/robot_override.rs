@@ -68,3 +68,21 @@ fn a_model_learned_on_jupp_is_refused_on_the_op3() {
         "{stderr}"
     );
 }
+
+#[test]
+fn the_humanoid_robot_type_names_the_files_it_lacks() {
+    for (config, missing) in [
+        ("", "fields `description` and `urdf` missing"),
+        ("config: (urdf: \"my.urdf\")", "field `description` missing"),
+    ] {
+        let text = format!(
+            "Scenario(\n    name: \"x\",\n    robot: (type: \"humanoid\", {config}),\n    duration: 1.0,\n)\n"
+        );
+        let (code, err) = common::check_text(&text);
+        assert_eq!(code, 1, "{err}");
+        assert!(
+            err.contains(missing) && err.contains("docs/adding_a_robot.md"),
+            "{err}"
+        );
+    }
+}

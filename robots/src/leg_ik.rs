@@ -88,9 +88,15 @@ pub fn rot_z(a: f64) -> Matrix3<f64> {
 /// pitch axes meet), m: the IK turns the leg about the hip point, so a yaw axis off it
 /// by `d` puts a turned foot up to `d` off its target (the OP3's misses by 0.1 mm).
 pub const HIP_YAW_MISS_M: f64 = 2e-3;
-/// Tolerance of the other axis intersections and alignments the IK needs, m or
-/// (for directions) the sine of the angle.
-const ALIGN_TOL: f64 = 1e-6;
+/// How far a joint's axis may be turned from the IK's, as the sine of the angle: a
+/// URDF exported from CAD writes a quarter turn as `1.5708` (3.7e-6 rad off), and an
+/// axis off by 1e-4 rad moves a foot 26 µm at the end of a 0.26 m leg.
+const AXIS_TOL: f64 = 1e-4;
+/// How far the axes the IK needs to meet (hip roll and pitch, ankle pitch and roll)
+/// may pass each other, and the knee and ankle may lie off the hip's vertical, m: the
+/// tenth of a millimetre to which CAD exports round their offsets, an error the IK then
+/// makes in the foot's place.
+const MEET_TOL_M: f64 = 2e-4;
 
 /// The IK's axis of each leg joint in the trunk frame at the zero pose: hip yaw z,
 /// hip roll x, hip pitch y, knee y, ankle pitch y, ankle roll x.
@@ -105,10 +111,10 @@ const LEG_AXES: [Vector3<f64>; 6] = [
 
 /// Whether `axis` (unit) lies along `canonical` or against it: `Some(true)` against
 /// (the joint's angle is negated), `Some(false)` along, `None` neither (within the
-/// sine [`ALIGN_TOL`]).
+/// sine [`AXIS_TOL`]).
 pub(crate) fn axis_sense(axis: &Vector3<f64>, canonical: &Vector3<f64>) -> Option<bool> {
     let dot = axis.dot(canonical);
-    ((axis - canonical * dot.signum()).norm() <= ALIGN_TOL).then_some(dot < 0.0)
+    ((axis - canonical * dot.signum()).norm() <= AXIS_TOL).then_some(dot < 0.0)
 }
 
 impl LegKinematics {
@@ -266,7 +272,7 @@ impl LegKinematics {
             // and roll (p[5]): an x-line and a y-line meet where they share z.
             for (joint, a, b) in [("hip", 1, 2), ("ankle", 5, 4)] {
                 let apart = (p[a].z - p[b].z).abs();
-                if apart > ALIGN_TOL {
+                if apart > MEET_TOL_M {
                     return Err(err(format!(
                         "{joint} roll and {joint} pitch axes must intersect: links `{}` and \
                          `{}` are {apart:.6} m apart in height",
@@ -289,7 +295,7 @@ impl LegKinematics {
             // hip's x, the ankle point at the hip's x and y.
             let straight =
                 (p[3].x - hip.x).abs() + (p[4].x - hip.x).abs() + (ankle_y - hip.y).abs();
-            if straight > ALIGN_TOL {
+            if straight > MEET_TOL_M {
                 return Err(err("knee and ankle must lie straight below the hip".into()));
             }
             // Each segment's drop from its joint's own offset (exact sums for a

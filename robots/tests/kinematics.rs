@@ -29,6 +29,16 @@ fn robot(ron: &str, urdf: &str) -> (JuppDescription, KinematicTree, LegKinematic
 /// link's origin is) at the target, the foot turned as asked from its zero-pose
 /// orientation. Returns the worst position error, m.
 fn ik_then_fk_error(desc: &JuppDescription, tree: &KinematicTree, legs: &LegKinematics) -> f64 {
+    ik_then_fk_error_within(desc, tree, legs, 1e-9)
+}
+
+/// [`ik_then_fk_error`], the foot's rotation allowed `rot_tol` off (Frobenius norm).
+fn ik_then_fk_error_within(
+    desc: &JuppDescription,
+    tree: &KinematicTree,
+    legs: &LegKinematics,
+    rot_tol: f64,
+) -> f64 {
     let n = desc.joints.len();
     let trunk_joint = desc.joint_index(JointRole::TrunkPitch);
     let mut zero = Vec::new();
@@ -98,7 +108,7 @@ fn ik_then_fk_error(desc: &JuppDescription, tree: &KinematicTree, legs: &LegKine
             let turned = foot.rotation * foot0.rotation.inverse();
             let err = (turned.to_rotation_matrix().matrix() - want_rot).norm();
             assert!(
-                err < 1e-9,
+                err < rot_tol,
                 "side {side} case {k}: foot rotation off by {err}"
             );
         }
@@ -360,6 +370,27 @@ fn joint_frames_turned_by_rpy_are_read_at_the_zero_pose() {
     assert!((legs.legs[0].thigh - plain.legs[0].thigh).abs() < 1e-12);
     let worst = ik_then_fk_error(&desc, &tree, &legs);
     assert!(worst < 1e-9, "ankle position off by {worst} m");
+}
+
+/// As CAD exports write them, the quarter turns rounded to `1.5708`: read within the
+/// IK's tolerance, the foot a few micrometres off.
+#[test]
+fn joint_frames_turned_by_a_rounded_quarter_turn_are_read_too() {
+    let urdf = with_joint(
+        JUPP_URDF,
+        "l_knee",
+        "xyz=\"0 0 -0.13\" rpy=\"0 0 1.5708\"",
+        "1 0 0",
+    );
+    let urdf = with_joint(
+        &urdf,
+        "l_ankle_pitch",
+        "xyz=\"0 0 -0.13\" rpy=\"0 0 -1.5708\"",
+        "0 1 0",
+    );
+    let (desc, tree, legs) = robot(JUPP_RON, &urdf);
+    let worst = ik_then_fk_error_within(&desc, &tree, &legs, 1e-4);
+    assert!(worst < 1e-5, "ankle position off by {worst} m");
 }
 
 #[test]

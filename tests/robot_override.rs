@@ -63,7 +63,7 @@ fn a_model_learned_on_jupp_is_refused_on_the_op3() {
     assert!(!out.status.success());
     assert!(
         stderr.contains(
-            "was learned for robot model_key `jupp-v2`, but robot `op3` has model_key `op3-v1`"
+            "was learned for robot model_key `jupp-v2`, but robot `op3` has model_key `op3-v2`"
         ),
         "{stderr}"
     );

@@ -84,6 +84,9 @@ pub struct ImuParams {
     pub gyro: AxisNoise,
     /// How a control tick's reading is taken (default [`ImuSampling::Last`]).
     pub sampling: ImuSampling,
+    /// The IMU also has the accelerometer's z axis and a yaw gyro (default `false`:
+    /// the paper's robot had a dual-axis accelerometer and two gyros).
+    pub z_axes: bool,
 }
 
 impl Default for ImuParams {
@@ -106,6 +109,7 @@ impl Default for ImuParams {
                 resolution: 600f64.to_radians() / 1024.0,
             },
             sampling: ImuSampling::Last,
+            z_axes: false,
         }
     }
 }
@@ -224,8 +228,10 @@ impl ImuModel {
     }
 
     /// Samples the sensor at the end of a control tick of `dt` seconds (the bias
-    /// random walk advances by `dt`). `z_axes` adds the accelerometer z and yaw gyro.
-    pub fn sample(&mut self, dt: f64, z_axes: bool) -> ImuReading {
+    /// random walk advances by `dt`). With [`ImuParams::z_axes`] the reading has the
+    /// accelerometer z and the yaw gyro.
+    pub fn sample(&mut self, dt: f64) -> ImuReading {
+        let z_axes = self.params.z_axes;
         let (accel_f, gyro_f) = self.sampled_values();
         let mut a = [0.0; 3];
         let mut g = [0.0; 3];
@@ -291,10 +297,19 @@ mod tests {
 
     #[test]
     fn ideal_sensor_reads_gravity_and_saturates() {
-        let mut m = ImuModel::new(ImuParams::default(), false, 1);
-        m.filter([0.0, 0.0, 9.81], [0.0, 10.0, 0.0], 0.001);
-        let r = m.sample(0.012, true);
+        let three_axis = ImuParams {
+            z_axes: true,
+            ..ImuParams::default()
+        };
+        let mut m = ImuModel::new(three_axis, false, 1);
+        m.filter([0.0, 0.0, 9.81], [0.0, 10.0, 0.5], 0.001);
+        let r = m.sample(0.012);
         assert_eq!(r.accel_z, Some(9.81));
+        assert_eq!(r.gyro_yaw, Some(0.5));
+        let mut two_axis = ImuModel::new(ImuParams::default(), false, 1);
+        two_axis.filter([0.0, 0.0, 9.81], [0.0, 10.0, 0.5], 0.001);
+        let r2 = two_axis.sample(0.012);
+        assert_eq!((r2.accel_z, r2.gyro_yaw), (None, None));
         assert!((r.gyro_pitch - 300f64.to_radians()).abs() < 1e-12);
     }
 
@@ -315,7 +330,7 @@ mod tests {
                     let saw = (f64::from(k) - 5.5) / 5.5;
                     m.filter([offset + saw, 0.0, 9.81], [0.0; 3], 0.001);
                 }
-                let r = m.sample(0.012, false);
+                let r = m.sample(0.012);
                 if tick >= 100 {
                     sum += r.accel_x;
                     n += 1.0;
@@ -342,7 +357,7 @@ mod tests {
         let mut m = ImuModel::new(ImuParams::default(), true, 7);
         m.filter([0.0; 3], [0.0; 3], 0.001);
         let n = 4000;
-        let xs: Vec<f64> = (0..n).map(|_| m.sample(0.012, false).gyro_roll).collect();
+        let xs: Vec<f64> = (0..n).map(|_| m.sample(0.012).gyro_roll).collect();
         let mean = xs.iter().sum::<f64>() / n as f64;
         let sd = (xs.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n as f64).sqrt();
         // White noise 0.014 rad/s plus quantisation (0.0102/√12) plus a slow drift.

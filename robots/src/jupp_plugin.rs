@@ -21,9 +21,12 @@ pub struct JuppConfig {
     pub noise: bool,
     /// Foot force sensors present (default `true`).
     pub foot_sensors: bool,
-    /// Report accelerometer z and the yaw gyro too (default `false`: the paper's
-    /// robot had a dual-axis accelerometer and two gyros).
-    pub imu_z_axes: bool,
+    /// Report accelerometer z and the yaw gyro too, in place of the description's
+    /// `imu.z_axes` (default `None`: the description's; Jupp's is `false`, the
+    /// paper's robot having a dual-axis accelerometer and two gyros). An override
+    /// that differs from the description changes `model_key`: the attitude model is
+    /// learned on what the fusion makes of the IMU.
+    pub imu_z_axes: Option<bool>,
     /// RON description file, relative to the scenario's directory (default `None`:
     /// the embedded `robots/data/jupp.ron`).
     pub description: Option<String>,
@@ -50,7 +53,7 @@ impl Default for JuppConfig {
         Self {
             noise: o.noise,
             foot_sensors: o.foot_sensors,
-            imu_z_axes: o.imu_z_axes,
+            imu_z_axes: None,
             description: None,
             urdf: None,
             gait: None,
@@ -168,6 +171,10 @@ impl JuppConfig {
             // Applied either way: an override of the stop alone is an override too.
             desc.gait = g;
         }
+        if let Some(z) = self.imu_z_axes.filter(|&z| z != desc.imu.z_axes) {
+            key = format!("{key}-imu{}", if z { "3" } else { "2" });
+            desc.imu.z_axes = z;
+        }
         let ratio = ctx.control_dt / ctx.physics_dt;
         if !(ratio.is_finite() && ratio >= 1.0 && (ratio - ratio.round()).abs() < 1e-6) {
             return Err(ConfigError::Other(format!(
@@ -181,7 +188,6 @@ impl JuppConfig {
             physics_dt: ctx.physics_dt,
             noise: self.noise,
             foot_sensors: self.foot_sensors,
-            imu_z_axes: self.imu_z_axes,
             solver_iterations: self.solver_iterations,
             pgs_iterations: self.pgs_iterations,
             fall_tilt: self.fall_tilt,

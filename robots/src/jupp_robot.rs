@@ -45,8 +45,6 @@ pub struct JuppOptions {
     pub noise: bool,
     /// Foot force sensors present.
     pub foot_sensors: bool,
-    /// Accelerometer z and yaw gyro present (the paper's robot has neither).
-    pub imu_z_axes: bool,
     /// rapier solver iterations (substeps) per physics step.
     pub solver_iterations: usize,
     /// rapier internal PGS iterations per solver iteration.
@@ -69,7 +67,6 @@ impl Default for JuppOptions {
             physics_dt: 0.001,
             noise: true,
             foot_sensors: true,
-            imu_z_axes: false,
             solver_iterations: 1,
             pgs_iterations: 8,
             fall_tilt: 1.0,
@@ -619,7 +616,7 @@ impl JuppRobot {
             .foot_sensors
             .then(|| [0, 1].map(|s| foot_reading(&self.feet[s], &self.sole_pose(s))));
         self.readings.gait = self.gait.reading();
-        self.readings.imu = self.imu.sample(sh.opts.control_dt, sh.opts.imu_z_axes);
+        self.readings.imu = self.imu.sample(sh.opts.control_dt);
     }
 
     /// Ground contacts: (total of every part, body contact, fall contact).

@@ -147,3 +147,38 @@ fn stop_parameters_keep_the_model_key_walking_parameters_change_it() {
     assert_eq!(limits.max_length, 0.05);
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// The IMU's axes come from the description (Jupp two gyros, the OP3 three); an
+/// override that differs from it reads the other axes and changes the model key.
+#[test]
+fn imu_axes_follow_the_description_and_an_override_changes_the_key() {
+    let dir = std::env::temp_dir().join(format!("upright_imu_axes_{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let reg = Registry::global().expect("registry");
+    let robot = |kind: &str, text: &str| {
+        let e = reg.find(PluginKind::Robot, kind).expect("robot type");
+        let Built::Robot(r) = (e.build)(&ConfigSource::inline(text), &ctx(&dir)).expect("build")
+        else {
+            panic!("not a robot");
+        };
+        let yaw = r.readings().imu.gyro_yaw.is_some();
+        let z = r.readings().imu.accel_z.is_some();
+        (r.info().model_key.clone(), yaw, z)
+    };
+    assert_eq!(robot("jupp", "()"), ("jupp-v2".to_string(), false, false));
+    assert_eq!(robot("op3", "()"), ("op3-v2".to_string(), true, true));
+    // Saying what the description says changes nothing.
+    assert_eq!(
+        robot("op3", "(imu_z_axes: true)"),
+        ("op3-v2".to_string(), true, true)
+    );
+    assert_eq!(
+        robot("jupp", "(imu_z_axes: true)"),
+        ("jupp-v2-imu3".to_string(), true, true)
+    );
+    assert_eq!(
+        robot("op3", "(imu_z_axes: false)"),
+        ("op3-v2-imu2".to_string(), false, false)
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -60,7 +60,7 @@ pub const FORMAT_VERSION: u32 = 1;
 ///
 /// Jupp's (`"jupp-v2"`) is `robots/data/jupp_attitude_model.ron`, exactly what
 /// `upright learn` writes with the built-in learning scenario
-/// (`scenarios/learn_jupp.ron`, seed 1), the OP3's (`"op3-v1"`)
+/// (`scenarios/learn_jupp.ron`, seed 1), the OP3's (`"op3-v2"`)
 /// `robots/data/op3_attitude_model.ron` from `scenarios/learn_op3.ron`;
 /// `tests/shipped_model.rs` checks both. To
 /// ship a model for another robot, add a line for its `model_key`.
@@ -68,7 +68,7 @@ pub const FORMAT_VERSION: u32 = 1;
 pub fn default_model_text(model_key: &str) -> Option<&'static str> {
     match model_key {
         "jupp-v2" => Some(include_str!("../../../robots/data/jupp_attitude_model.ron")),
-        "op3-v1" => Some(include_str!("../../../robots/data/op3_attitude_model.ron")),
+        "op3-v2" => Some(include_str!("../../../robots/data/op3_attitude_model.ron")),
         _ => None,
     }
 }

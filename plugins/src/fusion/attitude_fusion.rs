@@ -9,14 +9,15 @@
 //!    `θ_a = asin(−a_x / g)`, `φ_a = asin(a_y / (g cos θ_a))`. The tilt is not trusted
 //!    in a tick where the accelerometer is saturated or the measured magnitude is off
 //!    from g by more than `accel_gate · g` (impacts, free fall).
-//! 2. **Gyro rates** → tilt rates: with `euler_coupling`, the ZYX kinematics
-//!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`, the yaw rate `r`
-//!    from the yaw gyro or, without one (the paper's robot) and with
-//!    `yaw_rate_from_gait`, from the commanded turning speed
-//!    `gait.speed[2] · RobotInfo::max_speed[2]` while walking; otherwise `φ̇ = p`,
-//!    `θ̇ = q`. Without the coupling, a trunk leaning forward by θ while turning at
-//!    `r` reads a roll rate off by `r tan θ`, which the bias calibration then takes
-//!    for a bias that changes with the turning speed.
+//! 2. **Gyro rates** → tilt rates by the ZYX kinematics
+//!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`, with the yaw rate
+//!    `r` from the yaw gyro when the IMU has one (`yaw_gyro_coupling`, default on);
+//!    without one (the paper's robot) only with `euler_coupling`, `r` then being the
+//!    commanded turning speed `gait.speed[2] · RobotInfo::max_speed[2]` while walking
+//!    (`yaw_rate_from_gait`); otherwise `φ̇ = p`, `θ̇ = q`. Without the coupling, a
+//!    trunk leaning forward by θ while turning at `r` reads a roll rate off by
+//!    `r tan θ`, which the bias calibration then takes for a bias that changes with
+//!    the turning speed.
 //! 3. Per axis a [`crate::complementary_filter::AxisFilter`]: gyro bias calibrated over
 //!    `bias_window` (2.4 s) windows, complementary filter with crossover
 //!    `time_constant`.
@@ -102,17 +103,24 @@ pub struct AttitudeFusionConfig {
     pub gyro_limit: Option<f64>,
     /// Readings unchanged bit for bit for this long are flagged frozen, s (default 0.5).
     pub frozen_time: f64,
-    /// Use the yaw rate in the Euler-rate kinematics (default false). Exact with a
-    /// yaw gyro; without one (Jupp, the paper's robot) the yaw rate is the commanded
-    /// turning speed, and the coupling then mixes the accelerometer's steady tilt
+    /// With a yaw gyro, use its rate in the Euler-rate kinematics (default true: they
+    /// are then exact). Turning at `r` with the trunk pitched by θ, the roll gyro
+    /// reads `−r tan θ` that is no roll; measured on the OP3 (trunk lean 0.2 rad),
+    /// whose IMU has a yaw gyro: false alarms at its worst turning support speeds
+    /// 13.6 / 8.4 / 5.9% of ticks without the coupling, 0.00% with it
+    /// (`results/op3/yaw_gyro/`).
+    pub yaw_gyro_coupling: bool,
+    /// Without a yaw gyro, use the commanded yaw rate in the Euler-rate kinematics
+    /// (default false). On Jupp (no yaw gyro, the paper's robot) the commanded
+    /// turning speed is not the trunk's yaw rate, and the coupling then mixes the accelerometer's steady tilt
     /// error in a turn between roll and pitch: with it the bias calibration settled
     /// only after 40–50 s of turning, with an overshoot, against ~10 s without
     /// (`examples/fusion_settle.rs`), and the turning false alarms were more (see
     /// `bias_gain`). Without it the bias calibration absorbs the tan θ · r term of a
     /// steady turn.
     pub euler_coupling: bool,
-    /// Without a yaw gyro, take the yaw rate from the commanded turning speed
-    /// (default true).
+    /// Without a yaw gyro, take the yaw rate for `euler_coupling` from the commanded
+    /// turning speed (default true).
     pub yaw_rate_from_gait: bool,
 }
 
@@ -129,6 +137,7 @@ impl Default for AttitudeFusionConfig {
             accel_limit: Some(1.5 * 9.80665),
             gyro_limit: Some(300f64.to_radians()),
             frozen_time: 0.5,
+            yaw_gyro_coupling: true,
             euler_coupling: false,
             yaw_rate_from_gait: true,
         }
@@ -352,11 +361,13 @@ impl AttitudeFusion {
         // Gyro → tilt rates.
         let (p, q) = (imu.gyro_roll, imu.gyro_pitch);
         let yaw = match imu.gyro_yaw {
-            Some(_) => yaw_gyro,
-            None => yaw_hint.filter(|r| r.is_finite()),
+            Some(_) => yaw_gyro.filter(|_| self.cfg.yaw_gyro_coupling),
+            None => yaw_hint
+                .filter(|r| r.is_finite())
+                .filter(|_| self.cfg.euler_coupling),
         };
         let (roll_rate, pitch_rate) = match yaw {
-            Some(r) if self.cfg.euler_coupling && finite(p) && finite(q) => {
+            Some(r) if finite(p) && finite(q) => {
                 let (sf, cf) = self.estimate.roll.sin_cos();
                 let theta = self.estimate.pitch.clamp(-1.4, 1.4);
                 (
@@ -736,7 +747,16 @@ mod tests {
             euler_coupling: true,
             ..AttitudeFusionConfig::default()
         };
-        let mut with = AttitudeFusion::new(coupled.clone(), dt);
+        // With a yaw gyro the coupling is on by default, and off when asked.
+        let mut with = AttitudeFusion::new(AttitudeFusionConfig::default(), dt);
+        let mut gyro_ignored = AttitudeFusion::new(
+            AttitudeFusionConfig {
+                yaw_gyro_coupling: false,
+                ..coupled.clone()
+            },
+            dt,
+        );
+        let mut g = AttitudeEstimate::default();
         let mut without = AttitudeFusion::new(coupled.clone(), dt);
         let (mut a, mut b) = (AttitudeEstimate::default(), AttitudeEstimate::default());
         let mut hinted = AttitudeFusion::new(coupled, dt);
@@ -744,15 +764,18 @@ mod tests {
         for _ in 0..200 {
             a = with.update(&imu(Some(r)), dt).0;
             b = without.update(&imu(None), dt).0;
+            g = gyro_ignored.update(&imu(Some(r)), dt).0;
             // No yaw gyro, but the commanded turning rate as a hint: same as the gyro.
             h = hinted.update_with_yaw_hint(&imu(None), dt, Some(r)).0;
         }
         assert_eq!(h, a);
         assert!(a.pitch.abs() < 1e-3 && a.pitch_rate.abs() < 1e-3, "{a:?}");
-        assert!(
-            b.pitch.abs() > 0.05 && (b.pitch_rate - q).abs() < 1e-2,
-            "{b:?}"
-        );
+        for e in [b, g] {
+            assert!(
+                e.pitch.abs() > 0.05 && (e.pitch_rate - q).abs() < 1e-2,
+                "{e:?}"
+            );
+        }
     }
 
     #[test]

@@ -44,8 +44,8 @@ fn urdf_err(urdf_file: &str, m: String) -> RobotBuildError {
 #[derive(Clone, Debug)]
 pub(crate) struct JointMap {
     /// Leg joints `[left, right][hip yaw, hip roll, hip pitch, knee, ankle pitch,
-    /// ankle roll]`.
-    pub(crate) leg: [[usize; 6]; 2],
+    /// ankle roll]`; the hip yaws `None` for five-joint legs.
+    pub(crate) leg: [[Option<usize>; 6]; 2],
     /// Arm joints `[left, right][shoulder pitch, shoulder roll, elbow]`, where the
     /// robot has them.
     pub(crate) arm: [[Option<Drive>; 3]; 2],
@@ -136,11 +136,18 @@ impl JointMap {
                     rest: desc.joints[index].rest,
                 }))
             };
-        let mut leg = [[0; 6]; 2];
+        let mut leg = [[None; 6]; 2];
         let mut arm = [[None; 3]; 2];
         for (k, j) in LegJoint::ALL.into_iter().enumerate() {
-            leg[0][k] = idx(JointRole::LeftLeg(j))?;
-            leg[1][k] = idx(JointRole::RightLeg(j))?;
+            let (l, r) = (JointRole::LeftLeg(j), JointRole::RightLeg(j));
+            if j == LegJoint::HipYaw {
+                // Optional (five-joint legs); the description checks both or neither.
+                leg[0][k] = desc.joint_index(l);
+                leg[1][k] = desc.joint_index(r);
+            } else {
+                leg[0][k] = Some(idx(l)?);
+                leg[1][k] = Some(idx(r)?);
+            }
         }
         for k in 0..3 {
             arm[0][k] = drive(JointRole::LeftArm(ArmJoint::ALL[k]), ARM_AXES[k])?;
@@ -173,8 +180,10 @@ impl JointMap {
         };
         for side in 0..2 {
             let q = legs.leg_joints(side, &out.legs[side], out.lean, trunk);
-            for k in 0..6 {
-                goals[self.leg[side][k]] = q[k];
+            for (k, i) in self.leg[side].iter().enumerate() {
+                if let Some(i) = *i {
+                    goals[i] = q[k];
+                }
             }
             for k in 0..3 {
                 if let Some(d) = self.arm[side][k] {

@@ -276,11 +276,13 @@ impl JuppDescription {
     }
 }
 
-/// The roles every description must give, 12: six per leg (the gait's leg IK
-/// needs them all; arm joints and the trunk joint are optional).
+/// The roles every description must give, 10: five per leg, hip roll to ankle roll
+/// (the gait's leg IK needs them all). The hip yaws are optional, both or neither (a
+/// robot without them cannot turn); arm joints and the trunk joint are optional.
 fn required_roles() -> impl Iterator<Item = JointRole> {
     LegJoint::ALL
         .into_iter()
+        .filter(|&j| j != LegJoint::HipYaw)
         .flat_map(|j| [JointRole::LeftLeg(j), JointRole::RightLeg(j)])
 }
 
@@ -338,10 +340,44 @@ impl Validate for JuppDescription {
                 field: "joints".into(),
                 value: format!("{} roles", seen.len()),
                 reason: format!(
-                    "needs the six joints of each leg (the gait's leg IK); missing: {}",
+                    "needs hip roll, hip pitch, knee, ankle pitch and ankle roll of each \
+                     leg, and the hip yaw of both legs or of neither (the gait's leg IK); \
+                     missing: {}",
                     missing.join(", ")
                 ),
             });
+        }
+        let yaws = [LegJoint::HipYaw].map(|j| {
+            [JointRole::LeftLeg(j), JointRole::RightLeg(j)].map(|r| seen.contains_key(&r))
+        })[0];
+        if yaws[0] != yaws[1] {
+            return Err(FieldError {
+                field: "joints".into(),
+                value: format!("{} roles", seen.len()),
+                reason: format!(
+                    "the hip yaw is given for the {} leg only: give it for both legs or, \
+                     for five-joint legs, for neither",
+                    if yaws[0] { "left" } else { "right" }
+                ),
+            });
+        }
+        if !yaws[0] {
+            // Without hip yaws the feet cannot turn: a gait that turns them would
+            // have the IK place feet the legs cannot reach.
+            if self.gait.step_yaw != 0.0 {
+                return Err(FieldError::new(
+                    "gait.step_yaw",
+                    self.gait.step_yaw,
+                    "must be 0 for legs without a hip yaw joint (the robot cannot turn)",
+                ));
+            }
+            if self.gait.max_speed[2] != 0.0 {
+                return Err(FieldError::new(
+                    "gait.max_speed[2]",
+                    self.gait.max_speed[2],
+                    "must be 0 for legs without a hip yaw joint (the robot cannot turn)",
+                ));
+            }
         }
         // Names are the keys a `Push` picks a point by: one given twice would leave
         // the second unreachable.
@@ -768,7 +804,21 @@ mod description_check_tests {
         assert_eq!(e.field, "joints");
         assert_eq!(e.value, "18 roles");
         assert!(e.reason.ends_with("missing: LeftLeg(AnkleRoll)"), "{e}");
-        assert_eq!(required_roles().count(), 12);
+        // The hip yaws are not required (five-joint legs), but both or neither.
+        assert_eq!(required_roles().count(), 10);
+        let mut d = shipped();
+        d.joints
+            .retain(|j| j.role != JointRole::RightLeg(LegJoint::HipYaw));
+        let e = d.validate().expect_err("one-sided");
+        assert_eq!(e.field, "joints");
+        assert!(e.reason.contains("for the left leg only"), "{e}");
+        d.joints
+            .retain(|j| j.role != JointRole::LeftLeg(LegJoint::HipYaw));
+        let e = d.validate().expect_err("Jupp's gait turns");
+        assert_eq!(e.field, "gait.step_yaw");
+        d.gait.step_yaw = 0.0;
+        d.gait.max_speed[2] = 0.0;
+        assert_eq!(d.validate(), Ok(()));
     }
 
     #[test]

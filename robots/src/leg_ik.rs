@@ -69,6 +69,9 @@ pub struct LegKinematics {
     /// Per leg and joint (kinematic order from the hip), whether the URDF axis
     /// points against the IK's, so the IK's angle is negated.
     pub flip: [[bool; 6]; 2],
+    /// Whether the legs have hip yaw joints (six-joint legs); five-joint legs start
+    /// at the hip roll, and their feet do not turn (`leg_yaw` is taken as 0).
+    pub hip_yaw: bool,
 }
 
 /// Rotation about x.
@@ -120,8 +123,9 @@ pub(crate) fn axis_sense(axis: &Vector3<f64>, canonical: &Vector3<f64>) -> Optio
 impl LegKinematics {
     /// Reads the leg geometry from the kinematic tree and checks that the chain has
     /// the structure the closed-form IK needs: from the pelvis (the trunk joint's
-    /// link, or the trunk itself for a robot without one) the six joints in order
-    /// (fixed links between them allowed), at the zero pose turning about ±z, ±x,
+    /// link, or the trunk itself for a robot without one) the six joints in order, or
+    /// the five from the hip roll for legs without hip yaw (fixed links between them
+    /// allowed), at the zero pose turning about ±z, ±x,
     /// ±y, ±y, ±y, ±x of the trunk frame however their frames are rotated, the hip
     /// roll and pitch axes meeting at the hip point (the yaw axis within
     /// [`HIP_YAW_MISS_M`] of it), the ankle axes meeting at the ankle point, and hip,
@@ -148,6 +152,13 @@ impl LegKinematics {
                 .position(|l| l.joint == Some(j))
                 .ok_or_else(|| err(format!("joint with role {role:?} not in tree")))
         };
+        // Five-joint legs (no hip yaw; the description checks both legs alike): the
+        // chain starts at the hip roll, a yaw of 0 at the hip point standing in for
+        // the missing joint.
+        let hip_yaw = desc
+            .joint_index(JointRole::LeftLeg(LegJoint::HipYaw))
+            .is_some();
+        let first = if hip_yaw { 0 } else { 1 };
         // The pelvis: the link the legs hang from. Its frame for the IK is the
         // trunk's orientation at its origin (turned by the trunk joint about y).
         let (pelvis, pelvis_origin, pelvis_rot) = match desc.joint_index(JointRole::TrunkPitch) {
@@ -187,15 +198,15 @@ impl LegKinematics {
                 }
             };
             let mut ids = [0; 6];
-            for (k, j) in LegJoint::ALL.iter().enumerate() {
+            for (k, j) in LegJoint::ALL.iter().enumerate().skip(first) {
                 ids[k] = link_of(role(*j))?;
             }
             // Each joint's link below the previous one (the pelvis for the hip yaw),
             // with only unactuated links between: the zero pose of each relative to
             // the previous, composed from the joint frames.
             let mut rel = [Isometry3::identity(); 6];
-            for k in 0..6 {
-                let above = if k == 0 { pelvis } else { ids[k - 1] };
+            for k in first..6 {
+                let above = if k == first { pelvis } else { ids[k - 1] };
                 let mut path = vec![ids[k]];
                 let mut at = ids[k];
                 while let Some(p) = tree.links[at].parent {
@@ -209,7 +220,7 @@ impl LegKinematics {
                             ["left", "right"][side],
                             LegJoint::ALL[k],
                             tree.links[ids[k]].name,
-                            if k == 0 {
+                            if k == first {
                                 format!("the pelvis link `{}`", tree.links[above].name)
                             } else {
                                 format!(
@@ -244,7 +255,7 @@ impl LegKinematics {
                     );
                 }
             }
-            for k in 0..6 {
+            for k in first..6 {
                 let l = &tree.links[ids[k]];
                 let a = abs[k].rotation * l.axis.into_inner();
                 let Some(against) = axis_sense(&a, &LEG_AXES[k]) else {
@@ -283,7 +294,7 @@ impl LegKinematics {
             }
             let hip = Vector3::new(p[2].x, p[1].y, p[1].z);
             let miss = ((hip.x - p[0].x).powi(2) + (hip.y - p[0].y).powi(2)).sqrt();
-            if miss > HIP_YAW_MISS_M {
+            if hip_yaw && miss > HIP_YAW_MISS_M {
                 return Err(err(format!(
                     "the hip yaw axis (link `{}`) passes {miss:.4} m from the hip point, \
                      where hip roll and pitch meet; at most {HIP_YAW_MISS_M} m",
@@ -321,6 +332,7 @@ impl LegKinematics {
             pelvis_origin,
             sole_offset: tree.sole_offset.map(|o| o.translation.vector),
             flip,
+            hip_yaw,
         })
     }
 
@@ -345,7 +357,9 @@ impl LegKinematics {
     /// Joint angles `[hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll]`
     /// (rad) of leg `side` (0 left, 1 right) for a leg interface, with the trunk
     /// pitched forward by `lean` relative to the level frame and the trunk joint at
-    /// `trunk_pitch`.
+    /// `trunk_pitch`. Five-joint legs ([`Self::hip_yaw`] false) take `leg_yaw` as 0,
+    /// get a hip yaw of 0 and the sole's normal as asked, its yaw what the leg gives
+    /// ([`Self::ik_five`]).
     pub fn leg_joints(
         &self,
         side: usize,
@@ -353,6 +367,16 @@ impl LegKinematics {
         lean: f64,
         trunk_pitch: f64,
     ) -> [f64; 6] {
+        let unturned;
+        let li = if self.hip_yaw {
+            li
+        } else {
+            unturned = LegInterface {
+                leg_yaw: 0.0,
+                ..*li
+            };
+            &unturned
+        };
         let (ankle_l, foot_l) = self.interface_to_ankle(side, li);
         let pelvis = self.pelvis_in_trunk(trunk_pitch);
         let hip_t = pelvis * nalgebra::Point3::from(self.legs[side].hip);
@@ -362,13 +386,44 @@ impl LegKinematics {
         let rp = pelvis.rotation.to_rotation_matrix();
         let ankle_p = pelvis.inverse() * nalgebra::Point3::from(ankle_t);
         let foot_p = rp.matrix().transpose() * foot_t;
-        let mut q = self.ik(side, &ankle_p.coords, &foot_p);
+        let mut q = if self.hip_yaw {
+            self.ik(side, &ankle_p.coords, &foot_p)
+        } else {
+            self.ik_five(side, &ankle_p.coords, &foot_p)
+        };
         for (q, &f) in q.iter_mut().zip(&self.flip[side]) {
             if f {
                 *q = -*q;
             }
         }
         q
+    }
+
+    /// Closed-form IK of a five-joint leg (hip yaw 0): joint angles for the ankle point
+    /// at `ankle` (pelvis frame) and the sole's normal of the foot rotation `foot`,
+    /// whose yaw the leg cannot choose. The hip roll turns the leg's plane through the
+    /// ankle, hip pitch and knee reach it in that plane, and the ankle pitch and roll
+    /// turn the sole's normal to the asked one. Unreachable targets are clamped to the
+    /// reachable range; the returned hip yaw is 0.
+    pub fn ik_five(&self, side: usize, ankle: &Vector3<f64>, foot: &Matrix3<f64>) -> [f64; 6] {
+        let g = &self.legs[side];
+        let (a, b) = (g.thigh, g.shank);
+        let p = ankle - g.hip;
+        // The leg's plane: p = Rx(roll) · v with v in the x-z plane, pointing down.
+        let hip_roll = p.y.atan2(-p.z);
+        let (x, z) = (p.x, -p.y.hypot(p.z));
+        let c = x.hypot(z).clamp((a - b).abs() + 1e-6, a + b - 1e-9);
+        let cos_k = ((c * c - a * a - b * b) / (2.0 * a * b)).clamp(-1.0, 1.0);
+        let knee = cos_k.acos();
+        // v's angle from straight down, towards −x, is hip pitch plus the angle the
+        // bent knee puts between the thigh and the hip–ankle line.
+        let hip_pitch = (-x).atan2(-z) - (b * knee.sin()).atan2(a + b * knee.cos());
+        // Sole normal in the leg's plane frame: Ry(β) Rx(ankle roll) ẑ = m.
+        let m = rot_x(hip_roll).transpose() * (foot * Vector3::z());
+        let ankle_roll = (-m.y).clamp(-1.0, 1.0).asin();
+        let beta = m.x.atan2(m.z);
+        let ankle_pitch = beta - hip_pitch - knee;
+        [0.0, hip_roll, hip_pitch, knee, ankle_pitch, ankle_roll]
     }
 
     /// Closed-form IK: joint angles for the ankle point at `ankle` and the foot

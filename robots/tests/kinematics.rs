@@ -1,5 +1,7 @@
 //! Leg IK against the URDF forward kinematics, and the description loader's errors.
 
+mod common;
+
 use nalgebra::{Point3, Vector3};
 use upright_robots::jupp_description::{JUPP_RON, JUPP_URDF, JointRole, LegJoint, parse_urdf};
 use upright_robots::leg_ik::rot_y;
@@ -27,7 +29,7 @@ fn robot(ron: &str, urdf: &str) -> (JuppDescription, KinematicTree, LegKinematic
 /// The IK's joint angles put each foot, by the URDF's forward kinematics, where the
 /// leg interface asks: the ankle point (where the ankle axes meet, wherever the foot
 /// link's origin is) at the target, the foot turned as asked from its zero-pose
-/// orientation. Returns the worst position error, m.
+/// orientation (not turned, for five-joint legs). Returns the worst position error, m.
 fn ik_then_fk_error(desc: &JuppDescription, tree: &KinematicTree, legs: &LegKinematics) -> f64 {
     ik_then_fk_error_within(desc, tree, legs, 1e-9)
 }
@@ -77,6 +79,12 @@ fn ik_then_fk_error_within(
                 0.0
             };
             let q6 = legs.leg_joints(side, li, lean, trunk);
+            // Five-joint legs do not turn: the target is the unturned leg.
+            let unturned = LegInterface {
+                leg_yaw: 0.0,
+                ..*li
+            };
+            let li = if legs.hip_yaw { li } else { &unturned };
             let mut q = vec![0.0; n];
             for (j, role) in LegJoint::ALL.iter().enumerate() {
                 let r = if side == 0 {
@@ -84,7 +92,10 @@ fn ik_then_fk_error_within(
                 } else {
                     JointRole::RightLeg(*role)
                 };
-                q[desc.joint_index(r).expect("role")] = q6[j];
+                match desc.joint_index(r) {
+                    Some(i) => q[i] = q6[j],
+                    None => assert_eq!(q6[j], 0.0, "a missing joint's angle"),
+                }
             }
             if let Some(t) = trunk_joint {
                 q[t] = trunk;
@@ -106,7 +117,13 @@ fn ik_then_fk_error_within(
             worst = worst.max((got - want).norm());
             let want_rot = rot_y(-lean) * foot_l;
             let turned = foot.rotation * foot0.rotation.inverse();
-            let err = (turned.to_rotation_matrix().matrix() - want_rot).norm();
+            let turned = turned.to_rotation_matrix();
+            // A five-joint leg sets the sole's normal; its yaw is what the leg gives.
+            let err = if legs.hip_yaw {
+                (turned.matrix() - want_rot).norm()
+            } else {
+                (turned * Vector3::z() - want_rot * Vector3::z()).norm()
+            };
             assert!(
                 err < rot_tol,
                 "side {side} case {k}: foot rotation off by {err}"
@@ -433,4 +450,76 @@ fn a_leg_the_closed_form_ik_cannot_drive_is_refused_naming_the_joint() {
         e.contains("knee and ankle must lie straight below the hip"),
         "{e}"
     );
+}
+
+/// Five-joint legs (no hip yaw) are read from the hip roll down, reach their targets
+/// unturned, and get a hip yaw of 0 whatever the leg yaw asked.
+#[test]
+fn five_joint_legs_are_driven_without_turning() {
+    let (ron, urdf) = common::five_joint_op3();
+    let (desc, tree, legs) = robot(&ron, &urdf);
+    assert!(!legs.hip_yaw);
+    let six = robot(
+        upright_robots::jupp_description::OP3_RON,
+        upright_robots::jupp_description::OP3_URDF,
+    )
+    .2;
+    for side in 0..2 {
+        // The hip point is where roll and pitch meet, with or without the yaw.
+        assert!((legs.legs[side].hip - six.legs[side].hip).norm() < 1e-12);
+        assert_eq!(legs.legs[side].thigh, six.legs[side].thigh);
+        assert_eq!(legs.legs[side].shank, six.legs[side].shank);
+        assert_eq!(legs.flip[side][1..], six.flip[side][1..]);
+    }
+    let worst = ik_then_fk_error(&desc, &tree, &legs);
+    // No yaw axis to miss the hip point: exact.
+    assert!(worst < 1e-9, "ankle position off by {worst} m");
+    let li = LegInterface {
+        extension: 0.1,
+        leg_pitch: 0.2,
+        leg_roll: 0.05,
+        leg_yaw: 0.4,
+        ..LegInterface::default()
+    };
+    let q = legs.leg_joints(0, &li, 0.1, 0.0);
+    let unturned = legs.leg_joints(0, &LegInterface { leg_yaw: 0.0, ..li }, 0.1, 0.0);
+    assert_eq!(q, unturned);
+    assert_eq!(q[0], 0.0);
+}
+
+/// A hip yaw on one leg only, and a turning gait on legs without hip yaws, are
+/// refused naming the field.
+#[test]
+fn five_joint_legs_need_both_and_a_gait_that_does_not_turn() {
+    let (ron, _) = common::five_joint_op3();
+    let one_sided = ron.replace(
+        "        (name: \"r_hip_roll\"",
+        "        (name: \"r_hip_yaw\", role: RightLeg(HipYaw)),\n        (name: \"r_hip_roll\"",
+    );
+    assert_ne!(one_sided, ron);
+    let e = JuppDescription::parse(&one_sided, "five.ron")
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("five.ron")
+            && e.contains("field `joints`")
+            && e.contains("hip yaw is given for the right leg only"),
+        "{e}"
+    );
+    let turning = ron.replace("step_yaw: 0.0,", "");
+    let e = JuppDescription::parse(&turning, "five.ron")
+        .expect_err("refused")
+        .to_string();
+    assert!(
+        e.contains("gait.step_yaw") && e.contains("cannot turn"),
+        "{e}"
+    );
+    let turning = ron.replace(
+        "max_speed: (0.28, 0.094, 0.0)",
+        "max_speed: (0.28, 0.094, 1.0)",
+    );
+    let e = JuppDescription::parse(&turning, "five.ron")
+        .expect_err("refused")
+        .to_string();
+    assert!(e.contains("gait.max_speed[2]"), "{e}");
 }

@@ -2,11 +2,13 @@
 //! The long tests are `#[ignore]`d; run them with
 //! `cargo test -p upright-robots --release --test walking -- --ignored --nocapture`.
 
+mod common;
+
 use upright_core::scenario::target_at;
 use upright_core::{MotionCommand, Robot};
 use upright_robots::test_sequence::gait_test_sequence;
 use upright_robots::walk_stats::walk;
-use upright_robots::{JuppOptions, JuppRobot};
+use upright_robots::{JuppDescription, JuppOptions, JuppRobot};
 
 fn robot(seed: u64) -> JuppRobot {
     JuppRobot::default_robot(JuppOptions {
@@ -156,4 +158,36 @@ fn ground_tile_follows_a_long_walk() {
         c[0] >= 1.0 && c[0] <= x + 0.5,
         "tile centre {c:?}, trunk x {x:.2}"
     );
+}
+
+/// The OP3 with five-joint legs (no hip yaws) walks forward and sideways the
+/// commanded way, and a turning command does not turn it: the gait cannot.
+#[test]
+fn five_joint_legs_walk_and_do_not_turn() {
+    let (ron, urdf) = common::five_joint_op3();
+    for (i, v) in [[0.5, 0.0, 0.0], [0.0, 0.25, 0.0], [0.25, 0.0, 1.0]]
+        .iter()
+        .enumerate()
+    {
+        let desc = JuppDescription::parse(&ron, "five.ron").expect("description");
+        let mut r = JuppRobot::new(
+            desc,
+            &urdf,
+            "five.urdf",
+            JuppOptions {
+                seed: i as u64,
+                ..JuppOptions::default()
+            },
+        )
+        .expect("robot");
+        assert_eq!(r.info().max_speed[2], 0.0);
+        let st = walk(&mut r, 12.0, 6.0, |_| MotionCommand::walk(*v)).expect("walk");
+        assert_eq!(st.fell_at, None, "{v:?} fell");
+        for axis in 0..2 {
+            if v[axis] != 0.0 {
+                assert!(st.speed[axis] * v[axis] > 0.0, "{v:?}: {:?}", st.speed);
+            }
+        }
+        assert!(st.speed[2].abs() < 0.05, "{v:?} turns: {:?}", st.speed);
+    }
 }

@@ -183,7 +183,8 @@ pub struct GaitParams {
     pub resume_ramp_s: f64,
     /// Speeds reached at command 1, measured over 12 s of steady walking: m/s forward,
     /// m/s left, rad/s turning left. Reported as `RobotInfo::max_speed` (measurements:
-    /// docs/jupp.md, "Speed at full command"). Each finite, > 0.
+    /// docs/jupp.md, "Speed at full command"). Each finite, > 0, but the turning rate
+    /// of a robot without hip yaw joints, which is 0.
     pub max_speed: [f64; 3],
     /// Largest combined normalised speed |v_x| + |v_y| + |v_θ| the gait walks at
     /// (dimensionless, each component in units of [`GaitParams::max_speed`]; default
@@ -357,9 +358,11 @@ impl Validate for GaitParams {
         for (i, v) in self.accel_limit.iter().enumerate() {
             check::positive(&format!("accel_limit[{i}]"), *v)?;
         }
-        for (i, v) in self.max_speed.iter().enumerate() {
+        for (i, v) in self.max_speed.iter().enumerate().take(2) {
             check::positive(&format!("max_speed[{i}]"), *v)?;
         }
+        // 0 for a robot that cannot turn (legs without hip yaw joints).
+        check::non_negative("max_speed[2]", self.max_speed[2])?;
         let l = self.combined_speed_limit;
         if !(fin(l) && l > 0.0 && l <= 3.0) {
             return Err(FieldError::new(

@@ -8,7 +8,9 @@
 //!    for a dual-axis sensor (`accel_z: None`, the paper's ADXL203)
 //!    `θ_a = asin(−a_x / g)`, `φ_a = asin(a_y / (g cos θ_a))`. The tilt is not trusted
 //!    in a tick where the accelerometer is saturated or the measured magnitude is off
-//!    from g by more than `accel_gate · g` (impacts, free fall).
+//!    from g by more than `accel_gate · g` (impacts, free fall). With a yaw gyro the
+//!    centripetal acceleration of walking in a turn is taken out first
+//!    (`centripetal_correction`).
 //! 2. **Gyro rates** → tilt rates by the ZYX kinematics
 //!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`, with the yaw rate
 //!    `r` from the yaw gyro when the IMU has one (`yaw_gyro_coupling`, default on);
@@ -110,6 +112,13 @@ pub struct AttitudeFusionConfig {
     /// 13.6 / 8.4 / 5.9% of ticks without the coupling, 0.00% with it
     /// (`results/op3/yaw_gyro/`).
     pub yaw_gyro_coupling: bool,
+    /// With a yaw gyro, take the centripetal acceleration of walking in a turn out of
+    /// the accelerometer's reading before its tilt is used (default true): `ω × v`,
+    /// `ω` the yaw gyro's rate and `v` the commanded walking velocity
+    /// (`gait.speed · RobotInfo::max_speed`, heading frame, small tilt). Walking at
+    /// 0.09 m/s while turning at 1.3 rad/s, the accelerometer otherwise reads a steady
+    /// 0.64° of tilt that is not there, which the complementary filter follows.
+    pub centripetal_correction: bool,
     /// Without a yaw gyro, use the commanded yaw rate in the Euler-rate kinematics
     /// (default false). On Jupp (no yaw gyro, the paper's robot) the commanded
     /// turning speed is not the trunk's yaw rate, and the coupling then mixes the accelerometer's steady tilt
@@ -138,6 +147,7 @@ impl Default for AttitudeFusionConfig {
             gyro_limit: Some(300f64.to_radians()),
             frozen_time: 0.5,
             yaw_gyro_coupling: true,
+            centripetal_correction: true,
             euler_coupling: false,
             yaw_rate_from_gait: true,
         }
@@ -285,6 +295,19 @@ impl AttitudeFusion {
         dt: f64,
         yaw_hint: Option<f64>,
     ) -> (AttitudeEstimate, FusionStatus) {
+        self.update_with_hints(imu, dt, yaw_hint, None)
+    }
+
+    /// Like [`AttitudeFusion::update_with_yaw_hint`], with the walking velocity
+    /// `[forward, left]` (m/s, heading frame; e.g. the commanded one) for the
+    /// centripetal correction ([`AttitudeFusionConfig::centripetal_correction`]).
+    pub fn update_with_hints(
+        &mut self,
+        imu: &ImuReading,
+        dt: f64,
+        yaw_hint: Option<f64>,
+        velocity: Option<[f64; 2]>,
+    ) -> (AttitudeEstimate, FusionStatus) {
         let dt = if dt.is_finite() && dt > 0.0 {
             dt
         } else {
@@ -339,18 +362,29 @@ impl AttitudeFusion {
             fault |= FAULT_GYRO_SATURATED;
         }
 
+        // Centripetal acceleration of a turn, ω × v = (−ω v_y, ω v_x), out of the
+        // specific force (only with a yaw gyro: a commanded turning rate is not the
+        // trunk's).
+        let (ax, ay) = match (yaw_gyro, velocity) {
+            (Some(r), Some([vx, vy]))
+                if self.cfg.centripetal_correction && vx.is_finite() && vy.is_finite() =>
+            {
+                (imu.accel_x + r * vy, imu.accel_y - r * vx)
+            }
+            _ => (imu.accel_x, imu.accel_y),
+        };
         // Accelerometer tilt, gated.
         let g = self.cfg.gravity;
         let gate = self.cfg.accel_gate;
         let magnitude_ok = match imu.accel_z {
             Some(z) => {
-                let m = (imu.accel_x * imu.accel_x + imu.accel_y * imu.accel_y + z * z).sqrt();
+                let m = (ax * ax + ay * ay + z * z).sqrt();
                 (m - g).abs() <= gate * g
             }
-            None => imu.accel_x.hypot(imu.accel_y) <= (1.0 + gate) * g,
+            None => ax.hypot(ay) <= (1.0 + gate) * g,
         };
         let tilt = if accel_finite && !accel_sat && magnitude_ok {
-            accel_tilt(imu.accel_x, imu.accel_y, imu.accel_z, g)
+            accel_tilt(ax, ay, imu.accel_z, g)
         } else {
             None
         };
@@ -419,6 +453,9 @@ pub struct AttitudeFusionSensor {
     fusion: AttitudeFusion,
     /// Yaw rate at normalised turning command 1, rad/s (from the robot at init).
     max_turn_rate: f64,
+    /// Walking speeds at normalised command 1, `[forward, left]`, m/s (from the
+    /// robot at init; 0 where not finite).
+    max_walk_speed: [f64; 2],
 }
 
 impl AttitudeFusionSensor {
@@ -427,6 +464,7 @@ impl AttitudeFusionSensor {
         Self {
             fusion: AttitudeFusion::new(cfg, dt),
             max_turn_rate: 0.0,
+            max_walk_speed: [0.0; 2],
         }
     }
 
@@ -448,6 +486,10 @@ impl Sensor for AttitudeFusionSensor {
         self.fusion = AttitudeFusion::new(self.fusion.cfg.clone(), ctx.control_dt);
         let m = ctx.robot.max_speed[2];
         self.max_turn_rate = if m.is_finite() { m } else { 0.0 };
+        self.max_walk_speed = [0, 1].map(|i| {
+            let v = ctx.robot.max_speed[i];
+            if v.is_finite() { v } else { 0.0 }
+        });
         Ok(())
     }
 
@@ -456,7 +498,12 @@ impl Sensor for AttitudeFusionSensor {
         let hint = (self.fusion.cfg.yaw_rate_from_gait && gait.walking)
             .then(|| gait.speed[2].clamp(-1.0, 1.0) * self.max_turn_rate)
             .filter(|r| r.is_finite());
-        let (est, status) = self.fusion.update_with_yaw_hint(&obs.raw.imu, obs.dt, hint);
+        let velocity = gait
+            .walking
+            .then(|| [0, 1].map(|i| gait.speed[i].clamp(-1.0, 1.0) * self.max_walk_speed[i]));
+        let (est, status) = self
+            .fusion
+            .update_with_hints(&obs.raw.imu, obs.dt, hint, velocity);
         obs.attitude = Some(est);
         let bias = self.fusion.bias();
         let accel = self.fusion.accel_tilt();
@@ -775,6 +822,48 @@ mod tests {
                 e.pitch.abs() > 0.05 && (e.pitch_rate - q).abs() < 1e-2,
                 "{e:?}"
             );
+        }
+    }
+
+    /// Walking forward at 0.1 m/s while turning left at 1.3 rad/s, upright: the
+    /// accelerometer reads the centripetal 0.13 m/s² to the left as 0.76° of roll,
+    /// which the correction removes (with a yaw gyro and the walking velocity given).
+    #[test]
+    fn centripetal_correction_removes_a_turns_tilt() {
+        let dt = 0.012;
+        let (v, r) = (0.1, 1.3);
+        let imu = ImuReading {
+            accel_x: 0.0,
+            accel_y: r * v,
+            accel_z: Some(G),
+            gyro_roll: 0.0,
+            gyro_pitch: 0.0,
+            gyro_yaw: Some(r),
+        };
+        let run = |cfg: AttitudeFusionConfig, velocity: Option<[f64; 2]>| {
+            let mut f = AttitudeFusion::new(cfg, dt);
+            let mut e = AttitudeEstimate::default();
+            for _ in 0..2000 {
+                e = f.update_with_hints(&imu, dt, None, velocity).0;
+            }
+            e.roll
+        };
+        let corrected = run(AttitudeFusionConfig::default(), Some([v, 0.0]));
+        assert!(corrected.abs() < 1e-9, "{corrected}");
+        let off = (r * v / G).atan();
+        for uncorrected in [
+            run(AttitudeFusionConfig::default(), None),
+            run(
+                AttitudeFusionConfig {
+                    centripetal_correction: false,
+                    ..AttitudeFusionConfig::default()
+                },
+                Some([v, 0.0]),
+            ),
+        ] {
+            // At least the accelerometer's error (the coupling of the false roll with
+            // the yaw rate adds to it).
+            assert!(uncorrected > 0.9 * off, "{uncorrected} vs {off}");
         }
     }
 

@@ -65,7 +65,7 @@ fn upright_learn_reproduces_the_shipped_model_exactly() {
 }
 
 #[test]
-#[ignore = "long reproduction (about 3 min on 2 cores): run with --ignored, as .ci/run does"]
+#[ignore = "long reproduction (about 10 min on 2 cores: 3600 s of walking): run with --ignored, as .ci/run does"]
 fn upright_learn_reproduces_the_shipped_op3_model_exactly() {
     learn_reproduces(
         Some("scenarios/learn_op3.ron"),

@@ -17,7 +17,7 @@
 //!   --noise-seed N       noise seed of the first speed; speed k gets N + k (default
 //!                        1000)
 //!   --robot RON          robot config, e.g. "(noise: false)"
-//!   --robot-type TYPE    robot type (default jupp; op3 for the OP3)
+//!   --robot-type TYPE    robot type (default jupp; op3 for the OP3; humanoid with --robot naming the files)
 //!   --fusion RON         attitude_fusion config, e.g. "(yaw_rate_from_gait: false)"
 //!   --indicator FIELDS   more attitude config fields, e.g. "a: 3.5"
 //!   --csv FILE           also write the table as CSV (each row as its speed
@@ -66,7 +66,7 @@ struct Args {
     /// Robot config (RON).
     #[arg(long, default_value = "")]
     robot: String,
-    /// Robot type (jupp, op3).
+    /// Robot type (jupp, op3, or humanoid with --robot naming its description and URDF).
     #[arg(long, default_value = "jupp")]
     robot_type: String,
     /// attitude_fusion config (RON).

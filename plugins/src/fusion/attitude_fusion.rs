@@ -107,9 +107,9 @@ pub struct AttitudeFusionConfig {
     pub frozen_time: f64,
     /// With a yaw gyro, use its rate in the Euler-rate kinematics (default true: they
     /// are then exact). Turning at `r` with the trunk pitched by θ, the roll gyro
-    /// reads `−r tan θ` that is no roll; measured on the OP3 (trunk lean 0.2 rad),
-    /// whose IMU has a yaw gyro: false alarms at its worst turning support speeds
-    /// 13.6 / 8.4 / 5.9% of ticks without the coupling, 0.00% with it
+    /// reads `−r tan θ` that is no roll; measured on the OP3 (trunk lean 0.2 rad) at
+    /// three turning support speeds: false alarms 19.9 / 9.5 / 1.9% of ticks with a
+    /// two-axis IMU, 0.00% with its yaw gyro and the coupling
     /// (`results/op3/yaw_gyro/`).
     pub yaw_gyro_coupling: bool,
     /// With a yaw gyro, take the centripetal acceleration of walking in a turn out of
@@ -121,8 +121,9 @@ pub struct AttitudeFusionConfig {
     pub centripetal_correction: bool,
     /// Without a yaw gyro, use the commanded yaw rate in the Euler-rate kinematics
     /// (default false). On Jupp (no yaw gyro, the paper's robot) the commanded
-    /// turning speed is not the trunk's yaw rate, and the coupling then mixes the accelerometer's steady tilt
-    /// error in a turn between roll and pitch: with it the bias calibration settled
+    /// turning speed is not the trunk's yaw rate, and the coupling then mixes the
+    /// accelerometer's steady tilt error in a turn between roll and pitch: with it
+    /// the bias calibration settled
     /// only after 40–50 s of turning, with an overshoot, against ~10 s without
     /// (`examples/fusion_settle.rs`), and the turning false alarms were more (see
     /// `bias_gain`). Without it the bias calibration absorbs the tan θ · r term of a

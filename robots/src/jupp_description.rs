@@ -260,6 +260,13 @@ impl JuppDescription {
         [(x, y, z), (x, if y == 0.0 { y } else { -y }, z)]
     }
 
+    /// Whether the legs have hip yaw joints (six-joint legs); a validated
+    /// description gives them for both legs or for neither.
+    pub fn has_hip_yaws(&self) -> bool {
+        self.joint_index(JointRole::LeftLeg(LegJoint::HipYaw))
+            .is_some()
+    }
+
     /// Index of the joint with `role` in the readings order.
     pub fn joint_index(&self, role: JointRole) -> Option<usize> {
         self.joints.iter().position(|j| j.role == role)
@@ -347,9 +354,11 @@ impl Validate for JuppDescription {
                 ),
             });
         }
-        let yaws = [LegJoint::HipYaw].map(|j| {
-            [JointRole::LeftLeg(j), JointRole::RightLeg(j)].map(|r| seen.contains_key(&r))
-        })[0];
+        let yaws = [
+            JointRole::LeftLeg(LegJoint::HipYaw),
+            JointRole::RightLeg(LegJoint::HipYaw),
+        ]
+        .map(|r| seen.contains_key(&r));
         if yaws[0] != yaws[1] {
             return Err(FieldError {
                 field: "joints".into(),
@@ -362,21 +371,20 @@ impl Validate for JuppDescription {
             });
         }
         if !yaws[0] {
-            // Without hip yaws the feet cannot turn: a gait that turns them would
-            // have the IK place feet the legs cannot reach.
-            if self.gait.step_yaw != 0.0 {
-                return Err(FieldError::new(
-                    "gait.step_yaw",
-                    self.gait.step_yaw,
-                    "must be 0 for legs without a hip yaw joint (the robot cannot turn)",
-                ));
-            }
-            if self.gait.max_speed[2] != 0.0 {
-                return Err(FieldError::new(
-                    "gait.max_speed[2]",
-                    self.gait.max_speed[2],
-                    "must be 0 for legs without a hip yaw joint (the robot cannot turn)",
-                ));
+            // Without hip yaws the feet cannot turn (the IK takes the leg yaw as 0): a
+            // gait that turns, or a turning rate the robot reports, would be a claim
+            // the legs do not keep.
+            for (field, v) in [
+                ("gait.step_yaw", self.gait.step_yaw),
+                ("gait.max_speed[2]", self.gait.max_speed[2]),
+            ] {
+                if v != 0.0 {
+                    return Err(FieldError::new(
+                        field,
+                        v,
+                        "must be 0 for legs without a hip yaw joint (the robot cannot turn)",
+                    ));
+                }
             }
         }
         // Names are the keys a `Push` picks a point by: one given twice would leave

@@ -155,9 +155,7 @@ impl LegKinematics {
         // Five-joint legs (no hip yaw; the description checks both legs alike): the
         // chain starts at the hip roll, a yaw of 0 at the hip point standing in for
         // the missing joint.
-        let hip_yaw = desc
-            .joint_index(JointRole::LeftLeg(LegJoint::HipYaw))
-            .is_some();
+        let hip_yaw = desc.has_hip_yaws();
         let first = if hip_yaw { 0 } else { 1 };
         // The pelvis: the link the legs hang from. Its frame for the IK is the
         // trunk's orientation at its origin (turned by the trunk joint about y).
@@ -367,17 +365,11 @@ impl LegKinematics {
         lean: f64,
         trunk_pitch: f64,
     ) -> [f64; 6] {
-        let unturned;
-        let li = if self.hip_yaw {
-            li
-        } else {
-            unturned = LegInterface {
-                leg_yaw: 0.0,
-                ..*li
-            };
-            &unturned
+        let li = LegInterface {
+            leg_yaw: if self.hip_yaw { li.leg_yaw } else { 0.0 },
+            ..*li
         };
-        let (ankle_l, foot_l) = self.interface_to_ankle(side, li);
+        let (ankle_l, foot_l) = self.interface_to_ankle(side, &li);
         let pelvis = self.pelvis_in_trunk(trunk_pitch);
         let hip_t = pelvis * nalgebra::Point3::from(self.legs[side].hip);
         let r_lean = rot_y(-lean);

@@ -116,8 +116,11 @@ pub struct AttitudeFusionConfig {
     /// the accelerometer's reading before its tilt is used (default true): `ω × v`,
     /// `ω` the yaw gyro's rate and `v` the commanded walking velocity
     /// (`gait.speed · RobotInfo::max_speed`, heading frame, small tilt). Walking at
-    /// 0.09 m/s while turning at 1.3 rad/s, the accelerometer otherwise reads a steady
-    /// 0.64° of tilt that is not there, which the complementary filter follows.
+    /// 0.084 m/s while turning at 1.31 rad/s (the OP3 at the grid's backward turning
+    /// corners) is 0.11 m/s² towards the turn's centre, which the accelerometer reads
+    /// as 0.64° of tilt that is not there; measured at the OP3's nine worst support
+    /// speeds, the correction takes the fused roll's RMS error from 1.07° to 0.69°
+    /// (`results/op3/learning_time/`).
     pub centripetal_correction: bool,
     /// Without a yaw gyro, use the commanded yaw rate in the Euler-rate kinematics
     /// (default false). On Jupp (no yaw gyro, the paper's robot) the commanded
@@ -284,24 +287,15 @@ impl AttitudeFusion {
     /// One tick with IMU reading `imu` over `dt` seconds (a non-positive or NaN `dt`
     /// falls back to the construction period).
     pub fn update(&mut self, imu: &ImuReading, dt: f64) -> (AttitudeEstimate, FusionStatus) {
-        self.update_with_yaw_hint(imu, dt, None)
+        self.update_with_hints(imu, dt, None, None)
     }
 
-    /// Like [`AttitudeFusion::update`], with a yaw rate (rad/s, turning left
-    /// positive) to use in the Euler kinematics when the IMU has no yaw gyro, e.g.
-    /// the commanded turning speed.
-    pub fn update_with_yaw_hint(
-        &mut self,
-        imu: &ImuReading,
-        dt: f64,
-        yaw_hint: Option<f64>,
-    ) -> (AttitudeEstimate, FusionStatus) {
-        self.update_with_hints(imu, dt, yaw_hint, None)
-    }
-
-    /// Like [`AttitudeFusion::update_with_yaw_hint`], with the walking velocity
-    /// `[forward, left]` (m/s, heading frame; e.g. the commanded one) for the
-    /// centripetal correction ([`AttitudeFusionConfig::centripetal_correction`]).
+    /// Like [`AttitudeFusion::update`], with what the robot knows of its own motion,
+    /// e.g. from its gait's command: `yaw_hint`, a yaw rate (rad/s, turning left
+    /// positive) for the Euler kinematics when the IMU has no yaw gyro
+    /// ([`AttitudeFusionConfig::euler_coupling`]), and `velocity`, the walking
+    /// velocity `[forward, left]` (m/s, heading frame) for the centripetal correction
+    /// when it has one ([`AttitudeFusionConfig::centripetal_correction`]).
     pub fn update_with_hints(
         &mut self,
         imu: &ImuReading,
@@ -452,11 +446,9 @@ impl AttitudeFusion {
 #[derive(Clone, Debug)]
 pub struct AttitudeFusionSensor {
     fusion: AttitudeFusion,
-    /// Yaw rate at normalised turning command 1, rad/s (from the robot at init).
-    max_turn_rate: f64,
-    /// Walking speeds at normalised command 1, `[forward, left]`, m/s (from the
-    /// robot at init; 0 where not finite).
-    max_walk_speed: [f64; 2],
+    /// Speeds at normalised command 1, `[forward m/s, left m/s, turning rad/s]` (the
+    /// robot's `RobotInfo::max_speed` at init; 0 where not finite).
+    max_speed: [f64; 3],
 }
 
 impl AttitudeFusionSensor {
@@ -464,8 +456,7 @@ impl AttitudeFusionSensor {
     pub fn new(cfg: AttitudeFusionConfig, dt: f64) -> Self {
         Self {
             fusion: AttitudeFusion::new(cfg, dt),
-            max_turn_rate: 0.0,
-            max_walk_speed: [0.0; 2],
+            max_speed: [0.0; 3],
         }
     }
 
@@ -485,23 +476,23 @@ impl Sensor for AttitudeFusionSensor {
             return Err(ctx.error(format!("control period {} s is not usable", ctx.control_dt)));
         }
         self.fusion = AttitudeFusion::new(self.fusion.cfg.clone(), ctx.control_dt);
-        let m = ctx.robot.max_speed[2];
-        self.max_turn_rate = if m.is_finite() { m } else { 0.0 };
-        self.max_walk_speed = [0, 1].map(|i| {
-            let v = ctx.robot.max_speed[i];
-            if v.is_finite() { v } else { 0.0 }
-        });
+        self.max_speed = ctx
+            .robot
+            .max_speed
+            .map(|v| if v.is_finite() { v } else { 0.0 });
         Ok(())
     }
 
     fn update(&mut self, obs: &mut Observation, out: &mut [f64]) {
         let gait = &obs.raw.gait;
-        let hint = (self.fusion.cfg.yaw_rate_from_gait && gait.walking)
-            .then(|| gait.speed[2].clamp(-1.0, 1.0) * self.max_turn_rate)
-            .filter(|r| r.is_finite());
-        let velocity = gait
+        // The commanded motion in physical units, while walking.
+        let commanded = gait
             .walking
-            .then(|| [0, 1].map(|i| gait.speed[i].clamp(-1.0, 1.0) * self.max_walk_speed[i]));
+            .then(|| [0, 1, 2].map(|i| gait.speed[i].clamp(-1.0, 1.0) * self.max_speed[i]));
+        let hint = commanded
+            .map(|c| c[2])
+            .filter(|r| self.fusion.cfg.yaw_rate_from_gait && r.is_finite());
+        let velocity = commanded.map(|c| [c[0], c[1]]);
         let (est, status) = self
             .fusion
             .update_with_hints(&obs.raw.imu, obs.dt, hint, velocity);
@@ -814,7 +805,7 @@ mod tests {
             b = without.update(&imu(None), dt).0;
             g = gyro_ignored.update(&imu(Some(r)), dt).0;
             // No yaw gyro, but the commanded turning rate as a hint: same as the gyro.
-            h = hinted.update_with_yaw_hint(&imu(None), dt, Some(r)).0;
+            h = hinted.update_with_hints(&imu(None), dt, Some(r), None).0;
         }
         assert_eq!(h, a);
         assert!(a.pitch.abs() < 1e-3 && a.pitch_rate.abs() < 1e-3, "{a:?}");

@@ -48,7 +48,9 @@ pub use readings::{FootForceReading, GaitReading, ImuReading, RawReadings};
 pub use recorder::TimeSeries;
 pub use reflex_output::ReflexOutput;
 pub use registry::{BuildContext, Built, PluginFactory, PluginKind, PluginRegistration, Registry};
-pub use robot::{BodyKinematics, BodyPass, EveryPass, Kinematics, Robot, RobotInfo, SoleGeometry};
+pub use robot::{
+    BodyKinematics, BodyPass, EveryPass, ImuInfo, Kinematics, Robot, RobotInfo, SoleGeometry,
+};
 pub use run::{PushTiming, Run, RunEnd};
 pub use scenario::Scenario;
 pub use signals::{SignalId, SignalLayout};

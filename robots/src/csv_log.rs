@@ -390,6 +390,7 @@ impl CsvLogRobot {
             gait_frequency: cfg.gait_frequency,
             com_height: f64::NAN,
             stepping: None,
+            imu: None,
         };
         let mut r = Self {
             log: std::sync::Arc::new(log),

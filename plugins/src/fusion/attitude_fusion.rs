@@ -12,7 +12,8 @@
 //!    centripetal acceleration of walking in a turn is taken out first
 //!    (`centripetal_correction`).
 //! 2. **Gyro rates** → tilt rates by the ZYX kinematics
-//!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ`, with the yaw rate
+//!    `φ̇ = p + tan θ (q sin φ + r cos φ)`, `θ̇ = q cos φ − r sin φ` (φ, θ the
+//!    accelerometer's low-passed tilt, `coupling_anchor`), with the yaw rate
 //!    `r` from the yaw gyro when the IMU has one (`yaw_gyro_coupling`, default on);
 //!    without one (the paper's robot) only with `euler_coupling`, `r` then being the
 //!    commanded turning speed `gait.speed[2] · RobotInfo::max_speed[2]` while walking
@@ -34,6 +35,7 @@
 //! rate; the period is taken from [`Observation::dt`].
 
 use serde::{Deserialize, Serialize};
+use upright_core::angle::wrap_angle as wrap;
 use upright_core::config::{ConfigError, Validate, check};
 use upright_core::{
     AttitudeEstimate, BuildContext, FieldError, ImuReading, InitContext, Observation, PluginError,
@@ -99,10 +101,17 @@ pub struct AttitudeFusionConfig {
     /// accel_gate)`); default 0.5.
     pub accel_gate: f64,
     /// Accelerometer range, m/s², per axis; a reading at ≥ 99.9 % of it is saturated.
-    /// `None`: unknown. Default 14.71 (1.5 g).
+    /// `None`: unknown. Default 14.71 (1.5 g); the robot's when it tells it
+    /// (`ranges_from_robot`).
     pub accel_limit: Option<f64>,
-    /// Gyro range, rad/s; `None`: unknown. Default 5.236 (300 °/s).
+    /// Gyro range, rad/s; `None`: unknown. Default 5.236 (300 °/s); the robot's when
+    /// it tells it (`ranges_from_robot`).
     pub gyro_limit: Option<f64>,
+    /// When the robot tells its IMU's ranges (`RobotInfo::imu`), they replace
+    /// `accel_limit` and `gyro_limit` (default true): a reading is saturated where the
+    /// robot's sensor ends, not where the paper's did (the OP3's board reads ±2 g and
+    /// ±2000 °/s, the paper's ±1.5 g and ±300 °/s).
+    pub ranges_from_robot: bool,
     /// Readings unchanged bit for bit for this long are flagged frozen, s (default 0.5).
     pub frozen_time: f64,
     /// With a yaw gyro, use its rate in the Euler-rate kinematics (default true: they
@@ -132,6 +141,20 @@ pub struct AttitudeFusionConfig {
     /// `bias_gain`). Without it the bias calibration absorbs the tan θ · r term of a
     /// steady turn.
     pub euler_coupling: bool,
+    /// Evaluate the Euler-rate kinematics (either coupling) at the accelerometer's
+    /// tilt low-passed with `time_constant`, not at the estimate (default true).
+    /// Turning at `r`, an error `e` of the tilt the kinematics are evaluated at enters
+    /// the tilt rates as about `r·e`. At the estimate, the bias calibration absorbs
+    /// that a window later and the two form a loop whose error decays at about
+    /// `1/(T·(1 + (r·d)²))`, `d` the calibration's delay (a few seconds): in the unit
+    /// test at 1.3 rad/s the fused roll takes 38 s to follow a step of the
+    /// accelerometer's, 7 s anchored. The anchor does not depend on the estimate, so
+    /// there is no loop; what the low-pass leaves out (the gait's own sway, about
+    /// ±2°) only adds a periodic `r·x` that the model learns. Measured on the OP3 at
+    /// its 60 support speeds, 90 s each, each variant with its own model
+    /// (`results/op3/coupling_anchor/`): speeds with false alarms above 0.5% 11 → 8,
+    /// summed 63.9 → 22.2 points.
+    pub coupling_anchor: bool,
     /// Without a yaw gyro, take the yaw rate for `euler_coupling` from the commanded
     /// turning speed (default true).
     pub yaw_rate_from_gait: bool,
@@ -150,9 +173,11 @@ impl Default for AttitudeFusionConfig {
             accel_limit: Some(1.5 * 9.80665),
             gyro_limit: Some(300f64.to_radians()),
             frozen_time: 0.5,
+            ranges_from_robot: true,
             yaw_gyro_coupling: true,
             centripetal_correction: true,
             euler_coupling: false,
+            coupling_anchor: true,
             yaw_rate_from_gait: true,
         }
     }
@@ -214,6 +239,18 @@ pub fn accel_tilt(ax: f64, ay: f64, az: Option<f64>, gravity: f64) -> Option<(f6
     }
 }
 
+/// What the robot knows of its own motion, from its gait engine's command and state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct MotionHints {
+    /// Yaw rate, rad/s (turning left positive), for the Euler kinematics when the IMU
+    /// has no yaw gyro ([`AttitudeFusionConfig::euler_coupling`]).
+    pub yaw_rate: Option<f64>,
+    /// Walking velocity `[forward, left]`, m/s, heading frame, for the centripetal
+    /// correction when the IMU has a yaw gyro
+    /// ([`AttitudeFusionConfig::centripetal_correction`]).
+    pub velocity: Option<[f64; 2]>,
+}
+
 /// The fusion state: both axes and the fault monitor.
 #[derive(Clone, Debug)]
 pub struct AttitudeFusion {
@@ -223,6 +260,10 @@ pub struct AttitudeFusion {
     last_raw: Option<[u64; 6]>,
     frozen_for: f64,
     last_accel: (f64, f64),
+    /// Low-pass of (accelerometer tilt − estimate), `[roll, pitch]`, rad
+    /// ([`AttitudeFusionConfig::coupling_anchor`]).
+    anchor: [f64; 2],
+    anchor_set: bool,
     estimate: AttitudeEstimate,
 }
 
@@ -255,6 +296,8 @@ impl AttitudeFusion {
             last_raw: None,
             frozen_for: 0.0,
             last_accel: (0.0, 0.0),
+            anchor: [0.0; 2],
+            anchor_set: false,
             estimate: AttitudeEstimate::default(),
         }
     }
@@ -287,21 +330,16 @@ impl AttitudeFusion {
     /// One tick with IMU reading `imu` over `dt` seconds (a non-positive or NaN `dt`
     /// falls back to the construction period).
     pub fn update(&mut self, imu: &ImuReading, dt: f64) -> (AttitudeEstimate, FusionStatus) {
-        self.update_with_hints(imu, dt, None, None)
+        self.update_with_hints(imu, dt, MotionHints::default())
     }
 
-    /// Like [`AttitudeFusion::update`], with what the robot knows of its own motion,
-    /// e.g. from its gait's command: `yaw_hint`, a yaw rate (rad/s, turning left
-    /// positive) for the Euler kinematics when the IMU has no yaw gyro
-    /// ([`AttitudeFusionConfig::euler_coupling`]), and `velocity`, the walking
-    /// velocity `[forward, left]` (m/s, heading frame) for the centripetal correction
-    /// when it has one ([`AttitudeFusionConfig::centripetal_correction`]).
+    /// Like [`AttitudeFusion::update`], with what the robot knows of its own motion
+    /// ([`MotionHints`]).
     pub fn update_with_hints(
         &mut self,
         imu: &ImuReading,
         dt: f64,
-        yaw_hint: Option<f64>,
-        velocity: Option<[f64; 2]>,
+        hints: MotionHints,
     ) -> (AttitudeEstimate, FusionStatus) {
         let dt = if dt.is_finite() && dt > 0.0 {
             dt
@@ -360,7 +398,7 @@ impl AttitudeFusion {
         // Centripetal acceleration of a turn, ω × v = (−ω v_y, ω v_x), out of the
         // specific force (only with a yaw gyro: a commanded turning rate is not the
         // trunk's).
-        let (ax, ay) = match (yaw_gyro, velocity) {
+        let (ax, ay) = match (yaw_gyro, hints.velocity) {
             (Some(r), Some([vx, vy]))
                 if self.cfg.centripetal_correction && vx.is_finite() && vy.is_finite() =>
             {
@@ -391,14 +429,31 @@ impl AttitudeFusion {
         let (p, q) = (imu.gyro_roll, imu.gyro_pitch);
         let yaw = match imu.gyro_yaw {
             Some(_) => yaw_gyro.filter(|_| self.cfg.yaw_gyro_coupling),
-            None => yaw_hint
+            None => hints
+                .yaw_rate
                 .filter(|r| r.is_finite())
                 .filter(|_| self.cfg.euler_coupling),
         };
         let (roll_rate, pitch_rate) = match yaw {
             Some(r) if finite(p) && finite(q) => {
-                let (sf, cf) = self.estimate.roll.sin_cos();
-                let theta = self.estimate.pitch.clamp(-1.4, 1.4);
+                // The tilt the kinematics are evaluated at (`coupling_anchor`).
+                let (at_roll, at_pitch) = if self.cfg.coupling_anchor {
+                    if let Some((ar, ap)) = tilt {
+                        if self.anchor_set {
+                            let k = dt / (self.cfg.time_constant + dt);
+                            self.anchor[0] += k * wrap(ar - self.anchor[0]);
+                            self.anchor[1] += k * wrap(ap - self.anchor[1]);
+                        } else {
+                            self.anchor = [ar, ap];
+                            self.anchor_set = true;
+                        }
+                    }
+                    (self.anchor[0], self.anchor[1])
+                } else {
+                    (self.estimate.roll, self.estimate.pitch)
+                };
+                let (sf, cf) = at_roll.sin_cos();
+                let theta = at_pitch.clamp(-1.4, 1.4);
                 (
                     Some(p + theta.tan() * (q * sf + r * cf)),
                     Some(q * cf - r * sf),
@@ -475,7 +530,12 @@ impl Sensor for AttitudeFusionSensor {
         if !(ctx.control_dt.is_finite() && ctx.control_dt > 0.0) {
             return Err(ctx.error(format!("control period {} s is not usable", ctx.control_dt)));
         }
-        self.fusion = AttitudeFusion::new(self.fusion.cfg.clone(), ctx.control_dt);
+        let mut cfg = self.fusion.cfg.clone();
+        if let Some(imu) = ctx.robot.imu.filter(|_| cfg.ranges_from_robot) {
+            cfg.accel_limit = Some(imu.accel_range);
+            cfg.gyro_limit = Some(imu.gyro_range);
+        }
+        self.fusion = AttitudeFusion::new(cfg, ctx.control_dt);
         self.max_speed = ctx
             .robot
             .max_speed
@@ -492,10 +552,11 @@ impl Sensor for AttitudeFusionSensor {
         let hint = commanded
             .map(|c| c[2])
             .filter(|r| self.fusion.cfg.yaw_rate_from_gait && r.is_finite());
-        let velocity = commanded.map(|c| [c[0], c[1]]);
-        let (est, status) = self
-            .fusion
-            .update_with_hints(&obs.raw.imu, obs.dt, hint, velocity);
+        let hints = MotionHints {
+            yaw_rate: hint,
+            velocity: commanded.map(|c| [c[0], c[1]]),
+        };
+        let (est, status) = self.fusion.update_with_hints(&obs.raw.imu, obs.dt, hints);
         obs.attitude = Some(est);
         let bias = self.fusion.bias();
         let accel = self.fusion.accel_tilt();
@@ -805,7 +866,16 @@ mod tests {
             b = without.update(&imu(None), dt).0;
             g = gyro_ignored.update(&imu(Some(r)), dt).0;
             // No yaw gyro, but the commanded turning rate as a hint: same as the gyro.
-            h = hinted.update_with_hints(&imu(None), dt, Some(r), None).0;
+            h = hinted
+                .update_with_hints(
+                    &imu(None),
+                    dt,
+                    MotionHints {
+                        yaw_rate: Some(r),
+                        ..MotionHints::default()
+                    },
+                )
+                .0;
         }
         assert_eq!(h, a);
         assert!(a.pitch.abs() < 1e-3 && a.pitch_rate.abs() < 1e-3, "{a:?}");
@@ -815,6 +885,54 @@ mod tests {
                 "{e:?}"
             );
         }
+    }
+
+    /// Turning at 1.3 rad/s with the trunk pitched 0.15 rad, the accelerometer's roll
+    /// steps from 0 to 0.01 rad at 20 s (a steady lateral acceleration begins). The
+    /// fused roll follows it within about three time constants when the kinematics
+    /// are evaluated at the anchored tilt, and far more slowly at the estimate (the
+    /// coupling and the bias calibration form a slow loop).
+    #[test]
+    fn the_coupling_anchor_removes_the_slow_settling_in_a_turn() {
+        let dt = 0.012;
+        let (r, pitch) = (1.3f64, 0.15f64);
+        let settling = |anchor: bool| {
+            let mut f = AttitudeFusion::new(
+                AttitudeFusionConfig {
+                    coupling_anchor: anchor,
+                    ..AttitudeFusionConfig::default()
+                },
+                dt,
+            );
+            let mut settled_at = f64::NAN;
+            for i in 0..(120.0 / dt) as usize {
+                let t = i as f64 * dt;
+                let accel_roll = if t < 20.0 { 0.0 } else { 0.01 };
+                let a = specific_force(accel_roll, pitch, [0.0; 3]);
+                let imu = ImuReading {
+                    accel_x: a[0],
+                    accel_y: a[1],
+                    accel_z: Some(a[2]),
+                    gyro_roll: -r * pitch.sin(),
+                    gyro_pitch: 0.0,
+                    gyro_yaw: Some(r * pitch.cos()),
+                };
+                let e = f.update(&imu, dt).0;
+                let close = (e.roll - 0.01).abs() < 0.002;
+                if t >= 20.0 && close && settled_at.is_nan() {
+                    settled_at = t - 20.0;
+                } else if !close {
+                    settled_at = f64::NAN;
+                }
+            }
+            settled_at
+        };
+        let (anchored, at_estimate) = (settling(true), settling(false));
+        assert!(anchored < 12.0, "anchored: {anchored} s");
+        assert!(
+            at_estimate.is_nan() || at_estimate >= 3.0 * anchored,
+            "at the estimate: {at_estimate} s"
+        );
     }
 
     /// Walking forward at 0.1 m/s while turning left at 1.3 rad/s, upright: the
@@ -836,7 +954,16 @@ mod tests {
             let mut f = AttitudeFusion::new(cfg, dt);
             let mut e = AttitudeEstimate::default();
             for _ in 0..2000 {
-                e = f.update_with_hints(&imu, dt, None, velocity).0;
+                e = f
+                    .update_with_hints(
+                        &imu,
+                        dt,
+                        MotionHints {
+                            velocity,
+                            ..MotionHints::default()
+                        },
+                    )
+                    .0;
             }
             e.roll
         };

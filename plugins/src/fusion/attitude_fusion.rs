@@ -260,8 +260,8 @@ pub struct AttitudeFusion {
     last_raw: Option<[u64; 6]>,
     frozen_for: f64,
     last_accel: (f64, f64),
-    /// Low-pass of (accelerometer tilt − estimate), `[roll, pitch]`, rad
-    /// ([`AttitudeFusionConfig::coupling_anchor`]).
+    /// The accelerometer's tilt low-passed with `time_constant`, `[roll, pitch]`, rad
+    /// ([`AttitudeFusionConfig::coupling_anchor`]); set from the first trusted tilt.
     anchor: [f64; 2],
     anchor_set: bool,
     estimate: AttitudeEstimate,

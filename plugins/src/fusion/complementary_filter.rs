@@ -123,11 +123,6 @@ impl AxisFilter {
         self.bias
     }
 
-    /// Whether the angle has been set from a first accelerometer tilt.
-    pub fn is_initialised(&self) -> bool {
-        self.initialised
-    }
-
     /// Number of windows that updated the bias.
     pub fn windows_used(&self) -> u64 {
         self.windows_used

@@ -85,16 +85,14 @@ pub struct SoleGeometry {
 }
 
 /// What a robot tells of its trunk IMU: the ranges it reads within (readings at a
-/// range's end are saturated) and its axes.
+/// range's end are saturated). Which axes it has the readings show
+/// ([`crate::ImuReading::accel_z`], [`crate::ImuReading::gyro_yaw`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ImuInfo {
     /// Accelerometer range, ± this per axis, m/s².
     pub accel_range: f64,
     /// Gyro range, ± this per axis, rad/s.
     pub gyro_range: f64,
-    /// Whether the IMU has the accelerometer's z axis and a yaw gyro
-    /// ([`crate::ImuReading::accel_z`], [`crate::ImuReading::gyro_yaw`]).
-    pub z_axes: bool,
 }
 
 /// Static facts about a robot that plugins may use.
@@ -125,7 +123,7 @@ pub struct RobotInfo {
     /// Whether and within which limits the gait honours
     /// [`crate::MotionCommand::step`] requests (`None`: it ignores them).
     pub stepping: Option<crate::step_request::StepLimits>,
-    /// The trunk IMU's ranges and axes, if the robot knows them (`None`: unknown, e.g.
+    /// The trunk IMU's ranges, if the robot knows them (`None`: unknown, e.g.
     /// a replayed log that does not say).
     pub imu: Option<ImuInfo>,
 }

@@ -625,7 +625,6 @@ pub(crate) fn robot_info(
         imu: Some(upright_core::ImuInfo {
             accel_range: desc.imu.accel.range,
             gyro_range: desc.imu.gyro.range,
-            z_axes: desc.imu.z_axes,
         }),
     }
 }

@@ -149,8 +149,10 @@ pub struct AttitudeFusionConfig {
     /// `1/(T·(1 + (r·d)²))`, `d` the calibration's delay (a few seconds): in the unit
     /// test at 1.3 rad/s the fused roll takes 38 s to follow a step of the
     /// accelerometer's, 7 s anchored. The anchor does not depend on the estimate, so
-    /// there is no loop; what the low-pass leaves out (the gait's own sway, about
-    /// ±2°) only adds a periodic `r·x` that the model learns. Measured on the OP3 at
+    /// there is no loop; what the low-pass leaves out (the gait's own sway, ±0.9–1.6°
+    /// of roll on the OP3 at four turning and sideways speeds,
+    /// `results/op3/coupling_anchor/span_wander.py`) only adds a periodic `r·x` that
+    /// the model learns. Measured on the OP3 at
     /// its 60 support speeds, 90 s each, each variant with its own model
     /// (`results/op3/coupling_anchor/`): speeds with false alarms above 0.5% 11 → 8,
     /// summed 63.9 → 22.2 points.
@@ -261,9 +263,9 @@ pub struct AttitudeFusion {
     frozen_for: f64,
     last_accel: (f64, f64),
     /// The accelerometer's tilt low-passed with `time_constant`, `[roll, pitch]`, rad
-    /// ([`AttitudeFusionConfig::coupling_anchor`]); set from the first trusted tilt.
-    anchor: [f64; 2],
-    anchor_set: bool,
+    /// ([`AttitudeFusionConfig::coupling_anchor`]); `None` before the first trusted
+    /// tilt.
+    anchor: Option<[f64; 2]>,
     estimate: AttitudeEstimate,
 }
 
@@ -296,8 +298,7 @@ impl AttitudeFusion {
             last_raw: None,
             frozen_for: 0.0,
             last_accel: (0.0, 0.0),
-            anchor: [0.0; 2],
-            anchor_set: false,
+            anchor: None,
             estimate: AttitudeEstimate::default(),
         }
     }
@@ -325,6 +326,24 @@ impl AttitudeFusion {
     /// The last trusted accelerometer tilt `(roll, pitch)`, rad.
     pub fn accel_tilt(&self) -> (f64, f64) {
         self.last_accel
+    }
+
+    /// The tilt `[roll, pitch]` (rad) the Euler-rate kinematics are evaluated at this
+    /// tick: the anchor, updated with this tick's trusted accelerometer tilt, or the
+    /// estimate ([`AttitudeFusionConfig::coupling_anchor`]). Before the first trusted
+    /// tilt the anchor is 0.
+    fn coupling_tilt(&mut self, tilt: Option<(f64, f64)>, dt: f64) -> [f64; 2] {
+        if !self.cfg.coupling_anchor {
+            return [self.estimate.roll, self.estimate.pitch];
+        }
+        if let Some((roll, pitch)) = tilt {
+            let k = dt / (self.cfg.time_constant + dt);
+            self.anchor = Some(match self.anchor {
+                Some([r, p]) => [r + k * wrap(roll - r), p + k * wrap(pitch - p)],
+                None => [roll, pitch],
+            });
+        }
+        self.anchor.unwrap_or_default()
     }
 
     /// One tick with IMU reading `imu` over `dt` seconds (a non-positive or NaN `dt`
@@ -436,22 +455,7 @@ impl AttitudeFusion {
         };
         let (roll_rate, pitch_rate) = match yaw {
             Some(r) if finite(p) && finite(q) => {
-                // The tilt the kinematics are evaluated at (`coupling_anchor`).
-                let (at_roll, at_pitch) = if self.cfg.coupling_anchor {
-                    if let Some((ar, ap)) = tilt {
-                        if self.anchor_set {
-                            let k = dt / (self.cfg.time_constant + dt);
-                            self.anchor[0] += k * wrap(ar - self.anchor[0]);
-                            self.anchor[1] += k * wrap(ap - self.anchor[1]);
-                        } else {
-                            self.anchor = [ar, ap];
-                            self.anchor_set = true;
-                        }
-                    }
-                    (self.anchor[0], self.anchor[1])
-                } else {
-                    (self.estimate.roll, self.estimate.pitch)
-                };
+                let [at_roll, at_pitch] = self.coupling_tilt(tilt, dt);
                 let (sf, cf) = at_roll.sin_cos();
                 let theta = at_pitch.clamp(-1.4, 1.4);
                 (
@@ -549,11 +553,11 @@ impl Sensor for AttitudeFusionSensor {
         let commanded = gait
             .walking
             .then(|| [0, 1, 2].map(|i| gait.speed[i].clamp(-1.0, 1.0) * self.max_speed[i]));
-        let hint = commanded
-            .map(|c| c[2])
-            .filter(|r| self.fusion.cfg.yaw_rate_from_gait && r.is_finite());
+        // Non-finite values are left out by the fusion itself.
         let hints = MotionHints {
-            yaw_rate: hint,
+            yaw_rate: commanded
+                .map(|c| c[2])
+                .filter(|_| self.fusion.cfg.yaw_rate_from_gait),
             velocity: commanded.map(|c| [c[0], c[1]]),
         };
         let (est, status) = self.fusion.update_with_hints(&obs.raw.imu, obs.dt, hints);
@@ -984,6 +988,66 @@ mod tests {
             // the yaw rate adds to it).
             assert!(uncorrected > 0.9 * off, "{uncorrected} vs {off}");
         }
+    }
+
+    /// A robot whose accelerometer reads ±2 g: 1.7 g on x is saturated for the
+    /// paper's 1.5 g sensor, not for this one, once the fusion takes the robot's
+    /// ranges (`ranges_from_robot`).
+    #[test]
+    fn the_saturation_limits_are_the_robots_ranges() {
+        use upright_core::synthetic_robot::{SyntheticConfig, SyntheticRobot};
+        use upright_core::{ImuInfo, Robot, SignalLayout};
+        let dt = 0.012;
+        let mut info = SyntheticRobot::new(SyntheticConfig::default(), dt)
+            .info()
+            .clone();
+        info.imu = Some(ImuInfo {
+            accel_range: 2.0 * G,
+            gyro_range: 2000f64.to_radians(),
+        });
+        let fault = |from_robot: bool| {
+            let mut s = AttitudeFusionSensor::new(
+                AttitudeFusionConfig {
+                    ranges_from_robot: from_robot,
+                    ..AttitudeFusionConfig::default()
+                },
+                dt,
+            );
+            let (layout, ids, base) = (
+                SignalLayout::default(),
+                Vec::new(),
+                std::path::PathBuf::new(),
+            );
+            s.init(&InitContext {
+                plugin_id: "fusion",
+                robot: &info,
+                control_dt: dt,
+                layout: &layout,
+                indicator_ids: &ids,
+                base_dir: &base,
+            })
+            .expect("the sensor initialises on the robot");
+            let mut obs = Observation {
+                dt,
+                ..Observation::default()
+            };
+            obs.raw.imu = ImuReading {
+                accel_x: 1.7 * G,
+                accel_y: 0.0,
+                accel_z: Some(0.0),
+                gyro_roll: 0.0,
+                gyro_pitch: 0.0,
+                gyro_yaw: Some(0.0),
+            };
+            let mut out = vec![0.0; SIGNALS.len()];
+            s.update(&mut obs, &mut out);
+            out[SIGNALS
+                .iter()
+                .position(|n| *n == "fault")
+                .expect("a fault signal")] as u32
+        };
+        assert_eq!(fault(true) & FAULT_ACCEL_SATURATED, 0);
+        assert_ne!(fault(false) & FAULT_ACCEL_SATURATED, 0);
     }
 
     #[test]

@@ -1,4 +1,4 @@
-"""Usage: python3 span_wander.py OUT_DIR/signals.csv (a run with truth and the fusion's signals). Per tilt: the mean fused error after 20 s, the standard deviation of its 9-gait-cycle means (span-sd), the RMS error; then the mean error over 10-40, 40-80 and 100-200 s (settling)."""
+"""Usage: python3 span_wander.py OUT_DIR/signals.csv (a run with truth and the fusion's signals). Per tilt: the mean fused error after 20 s, the standard deviation of its 9-gait-cycle means (span-sd), the RMS error; then the mean error over 10-40, 40-80 and 100-200 s (settling); the true tilt's sway per gait cycle."""
 import csv,sys,math
 rows=list(csv.DictReader(open(sys.argv[1])))
 g=lambda r,k: float(r[k])
@@ -22,3 +22,12 @@ for ax in ["roll","pitch"]:
     e=[(tt,g(r,"fusion."+ax)-g(r,"truth."+ax)) for r,tt in zip(rows,t)]
     m=lambda a,b: math.degrees(sum(x for tt,x in e if a<=tt<b)/sum(1 for tt,x in e if a<=tt<b))
     print("    %s mean 10-40 s %+.2f, 40-80 %+.2f, 100-200 %+.2f" % (ax, m(10,40), m(40,80), m(100,200)))
+# The gait's own sway: half the true tilt's peak-to-peak per gait cycle after 20 s (median).
+cycles = [i for i in starts if t[i] > 20]
+for ax in ["roll", "pitch"]:
+    amps = sorted(
+        (max(v) - min(v)) / 2
+        for a, b in zip(cycles, cycles[1:])
+        for v in [[g(rows[i], "truth." + ax) for i in range(a, b)]]
+    )
+    print("    true %s sway: +-%.2f deg per cycle (median)" % (ax, math.degrees(amps[len(amps) // 2])))

@@ -7,6 +7,7 @@
 //! ```ron
 //! learn: (
 //!     sequence_s: 1200.0,     // length of the gait test sequence, s
+//!     passes: 1,              // passes over the waypoints, alternately reversed
 //!     learner: (bins: 64),    // upright_plugins::LearnerConfig: grid, orders, ...
 //! )
 //! ```
@@ -32,12 +33,21 @@ pub const MIN_SEQUENCE_S: f64 = 1.0;
 /// Longest gait test sequence, s (about 11.6 days of simulated walking).
 pub const MAX_SEQUENCE_S: f64 = 1e6;
 
+/// Most passes over the gait test sequence (each waypoint then gets 1/100 of the
+/// one-pass share: a bound against a mistyped count, not a useful setting).
+pub const MAX_PASSES: usize = 100;
+
 /// The `learn` section of a learning scenario.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct LearnSpec {
     /// Length of the gait test sequence, s (default 1200: the 20-minute sequence).
     pub sequence_s: f64,
+    /// Passes of the standard sequence over its waypoints, alternately forward and
+    /// reversed, sharing `sequence_s` (default 1; see
+    /// `upright_robots::test_sequence::waypoints_passes`; at most [`MAX_PASSES`]).
+    /// Unused when the scenario gives its own `command`.
+    pub passes: usize,
     /// Learner settings (support grid, Fourier orders, bins, symmetry elimination).
     pub learner: LearnerConfig,
 }
@@ -46,6 +56,7 @@ impl Default for LearnSpec {
     fn default() -> Self {
         Self {
             sequence_s: 1200.0,
+            passes: 1,
             learner: LearnerConfig::default(),
         }
     }
@@ -59,6 +70,13 @@ impl Validate for LearnSpec {
             MIN_SEQUENCE_S,
             MAX_SEQUENCE_S,
         )?;
+        if !(1..=MAX_PASSES).contains(&self.passes) {
+            return Err(FieldError::new(
+                "passes",
+                self.passes,
+                format!("the passes over the gait test sequence must be 1 to {MAX_PASSES}"),
+            ));
+        }
         self.learner.validate()
     }
 }
@@ -139,9 +157,10 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
     }
     if s.command.is_empty() {
         let g = &spec.learner.grid;
-        s.command = upright_robots::test_sequence::gait_test_sequence_over(
+        s.command = upright_robots::test_sequence::gait_test_sequence_passes(
             spec.sequence_s,
             [&g.v_x, &g.v_y, &g.v_theta],
+            spec.passes,
         );
         s.duration = spec.sequence_s;
     }
@@ -150,8 +169,14 @@ pub fn learn(scenario: &Scenario, opts: &LearnOptions) -> Result<LearnOutput, Ap
     s.reflexes.clear();
     spec.learner.seed = Some(s.seed);
     if spec.learner.note.is_empty() {
+        // The pass count only when not 1, so that a one-pass model's note reads as before.
+        let passes = if spec.passes > 1 && scenario.command.is_empty() {
+            format!(" in {} passes", spec.passes)
+        } else {
+            String::new()
+        };
         spec.learner.note = format!(
-            "upright learn: scenario {:?}, robot {:?}, {} s gait test sequence, seed {}",
+            "upright learn: scenario {:?}, robot {:?}, {} s gait test sequence{passes}, seed {}",
             s.name, s.robot.type_name, spec.sequence_s, s.seed
         );
     }

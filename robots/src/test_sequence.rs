@@ -102,12 +102,45 @@ pub fn gait_test_sequence(total_s: f64) -> Vec<CommandKey> {
     gait_test_sequence_over(total_s, GRID_POINTS)
 }
 
+/// The sequence over a grid as command keys lasting `total_s` seconds, one pass over
+/// the waypoints; see [`gait_test_sequence_passes`].
+pub fn gait_test_sequence_over(total_s: f64, axes: [&[f64]; 3]) -> Vec<CommandKey> {
+    gait_test_sequence_passes(total_s, axes, 1)
+}
+
+/// The waypoints of `passes` passes over the grid: [`waypoints_over`], then the same in
+/// reverse, then forward again, and so on (`passes` 0 is taken as 1). Each later pass
+/// leaves out its first waypoint, the one the pass before ended on, so the path stays
+/// continuous and every step is still one grid step; in a reversed pass every speed
+/// is reached from its other neighbour.
+///
+/// Why more than one pass: a single visit of some tens of seconds catches the robot's
+/// slow wander at a speed (the gait's, the fusion's bias calibration) at one point;
+/// visits at different times let the learned mean average it and the learned spread
+/// include it, as walking for minutes at that speed will.
+pub fn waypoints_passes(axes: [&[f64]; 3], passes: usize) -> Vec<[f64; 3]> {
+    let one = waypoints_over(axes);
+    let mut w = one.clone();
+    for pass in 1..passes.max(1) {
+        if pass % 2 == 1 {
+            w.extend(one.iter().rev().skip(1));
+        } else {
+            w.extend(one.iter().skip(1));
+        }
+    }
+    w
+}
+
 /// The sequence over a grid as command keys lasting `total_s` seconds: 5 s
 /// standing-start at zero speed (the gyro-bias calibration needs it), then for each
-/// waypoint of [`waypoints_over`] a ramp of 30% ([`RAMP_SHARE`]) and a hold of 70% of an equal share
-/// of the remaining time.
-pub fn gait_test_sequence_over(total_s: f64, axes: [&[f64]; 3]) -> Vec<CommandKey> {
-    let w = waypoints_over(axes);
+/// waypoint of [`waypoints_passes`] a ramp of 30% ([`RAMP_SHARE`]) and a hold of 70% of an
+/// equal share of the remaining time.
+pub fn gait_test_sequence_passes(
+    total_s: f64,
+    axes: [&[f64]; 3],
+    passes: usize,
+) -> Vec<CommandKey> {
+    let w = waypoints_passes(axes, passes);
     let start = 5.0_f64.min(total_s / 10.0);
     let share = (total_s - start) / w.len() as f64;
     let mut keys = vec![
@@ -158,6 +191,30 @@ mod tests {
         }
         // Some key has all three components non-zero.
         assert!(k.iter().any(|c| c.target.iter().all(|v| *v != 0.0)));
+    }
+
+    #[test]
+    fn later_passes_alternate_direction_and_stay_one_step_apart() {
+        let one = waypoints();
+        let three = waypoints_passes(GRID_POINTS, 3);
+        assert_eq!(waypoints_passes(GRID_POINTS, 1), one);
+        assert_eq!(waypoints_passes(GRID_POINTS, 0), one);
+        assert_eq!(three.len(), 3 * one.len() - 2);
+        // The second pass is the first reversed, the third the first again.
+        let n = one.len();
+        assert_eq!(three[n - 1], one[n - 1]);
+        assert_eq!(three[n], one[n - 2]);
+        assert_eq!(three[2 * n - 2], one[0]);
+        assert_eq!(three[2 * n - 1], one[1]);
+        assert_eq!(
+            *three.last().expect("waypoints"),
+            *one.last().expect("waypoints")
+        );
+        // No waypoint repeats its predecessor (no hold of twice the length).
+        assert!(three.windows(2).all(|p| p[0] != p[1]));
+        // The keys still last the total.
+        let k = gait_test_sequence_passes(600.0, GRID_POINTS, 3);
+        assert!((k.last().map_or(0.0, |k| k.t) - 600.0).abs() < 1e-9);
     }
 
     #[test]

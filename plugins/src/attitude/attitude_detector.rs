@@ -8,7 +8,8 @@
 //!    ([`AttitudeModel::interpolate_into`]); the rest of the period only evaluates the
 //!    series.
 //! 2. When a clean period has finished, its symmetric case is decided as in learning
-//!    (eqns 7–10, against the model mean of that period) and used for the *next*
+//!    (eqns 7–10, against the model mean of that period, comparing what the model was
+//!    learned comparing, [`crate::symmetry::CaseCompare`]) and used for the *next*
 //!    period: in case s2 the model is evaluated mirrored
 //!    ([`SpeedModel::eval_case`]).
 //! 3. `δ_x = (x − μ_x(Θ)) / max(σ_x(Θ), σ_min,x)` per sensor (11a); per plane
@@ -50,7 +51,7 @@ use crate::attitude_model::{AttitudeModel, MeanStd, SENSOR_COUNT, SpeedModel};
 use crate::fourier_series::{self, Phase, bin_centre};
 use crate::gait_period::{PeriodLimits, PeriodTracker};
 use crate::instability_filter::{RecursiveFilter, Sigmoid};
-use crate::symmetry::{SymmetryFilter, case_evidence};
+use crate::symmetry::{SymmetryFilter, case_evidence_with};
 
 /// How the tilt and rate deviations of one plane are combined (docs/method.md §3.3 reads
 /// the paper's "absolute value of the attitude deviation and attitude derivative
@@ -208,7 +209,11 @@ impl AttitudeDetector {
                 *m = fourier_series::eval_with(&self.speed_model.mean[i], phase);
             }
         }
-        let evidence = case_evidence(&self.tracker.finished().bins, &self.mean_bins);
+        let evidence = case_evidence_with(
+            &self.tracker.finished().bins,
+            &self.mean_bins,
+            self.model.learning.case_compare,
+        );
         self.symmetry.update(evidence.p_s2);
     }
 
@@ -303,6 +308,7 @@ mod tests {
     };
     use crate::fourier_series::coefficient_count;
     use crate::speed_grid::SpeedGrid;
+    use crate::symmetry::CaseCompare;
 
     /// A single-speed model: roll = 0.04 sin Θ + 0.01 cos 2Θ (asymmetric), its
     /// derivative at 1.75 Hz, pitch 0.01 cos 2Θ; σ = 0.004 rad, 0.04 rad/s.
@@ -429,6 +435,46 @@ mod tests {
             phase += step;
         }
         assert!(first.is_some_and(|k| k <= 5), "{first:?}");
+    }
+
+    #[test]
+    fn the_case_is_decided_as_the_model_was_learned() {
+        // Only the roll tells the cases apart, by its mean (0.004 rad) and a little by
+        // its course (0.002 cos 2Θ); the rates and the pitch are symmetric.
+        let mut base = (*model()).clone();
+        let roll = &mut base.models[0].sensors.roll.mean;
+        roll[0] = 0.004;
+        roll[3] = 0.002;
+        base.models[0].sensors.roll_rate.mean[4] = 0.0;
+        let n = 48;
+        let step = TAU / n as f64;
+        let mirrored_at_end = |compare: CaseCompare| {
+            let mut m = base.clone();
+            m.learning.case_compare = compare;
+            let m = Arc::new(m);
+            let mut d = AttitudeDetector::new(m.clone(), params(), 0.012);
+            let (mut phase, mut period, mut last) = (-PI, 0, None);
+            for _ in 0..n * 6 {
+                let g = GaitReading {
+                    phase,
+                    speed: [0.0; 3],
+                    walking: true,
+                    period,
+                };
+                // Case s2 throughout, the roll read 0.006 rad high.
+                let mut a = truth(&m, phase, true);
+                a.roll += 0.006;
+                last = Some(d.step(&g, Some(&a)).mirrored);
+                phase += step;
+                if phase >= PI {
+                    phase -= TAU;
+                    period += 1;
+                }
+            }
+            last.expect("ticks")
+        };
+        assert!(!mirrored_at_end(CaseCompare::Everything));
+        assert!(mirrored_at_end(CaseCompare::TiltShapes));
     }
 
     #[test]

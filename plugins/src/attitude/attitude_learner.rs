@@ -39,7 +39,7 @@ use crate::case_alignment::{BinnedModel, align_cases};
 use crate::fourier_series;
 use crate::gait_period::{PeriodLimits, PeriodTracker, SkipReason};
 use crate::speed_grid::SpeedGrid;
-use crate::symmetry::{SymmetryFilter, case_evidence, mirror_all, mirror_into};
+use crate::symmetry::{CaseCompare, SymmetryFilter, case_evidence_with, mirror_all, mirror_into};
 
 /// Most support speeds a learner's grid may have (the product of its three axes'
 /// lengths): 1000, a 10 × 10 × 10 grid, about 17 times the paper's 60. The learner
@@ -71,6 +71,9 @@ pub struct LearnerConfig {
     pub period: PeriodLimits,
     /// What counts as a period of sustained walking (the speed held for a while).
     pub steady: SteadyLimits,
+    /// What the case decision compares (default the paper's, everything; see
+    /// [`CaseCompare`]). Recorded in the model, whose detector then decides the same way.
+    pub case_compare: CaseCompare,
     /// Put the support models into one mirror case after learning (see
     /// [`crate::case_alignment`]; default true; false is the paper's learning).
     pub align_cases: bool,
@@ -91,6 +94,7 @@ impl Default for LearnerConfig {
             min_weight: 10.0,
             period: PeriodLimits::default(),
             steady: SteadyLimits::default(),
+            case_compare: CaseCompare::Everything,
             align_cases: true,
             seed: None,
             note: String::new(),
@@ -554,7 +558,7 @@ impl AttitudeLearner {
                 self.mean
                     .iter_mut()
                     .for_each(|m| m.iter_mut().for_each(|x| *x /= total));
-                case_evidence(&self.data, &self.mean).p_s2
+                case_evidence_with(&self.data, &self.mean, self.cfg.case_compare).p_s2
             } else {
                 None
             };
@@ -730,6 +734,11 @@ impl AttitudeLearner {
                 unsteady_periods: self.unsteady,
                 cases_aligned: self.cfg.symmetry_elimination && self.cfg.align_cases,
                 realigned_models: realigned,
+                case_compare: if self.cfg.symmetry_elimination {
+                    self.cfg.case_compare
+                } else {
+                    CaseCompare::Everything
+                },
                 min_weight: self.cfg.min_weight,
                 note: self.cfg.note.clone(),
             },

@@ -9,6 +9,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::symmetry::CaseCompare;
+
 use crate::fourier_series::{self, Phase, coefficient_count};
 use crate::speed_grid::SpeedGrid;
 
@@ -208,6 +210,11 @@ pub struct LearningMetadata {
     /// Support models mirrored by that alignment.
     #[serde(skip_serializing_if = "is_default")]
     pub realigned_models: u64,
+    /// What the case decision compared (`LearnerConfig::case_compare`). Not only a
+    /// record: the detector decides a period's case the same way, so that a period
+    /// reads as the case it was learned in. Written only when not the paper's.
+    #[serde(skip_serializing_if = "is_default")]
+    pub case_compare: CaseCompare,
     /// Minimum weight below which a support model is marked sparse.
     pub min_weight: f64,
     /// Free text (e.g. the command that produced the file).

@@ -14,6 +14,7 @@
 //!                symmetry_gamma: 0.25, mirrored_periods: ...,
 //!                // only if used: steady_periods: 12, steady_tolerance: 0.01,
 //!                // unsteady_periods: ..., cases_aligned: true, realigned_models: ...,
+//!                // case_compare: TiltShapes,
 //!                min_weight: 10.0, note: ""),
 //!     models: [   // one per support speed, v_θ fastest: index (i_x·n_y + i_y)·n_θ + i_θ
 //!         (
@@ -34,9 +35,10 @@
 //! written in Rust's shortest round-trip form, so a saved model loads bit for bit.
 //!
 //! Version history: 1 — first version; `learning` may also carry `steady_periods`,
-//! `steady_tolerance`, `unsteady_periods`, `cases_aligned` and `realigned_models`
-//! (written only when not 0 or false; absent, as in older files, they mean every
-//! clean period learned and no case alignment).
+//! `steady_tolerance`, `unsteady_periods`, `cases_aligned`, `realigned_models` and
+//! `case_compare` (written only when not 0, false or `Everything`; absent, as in older
+//! files, they mean every clean period learned, no case alignment, and the paper's
+//! case decision, which the detector then also uses).
 
 use std::io::Write;
 use std::path::{Path, PathBuf};

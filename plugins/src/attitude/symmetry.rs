@@ -5,7 +5,43 @@
 //! lateral `s1(Θ) = −s2(Θ + π)` (eqn 5), sagittal `s1(Θ) = s2(Θ + π)` (eqn 6); a shift
 //! by π is a shift by `n/2` bins. The mirror is its own inverse.
 
+use serde::{Deserialize, Serialize};
+
 use crate::attitude_model::{Plane, SENSOR_COUNT};
+
+/// What of a period the case decision (eqn 7) compares with the model mean.
+///
+/// The lateral mirror flips the roll's sign, so the roll's mean over the period weighs
+/// in the decision as much as its course over the phase. That mean is also where the
+/// attitude estimate's slow error sits (an accelerometer bias, the fusion's wander of
+/// some tenths of a degree): where the two cases' roll means differ by no more than
+/// that, the error decides the case, and a period judged in the wrong case deviates by
+/// its whole mirror difference (the OP3 walking backward and turning, 4% of the ticks
+/// false alarms, results/op3/case_compare/). `TiltShapes` gives up the tilts' means as
+/// evidence and decides by their course over the phase and by the rates.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum CaseCompare {
+    /// Every bin as it is (the paper's eqn 7).
+    #[default]
+    Everything,
+    /// The tilts (roll, pitch) each less its mean over the period, in the data and in
+    /// the model mean alike; the rates as they are.
+    TiltShapes,
+}
+
+impl CaseCompare {
+    /// The part of sensor `i`'s bins that is not compared: their mean for a tilt under
+    /// `TiltShapes`, else 0.
+    fn offset(self, i: usize, bins: &[f64]) -> f64 {
+        match self {
+            // The tilts are the even sensors (roll 0, pitch 2).
+            Self::TiltShapes if i.is_multiple_of(2) && !bins.is_empty() => {
+                bins.iter().sum::<f64>() / bins.len() as f64
+            }
+            _ => 0.0,
+        }
+    }
+}
 
 /// Writes the mirror of one sensor's bins into `out`: `out[j] = sign · s[(j + n/2) mod
 /// n]` with the plane's sign (−1 lateral, +1 sagittal).
@@ -35,11 +71,26 @@ pub(crate) fn mse(a: &[f64], b: &[f64]) -> f64 {
 
 /// Mean square error between the mirror of `data` and `mean`, without storing it.
 pub(crate) fn mse_mirrored(data: &[f64], plane: Plane, mean: &[f64]) -> f64 {
+    mse_mirrored_less(data, 0.0, plane, mean, 0.0)
+}
+
+/// Mean square difference of `a − ca` and `b − cb` (over the shorter length).
+fn mse_less(a: &[f64], ca: f64, b: &[f64], cb: f64) -> f64 {
+    let n = a.len().min(b.len()).max(1);
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - ca - (y - cb)).powi(2))
+        .sum::<f64>()
+        / n as f64
+}
+
+/// Mean square error between the mirror of `data − cd` and `mean − cm`.
+fn mse_mirrored_less(data: &[f64], cd: f64, plane: Plane, mean: &[f64], cm: f64) -> f64 {
     let n = data.len();
     let sign = plane.mirror_sign();
     let mut acc = 0.0;
     for (j, m) in mean.iter().enumerate().take(n) {
-        let d = sign * data[(j + n / 2) % n] - m;
+        let d = sign * (data[(j + n / 2) % n] - cd) - (m - cm);
         acc += d * d;
     }
     acc / n.max(1) as f64
@@ -73,13 +124,27 @@ pub fn case_evidence(
     data: &[Vec<f64>; SENSOR_COUNT],
     mean: &[Vec<f64>; SENSOR_COUNT],
 ) -> CaseEvidence {
+    case_evidence_with(data, mean, CaseCompare::Everything)
+}
+
+/// [`case_evidence`] comparing what `compare` says: with
+/// [`CaseCompare::TiltShapes`] each tilt's data and model mean less their own means
+/// over the period (the negligible-error scale is then the mean square of the model
+/// mean less its mean).
+pub fn case_evidence_with(
+    data: &[Vec<f64>; SENSOR_COUNT],
+    mean: &[Vec<f64>; SENSOR_COUNT],
+    compare: CaseCompare,
+) -> CaseEvidence {
     let mut sensor_p_s2 = [0.5; SENSOR_COUNT];
     for i in 0..SENSOR_COUNT {
         let plane = Plane::of_sensor(i);
-        let e1 = mse(&data[i], &mean[i]);
-        let e2 = mse_mirrored(&data[i], plane, &mean[i]);
+        let (cd, cm) = (compare.offset(i, &data[i]), compare.offset(i, &mean[i]));
+        let e1 = mse_less(&data[i], cd, &mean[i], cm);
+        let e2 = mse_mirrored_less(&data[i], cd, plane, &mean[i], cm);
         let total = e1 + e2;
-        let scale = mean[i].iter().map(|m| m * m).sum::<f64>() / mean[i].len().max(1) as f64;
+        let scale =
+            mean[i].iter().map(|m| (m - cm).powi(2)).sum::<f64>() / mean[i].len().max(1) as f64;
         if total > 1e-9 * scale && total > 0.0 && total.is_finite() {
             // P_s1 = 1 − e1/total, so P_s2 = e1/total.
             sensor_p_s2[i] = e1 / total;
@@ -208,6 +273,40 @@ mod tests {
             for j in 0..n {
                 assert!((p2[i][j] - p1[i][j]).abs() < 1e-15);
             }
+        }
+    }
+
+    #[test]
+    fn a_roll_offset_decides_the_paper_s_case_but_not_the_tilt_shapes() {
+        let n = 64;
+        // The asymmetric gait, but its roll tells the cases apart mostly by its mean
+        // (0.004 rad) and only a little by its course (the 0.002 sin 2Θ).
+        let mut model = asym(n);
+        for (j, x) in model[0].iter_mut().enumerate() {
+            let th = bin_centre(j, n);
+            *x = 0.04 * th.sin() + 0.002 * (2.0 * th).sin() + 0.004;
+        }
+        // A period in case s2 whose roll reads 0.006 rad high: a slow attitude error
+        // larger than the model's roll mean.
+        let mut p = model.clone();
+        let mut scratch = vec![0.0; n];
+        mirror_all(&mut p, &mut scratch);
+        let exact = p.clone();
+        p[0].iter_mut().for_each(|x| *x += 0.006);
+        let paper = case_evidence(&p, &model);
+        let shapes = case_evidence_with(&p, &model, CaseCompare::TiltShapes);
+        assert!(paper.sensor_p_s2[0] < 0.5, "{paper:?}");
+        assert!(shapes.sensor_p_s2[0] > 0.99, "{shapes:?}");
+        assert!(shapes.p_s2.expect("evidence") > 0.9, "{shapes:?}");
+        // The rates are compared as they are either way.
+        assert_eq!(paper.sensor_p_s2[1], shapes.sensor_p_s2[1]);
+        assert_eq!(paper.sensor_p_s2[3], shapes.sensor_p_s2[3]);
+        // Without the offset both read case s2.
+        for e in [
+            case_evidence(&exact, &model),
+            case_evidence_with(&exact, &model, CaseCompare::TiltShapes),
+        ] {
+            assert!(e.p_s2.expect("evidence") > 0.8, "{e:?}");
         }
     }
 

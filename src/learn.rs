@@ -84,6 +84,18 @@ impl Validate for LearnSpec {
 /// The built-in learning scenario for Jupp (`scenarios/learn_jupp.ron`).
 pub const DEFAULT_LEARN_SCENARIO: &str = include_str!("../scenarios/learn_jupp.ron");
 
+/// The built-in learning scenario of each shipped robot that has its own, by robot
+/// type, with the path it is known by: what `upright learn --robot TYPE` walks
+/// without a scenario file, so that it learns the model the robot ships with.
+pub const SHIPPED_LEARN_SCENARIOS: [(&str, &str, &str); 2] = [
+    ("jupp", "scenarios/learn_jupp.ron", DEFAULT_LEARN_SCENARIO),
+    (
+        "op3",
+        "scenarios/learn_op3.ron",
+        include_str!("../scenarios/learn_op3.ron"),
+    ),
+];
+
 /// Options of `upright learn`.
 #[derive(Clone, Debug, Default)]
 pub struct LearnOptions {
@@ -115,18 +127,21 @@ pub struct LearnOutput {
     pub wall_s: f64,
 }
 
-/// Loads the learning scenario (`None`: the built-in one).
+/// Loads the learning scenario: the file `path`, or without one the built-in scenario
+/// of the robot type `robot` if it ships one ([`SHIPPED_LEARN_SCENARIOS`]), else
+/// Jupp's.
 ///
 /// # Errors
 /// A located scenario error.
-pub fn load_learn_scenario(path: Option<&Path>) -> Result<Scenario, AppError> {
-    Ok(match path {
-        Some(p) => Scenario::from_file(p)?,
-        None => Scenario::from_str_at(
-            DEFAULT_LEARN_SCENARIO,
-            Path::new("scenarios/learn_jupp.ron"),
-        )?,
-    })
+pub fn load_learn_scenario(path: Option<&Path>, robot: Option<&str>) -> Result<Scenario, AppError> {
+    if let Some(p) = path {
+        return Ok(Scenario::from_file(p)?);
+    }
+    let (_, name, text) = SHIPPED_LEARN_SCENARIOS
+        .iter()
+        .find(|(r, _, _)| Some(*r) == robot)
+        .unwrap_or(&SHIPPED_LEARN_SCENARIOS[0]);
+    Ok(Scenario::from_str_at(text, Path::new(name))?)
 }
 
 /// Runs the gait test sequence and learns the model.
@@ -256,4 +271,23 @@ fn locate(s: &Scenario, src: &upright_core::ConfigSource, e: ConfigError) -> App
         context: "learn: ".into(),
         message,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_shipped_robot_learns_from_its_own_scenario_by_default() {
+        let op3 = load_learn_scenario(None, Some("op3")).expect("op3's scenario");
+        assert_eq!(op3.name, "learn_op3");
+        assert_eq!(op3.robot.type_name, "op3");
+        let jupp = load_learn_scenario(None, Some("jupp")).expect("Jupp's scenario");
+        assert_eq!(jupp.name, "learn_jupp");
+        // Another robot type, or none, walks Jupp's scenario (with the robot replaced).
+        for robot in [None, Some("humanoid")] {
+            let s = load_learn_scenario(None, robot).expect("Jupp's scenario");
+            assert_eq!(s.name, "learn_jupp");
+        }
+    }
 }

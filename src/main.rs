@@ -45,8 +45,8 @@ enum Command {
     Run(RunArgs),
     /// Learn an attitude model: walk the gait test sequence and write the model file.
     Learn {
-        /// Learning scenario (default: the built-in one for Jupp,
-        /// scenarios/learn_jupp.ron).
+        /// Learning scenario (default: the robot's built-in one, scenarios/learn_jupp.ron
+        /// or, with --robot op3, scenarios/learn_op3.ron).
         scenario: Option<PathBuf>,
         /// Robot plugin to learn on (default: the scenario's, jupp).
         #[arg(long)]
@@ -408,7 +408,7 @@ fn cmd_learn(
     seed: Option<u64>,
     duration: Option<f64>,
 ) -> Result<ExitCode, AppError> {
-    let s = upright::learn::load_learn_scenario(scenario.as_deref())?;
+    let s = upright::learn::load_learn_scenario(scenario.as_deref(), robot.as_deref())?;
     let opts = upright::learn::LearnOptions {
         robot,
         out,

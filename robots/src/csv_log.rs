@@ -21,7 +21,8 @@
 //! Time starts at the first sample: the run's `t = 0` is the log's first `t`. Each
 //! control tick takes the log's values at the tick's time, interpolated linearly
 //! between the two surrounding samples (the gait phase is interpolated across its
-//! wrap). A log sampled at the control rate is replayed sample for sample.
+//! wrap). A log sampled at the control rate is replayed sample for sample. The replay
+//! itself is the shared core in [`crate::log_replay`]; this module parses the CSV.
 
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -30,9 +31,12 @@ use upright_core::angle::wrap_angle as wrap_phase;
 use serde::{Deserialize, Serialize};
 use upright_core::config::{ConfigError, Validate};
 use upright_core::{
-    BuildContext, Disturbance, FieldError, FootForceReading, GaitReading, GroundTruth, ImuReading,
+    BuildContext, Disturbance, FieldError, FootForceReading, GroundTruth, ImuReading,
     MotionCommand, PluginFactory, PluginRegistration, RawReadings, Robot, RobotError, RobotInfo,
 };
+
+pub use crate::log_replay::LogSample;
+use crate::log_replay::{ReplayLog, ReplayRobot, ReplaySource};
 
 /// Units of the accelerometer columns.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -155,32 +159,25 @@ const FEET: [&str; 6] = [
     "right_cop_y",
 ];
 
-/// One parsed log sample, already in SI units.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct LogSample {
-    /// Time since the first sample, s.
-    pub t: f64,
-    /// IMU values.
-    pub imu: ImuReading,
-    /// Gait phase, rad.
-    pub phase: f64,
-    /// Normalised gait speed.
-    pub speed: [f64; 3],
-    /// Stepping or not.
-    pub walking: bool,
-    /// Foot force sensors, if logged.
-    pub feet: Option<[FootForceReading; 2]>,
-    /// Reference attitude `[roll, pitch]`, rad, if logged.
-    pub truth: Option<[f64; 2]>,
-}
-
-/// A parsed CSV log.
+/// A parsed CSV log: a [`ReplayLog`] (its fields are reached through `Deref`) without
+/// joint positions.
 #[derive(Clone, Debug, PartialEq)]
 pub struct CsvLog {
-    /// Samples in time order.
-    pub samples: Vec<LogSample>,
-    /// Whether foot force columns are present.
-    pub has_feet: bool,
+    log: ReplayLog,
+}
+
+impl std::ops::Deref for CsvLog {
+    type Target = ReplayLog;
+
+    fn deref(&self) -> &ReplayLog {
+        &self.log
+    }
+}
+
+impl From<CsvLog> for ReplayLog {
+    fn from(log: CsvLog) -> Self {
+        log.log
+    }
 }
 
 impl CsvLog {
@@ -343,6 +340,7 @@ impl CsvLog {
                 walking: get("walking")?.is_none_or(|w| w != 0.0),
                 feet,
                 truth,
+                joints: Vec::new(),
             });
         }
         if samples.is_empty() {
@@ -350,165 +348,64 @@ impl CsvLog {
                 path: path.to_path_buf(),
             });
         }
-        Ok(Self { samples, has_feet })
+        Ok(Self {
+            log: ReplayLog {
+                samples,
+                has_feet,
+                joint_names: Vec::new(),
+            },
+        })
     }
 }
 
-fn lerp(a: f64, b: f64, u: f64) -> f64 {
-    a + u * (b - a)
-}
-
-fn lerp_opt(a: Option<f64>, b: Option<f64>, u: f64) -> Option<f64> {
-    Some(lerp(a?, b?, u))
-}
-
-/// The replaying robot.
+/// The replaying robot: the shared [`ReplayRobot`] named `csv_log`.
 #[derive(Clone, Debug)]
 pub struct CsvLogRobot {
-    log: std::sync::Arc<CsvLog>,
-    info: RobotInfo,
-    dt: f64,
-    tick: u64,
-    cursor: usize,
-    period: u64,
-    readings: RawReadings,
-    truth: Option<[f64; 2]>,
+    inner: ReplayRobot,
 }
 
 impl CsvLogRobot {
     /// A robot replaying `log` at control period `control_dt`.
     pub fn new(log: CsvLog, cfg: &CsvLogConfig, control_dt: f64) -> Self {
-        let info = RobotInfo {
-            name: "csv_log".into(),
+        let source = ReplaySource {
+            robot: "csv_log".into(),
             model_key: cfg.model_key.clone(),
-            joint_names: Vec::new(),
-            push_points: Vec::new(),
-            has_foot_forces: log.has_feet,
-            sole: None,
-            kinematics: None,
-            max_speed: [f64::NAN; 3],
             gait_frequency: cfg.gait_frequency,
-            com_height: f64::NAN,
-            stepping: None,
-            imu: None,
         };
-        let mut r = Self {
-            log: std::sync::Arc::new(log),
-            info,
-            dt: control_dt,
-            tick: 0,
-            cursor: 0,
-            period: 0,
-            readings: RawReadings::default(),
-            truth: None,
-        };
-        r.sample_at(0.0);
-        r
+        Self {
+            inner: ReplayRobot::new(log.into(), &source, control_dt),
+        }
     }
 
     /// Duration of the log, s.
     pub fn duration(&self) -> f64 {
-        self.log.samples.last().map_or(0.0, |s| s.t)
-    }
-
-    fn sample_at(&mut self, t: f64) {
-        let s = &self.log.samples;
-        while self.cursor + 1 < s.len() && s[self.cursor + 1].t <= t {
-            self.cursor += 1;
-        }
-        let a = &s[self.cursor];
-        let b = s.get(self.cursor + 1).unwrap_or(a);
-        let u = if b.t > a.t {
-            ((t - a.t) / (b.t - a.t)).clamp(0.0, 1.0)
-        } else {
-            0.0
-        };
-        let prev_phase = self.readings.gait.phase;
-        let dphase = wrap_phase(b.phase - a.phase);
-        let phase = wrap_phase(a.phase + u * dphase);
-        if self.tick > 0 && phase < prev_phase - PI {
-            self.period += 1;
-        }
-        self.readings.t = t;
-        self.readings.imu = ImuReading {
-            accel_x: lerp(a.imu.accel_x, b.imu.accel_x, u),
-            accel_y: lerp(a.imu.accel_y, b.imu.accel_y, u),
-            accel_z: lerp_opt(a.imu.accel_z, b.imu.accel_z, u),
-            gyro_roll: lerp(a.imu.gyro_roll, b.imu.gyro_roll, u),
-            gyro_pitch: lerp(a.imu.gyro_pitch, b.imu.gyro_pitch, u),
-            gyro_yaw: lerp_opt(a.imu.gyro_yaw, b.imu.gyro_yaw, u),
-        };
-        self.readings.gait = GaitReading {
-            phase,
-            speed: std::array::from_fn(|i| lerp(a.speed[i], b.speed[i], u)),
-            walking: if u < 0.5 { a.walking } else { b.walking },
-            period: self.period,
-        };
-        self.readings.feet = match (a.feet, b.feet) {
-            (Some(fa), Some(fb)) => Some(std::array::from_fn(|k| FootForceReading {
-                normal_force: lerp(fa[k].normal_force, fb[k].normal_force, u),
-                cop_x: lerp(fa[k].cop_x, fb[k].cop_x, u),
-                cop_y: lerp(fa[k].cop_y, fb[k].cop_y, u),
-            })),
-            _ => None,
-        };
-        self.truth = match (a.truth, b.truth) {
-            (Some(x), Some(y)) => Some([lerp(x[0], y[0], u), lerp(x[1], y[1], u)]),
-            _ => None,
-        };
+        self.inner.duration()
     }
 }
 
 impl Robot for CsvLogRobot {
     fn info(&self) -> &RobotInfo {
-        &self.info
+        self.inner.info()
     }
 
     fn readings(&self) -> &RawReadings {
-        &self.readings
+        self.inner.readings()
     }
 
     fn ground_truth(&self) -> GroundTruth {
-        let [roll, pitch] = self.truth.unwrap_or([f64::NAN; 2]);
-        GroundTruth {
-            t: self.readings.t,
-            roll,
-            pitch,
-            tilt: (roll.cos() * pitch.cos()).clamp(-1.0, 1.0).acos(),
-            roll_rate: f64::NAN,
-            pitch_rate: f64::NAN,
-            com: [f64::NAN; 3],
-            com_velocity: [f64::NAN; 3],
-            cop: None,
-            trunk_height: f64::NAN,
-            trunk_position: [f64::NAN; 3],
-            trunk_yaw: f64::NAN,
-            fallen: false,
-            body_contact: false,
-            legs_distance: f64::INFINITY,
-            gyro_bias: [f64::NAN; 2],
-        }
+        self.inner.ground_truth()
     }
 
-    fn step(&mut self, _cmd: &MotionCommand) -> Result<(), RobotError> {
-        let t = (self.tick + 1) as f64 * self.dt;
-        if t > self.duration() + 1e-9 {
-            return Err(RobotError::EndOfData { t: self.readings.t });
-        }
-        self.tick += 1;
-        self.sample_at(t);
-        Ok(())
+    fn support_polygon(&self) -> Vec<[f64; 2]> {
+        self.inner.support_polygon()
+    }
+
+    fn step(&mut self, cmd: &MotionCommand) -> Result<(), RobotError> {
+        self.inner.step(cmd)
     }
 
     fn apply(&mut self, disturbance: &Disturbance) -> Result<(), RobotError> {
-        let what = match disturbance {
-            Disturbance::Push(_) => "pushes (a log cannot be pushed)",
-            Disturbance::Wall(_) => "walls (a log cannot be changed)",
-        };
-        Err(RobotError::Unsupported {
-            robot: "csv_log".into(),
-            what: what.into(),
-        })
+        self.inner.apply(disturbance)
     }
 }
 

@@ -64,5 +64,7 @@ pub mod test_sequence;
 pub mod walk_stats;
 
 pub mod csv_log;
+pub mod log_replay;
+pub mod ros2_bag;
 
 pub use csv_log::{CsvLog, CsvLogConfig, CsvLogRobot};

@@ -71,18 +71,17 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             .collect::<Result<_, _>>()
     })?;
     // Every chosen trial's group is in `warm`: `needed` holds all of them.
-    let results: Vec<(trial::TrialResult, Option<upright_core::TimeSeries>)> = pool.install(|| {
+    let record = if signals_dir.is_some() {
+        trial::Record::Signals
+    } else {
+        trial::Record::Nothing
+    };
+    let results: Vec<(trial::TrialResult, Option<trial::TrialRecording>)> = pool.install(|| {
         chosen
             .par_iter()
             .filter_map(|t| {
                 let w = warm.get(&t.group)?.lock().ok()?.clone();
-                Some(trial::run_trial_recorded(
-                    &w,
-                    &scenario,
-                    &spec,
-                    t,
-                    signals_dir.is_some(),
-                ))
+                Some(trial::run_trial_recorded(&w, &scenario, &spec, t, record))
             })
             .collect()
     });
@@ -96,12 +95,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     if let Some(dir) = &signals_dir {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        for (r, series) in &results {
-            let Some(series) = series else { continue };
+        for (r, recording) in &results {
+            let Some(recording) = recording else { continue };
             let path = dir.join(format!("trial_{}.csv", r.trial));
             let file =
                 std::fs::File::create(&path).map_err(|e| format!("{}: {e}", path.display()))?;
-            series
+            recording
+                .series
                 .write_csv(std::io::BufWriter::new(file))
                 .map_err(|e| format!("{}: {e}", path.display()))?;
         }

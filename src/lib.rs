@@ -8,8 +8,10 @@ pub mod error;
 pub mod experiment;
 pub mod fnv;
 pub mod learn;
+pub mod mcap_out;
 pub mod output_files;
 pub mod plot;
+pub mod replay;
 pub mod shard;
 pub mod single_run;
 

@@ -43,6 +43,27 @@ enum Command {
     /// Run a scenario: print a summary and write signals.csv, summary.json and
     /// run.png into the output directory.
     Run(RunArgs),
+    /// Replay a ROS 2 bag (MCAP) recorded on a real robot through a scenario's
+    /// sensors and indicators: print a summary and write signals.csv, summary.json,
+    /// run.png and run.mcap (the detections on the recording, for Foxglove).
+    Replay {
+        /// The bag, one .mcap file (`ros2 bag record -s mcap`).
+        bag: PathBuf,
+        /// Scenario whose sensors and indicators run (default: the built-in
+        /// scenarios/replay.ron); a `ros2_bag` robot in it gives the topic and field
+        /// mapping, its path replaced by BAG.
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Output directory (default out/replay_<bag name>/).
+        #[arg(long)]
+        out: Option<PathBuf>,
+        /// Replay only the first this many seconds (default: the whole bag).
+        #[arg(long)]
+        duration: Option<f64>,
+        /// Do not write run.mcap.
+        #[arg(long)]
+        no_mcap: bool,
+    },
     /// Learn an attitude model: walk the gait test sequence and write the model file.
     Learn {
         /// Learning scenario (default: the robot's built-in one, scenarios/learn_jupp.ron
@@ -161,6 +182,13 @@ fn main() -> ExitCode {
         Some(Command::List { configs }) => cmd_list(configs),
         Some(Command::Check { files }) => cmd_check(&files),
         Some(Command::Run(args)) => cmd_run(args),
+        Some(Command::Replay {
+            bag,
+            scenario,
+            out,
+            duration,
+            no_mcap,
+        }) => cmd_replay(&bag, scenario, out, duration, no_mcap),
         Some(Command::Learn {
             scenario,
             robot,
@@ -353,6 +381,10 @@ struct RunArgs {
     /// the default output directory becomes out/<scenario name>_<robot>/.
     #[arg(long)]
     robot: Option<String>,
+    /// Also write the run as run.mcap, for Foxglove and Lichtblick (experiments:
+    /// each condition's example trial); the same as `outputs: (mcap: true)`.
+    #[arg(long)]
+    mcap: bool,
 }
 
 fn cmd_run(args: RunArgs) -> Result<ExitCode, AppError> {
@@ -366,10 +398,14 @@ fn cmd_run(args: RunArgs) -> Result<ExitCode, AppError> {
         shards,
         no_shortcuts,
         robot,
+        mcap,
     } = args;
     let mut s = load_scenario(scenario.as_deref())?;
     if let Some(r) = &robot {
         s.replace_robot(r);
+    }
+    if mcap {
+        s.outputs.mcap = true;
     }
     if s.experiment.is_some() {
         let shard = upright::shard::resolve(shard, shards, |k| std::env::var(k).ok())
@@ -393,6 +429,27 @@ fn cmd_run(args: RunArgs) -> Result<ExitCode, AppError> {
     let opts = RunOptions {
         out_dir: out,
         seed,
+        progress: true,
+    };
+    let result = run_single(&s, &opts)?;
+    out!("{}", format_summary(&result.summary));
+    outln!("  wrote {}", result.out_dir.display());
+    Ok(ExitCode::SUCCESS)
+}
+
+fn cmd_replay(
+    bag: &Path,
+    scenario: Option<PathBuf>,
+    out: Option<PathBuf>,
+    duration: Option<f64>,
+    no_mcap: bool,
+) -> Result<ExitCode, AppError> {
+    let opts = upright::replay::ReplayOptions { scenario, duration };
+    let mut s = upright::replay::replay_scenario(bag, &opts)?;
+    s.outputs.mcap = !no_mcap;
+    let opts = RunOptions {
+        out_dir: out,
+        seed: None,
         progress: true,
     };
     let result = run_single(&s, &opts)?;

@@ -1,11 +1,12 @@
 //! `upright run` on a scenario without an experiment section: one run, recorded,
-//! summarised, written to `signals.csv`, `summary.json` and `run.png`.
+//! summarised, written to `signals.csv`, `summary.json` and `run.png`, and with
+//! `outputs: (mcap: true)` to `run.mcap` ([`crate::mcap_out`]).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use indicatif::{ProgressBar, ProgressStyle};
-use upright_core::{Run, RunSummary, Scenario, TimeSeries};
+use upright_core::{Run, RunSummary, Scenario, SceneSeries, TimeSeries};
 
 use crate::error::AppError;
 use crate::output_files::{write_atomic, write_json};
@@ -52,7 +53,13 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
     }
     let registry = crate::registry()?;
     let mut run = Run::from_scenario(&scenario, registry)?;
-    let ticks = scenario.ticks();
+    // A replayed recording ends where its data does: no more ticks than that.
+    let ticks = match run.robot().data_end_s() {
+        Some(end) => scenario
+            .ticks()
+            .min((end / scenario.control_dt).floor() as u64),
+        None => scenario.ticks(),
+    };
     // The run records every signal of every tick in memory (for signals.csv, the
     // summary and the plot): refuse up front what would not fit.
     let width = TimeSeries::width_for(run.pipeline().layout().names().len());
@@ -70,6 +77,9 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
         )));
     }
     run.record(ticks as usize + 1);
+    if scenario.outputs.mcap {
+        run.record_scene(ticks as usize + 1);
+    }
     let bar = if opts.progress {
         let b = ProgressBar::new(ticks);
         b.set_style(
@@ -89,11 +99,12 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
     bar.finish_and_clear();
     let summary = run.summary();
     let series = run.take_series().unwrap_or_default();
+    let scene = run.take_scene();
     let out_dir = opts
         .out_dir
         .clone()
         .unwrap_or_else(|| default_out_dir(&scenario));
-    write_outputs(&scenario, &summary, &series, &out_dir)?;
+    write_outputs(&scenario, &summary, &series, scene.as_ref(), &out_dir)?;
     Ok(RunOutput {
         summary,
         series,
@@ -101,8 +112,9 @@ pub fn run_single(scenario: &Scenario, opts: &RunOptions) -> Result<RunOutput, A
     })
 }
 
-/// Writes `signals.csv`, `summary.json` and `run.png` as the scenario's outputs
-/// section asks.
+/// Writes `signals.csv`, `summary.json`, `run.png` and `run.mcap` as the
+/// scenario's outputs section asks (`run.mcap` with the 3D scene when `scene` is
+/// given, else its signals alone).
 ///
 /// # Errors
 /// If a file cannot be written.
@@ -110,6 +122,7 @@ pub fn write_outputs(
     scenario: &Scenario,
     summary: &RunSummary,
     series: &TimeSeries,
+    scene: Option<&SceneSeries>,
     out_dir: &Path,
 ) -> Result<(), AppError> {
     std::fs::create_dir_all(out_dir).map_err(|e| AppError::Io {
@@ -133,6 +146,17 @@ pub fn write_outputs(
             &png,
         )?;
     }
+    if scenario.outputs.mcap {
+        crate::mcap_out::write_run_mcap(
+            &out_dir.join("run.mcap"),
+            &crate::mcap_out::McapRun {
+                scenario: &scenario.name,
+                seed: scenario.seed,
+                series,
+                scene,
+            },
+        )?;
+    }
     Ok(())
 }
 
@@ -141,16 +165,24 @@ pub fn format_summary(s: &RunSummary) -> String {
     let mut o = String::new();
     let _ = writeln!(
         o,
-        "scenario {} (seed {}): {:.2} s simulated{}",
+        "scenario {} (seed {}): {:.2} s {}{}",
         s.scenario,
         s.seed,
         s.duration_s,
+        if s.recording { "replayed" } else { "simulated" },
         if s.valid { "" } else { ", INVALID" }
     );
     if let Some(r) = &s.invalid_reason {
         let _ = writeln!(o, "  invalid: {r}");
     }
     match s.fall_time_s {
+        _ if s.recording => {
+            let _ = writeln!(
+                o,
+                "  a replayed recording: no ground truth, so falls are not judged and \
+                 alarms are counted on every tick after the settle time"
+            );
+        }
         Some(t) => {
             let _ = writeln!(
                 o,
@@ -175,6 +207,16 @@ pub fn format_summary(s: &RunSummary) -> String {
             .iter()
             .map(|d| d.map_or("missed".into(), |d| format!("{:.0} ms", d * 1e3)))
             .collect();
+        if s.recording {
+            let _ = writeln!(
+                o,
+                "  indicator {id}: τ ≥ 1 on {:.3}% of {} ticks; max τ {:.2}",
+                100.0 * i.false_alarm_rate,
+                i.undisturbed_ticks,
+                i.max_tau
+            );
+            continue;
+        }
         let _ = writeln!(
             o,
             "  indicator {id}: false alarms {:.3}% of {} undisturbed ticks; detection [{}]; forewarn {}; max τ {:.2}",
@@ -194,6 +236,9 @@ pub fn format_summary(s: &RunSummary) -> String {
             100.0 * r.active_share,
             r.max_activation
         );
+    }
+    for n in &s.source_notes {
+        let _ = writeln!(o, "  source: {n}");
     }
     o
 }

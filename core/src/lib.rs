@@ -28,6 +28,8 @@ pub mod registry;
 pub mod robot;
 pub mod run;
 pub mod scenario;
+pub mod scene;
+pub mod scene_series;
 pub mod signals;
 pub mod step_request;
 pub mod summary;
@@ -53,6 +55,8 @@ pub use robot::{
 };
 pub use run::{PushTiming, Run, RunEnd};
 pub use scenario::Scenario;
+pub use scene::{AppliedPush, LinkShape, SceneLink, ShapeKind};
+pub use scene_series::{PushMark, SceneSeries};
 pub use signals::{SignalId, SignalLayout};
 pub use step_request::{Leg, StepLimits, StepRequest};
 pub use summary::RunSummary;

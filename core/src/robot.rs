@@ -12,6 +12,7 @@ use crate::disturbance::Disturbance;
 use crate::error::RobotError;
 use crate::ground_truth::GroundTruth;
 use crate::readings::RawReadings;
+use crate::scene::{AppliedPush, SceneLink};
 
 /// Forward kinematics of a robot from its *measured* joint angles, which is what a
 /// real robot can compute on board. Frames: the trunk frame of [`crate::readings`].
@@ -168,6 +169,46 @@ pub trait Robot: DynClone + Send {
     /// Re-seeds the sensor noise, so that trials branched from one snapshot see
     /// independent noise. Robots without noise ignore it.
     fn reseed(&mut self, _seed: u64) {}
+
+    /// The robot's links and their collision shapes, each in its link's frame, for
+    /// drawing the run in 3D ([`crate::scene`]). Static: the same at every call.
+    /// Empty (the default) for a robot without a body to draw (a replayed log).
+    /// Ground truth: for visualisation only, never shown to plugins.
+    fn scene_links(&self) -> Vec<SceneLink> {
+        Vec::new()
+    }
+
+    /// The world poses of the links of [`Robot::scene_links`] now: clears `out` and
+    /// fills it with one pose per link, in the same order (world frame, ground truth,
+    /// for visualisation only). Called per tick only while a run records its scene;
+    /// the default leaves `out` empty.
+    fn link_poses(&self, out: &mut Vec<Isometry3<f64>>) {
+        out.clear();
+    }
+
+    /// The push this robot is applying, or was just given by [`Robot::apply`] and
+    /// applies from the next [`Robot::step`] on: where and with what force (world
+    /// frame; ground truth, for visualisation only). `None` (the default) when no
+    /// push is acting or the robot does not say.
+    fn active_push(&self) -> Option<AppliedPush> {
+        None
+    }
+
+    /// What the user should know about the robot's data source, one line each, for
+    /// the run's summary (`RunSummary::source_notes`): a replayed recording's gaps,
+    /// rate changes and uncovered stretches. Empty (the default) for simulated
+    /// robots.
+    fn source_notes(&self) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// For a robot replaying a recording: the time its data ends, s since the run's
+    /// start (a run cannot go past it: [`Robot::step`] then gives
+    /// [`RobotError::EndOfData`]). `None` (the default) for a robot without an end,
+    /// a simulated one. A single run records no more ticks than this allows.
+    fn data_end_s(&self) -> Option<f64> {
+        None
+    }
 }
 
 dyn_clone::clone_trait_object!(Robot);

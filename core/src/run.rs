@@ -12,6 +12,7 @@ use crate::recorder::TimeSeries;
 use crate::registry::{BuildContext, Built, PluginKind, Registry};
 use crate::robot::Robot;
 use crate::scenario::{CommandKey, DisturbanceSpec, ForcedReflex, Judge, Scenario, target_at};
+use crate::scene_series::SceneSeries;
 use crate::summary::{PushRecord, RunJudge, RunSummary};
 
 /// When a pending push fires.
@@ -99,6 +100,8 @@ pub struct Run {
     forced: Option<ForcedReflex>,
     judge: RunJudge,
     recorder: Option<TimeSeries>,
+    /// The 3D scene's recording (link poses, support polygons, pushes), if on.
+    scene: Option<Box<SceneSeries>>,
     tick: u64,
     end_tick: u64,
     end: RunEnd,
@@ -240,6 +243,7 @@ impl Run {
             forced: None,
             judge,
             recorder: None,
+            scene: None,
             tick: 0,
             end_tick: u64::MAX,
             end: RunEnd::Running,
@@ -270,6 +274,23 @@ impl Run {
     /// Takes the recorded series out of the run.
     pub fn take_series(&mut self) -> Option<TimeSeries> {
         self.recorder.take()
+    }
+
+    /// Starts recording the 3D scene from now on (expected ticks: `capacity`): per
+    /// tick the robot's link poses and true support polygon, and each push with the
+    /// force the robot applied ([`SceneSeries`]; ground truth, for `run.mcap`).
+    /// Started together with [`Run::record`], its ticks are the series' rows. A run
+    /// that does not record its scene does no work for it.
+    pub fn record_scene(&mut self, capacity: usize) {
+        self.scene = Some(Box::new(SceneSeries::new(
+            self.robot.scene_links(),
+            capacity,
+        )));
+    }
+
+    /// Takes the recorded scene out of the run.
+    pub fn take_scene(&mut self) -> Option<SceneSeries> {
+        self.scene.take().map(|s| *s)
     }
 
     /// Sets the run's end to `t` seconds after its start.
@@ -435,6 +456,9 @@ impl Run {
         if let Some(rec) = &mut self.recorder {
             rec.push(t, self.pipeline.signals(), &truth);
         }
+        if let Some(scene) = &mut self.scene {
+            scene.record_tick(t, self.robot.as_ref());
+        }
         self.judge
             .observe(&truth, self.pipeline.tau(), self.pipeline.reflex_outputs());
 
@@ -564,6 +588,9 @@ impl Run {
                 self.robot
                     .apply(&Disturbance::Push(p.push.clone()))
                     .map_err(|e| e.to_string())?;
+                if let Some(scene) = &mut self.scene {
+                    scene.record_push(t, &p.push, self.robot.active_push());
+                }
                 self.last_push_t = Some(t);
                 self.stable_since = None;
                 self.held_since = None;
@@ -597,8 +624,12 @@ impl Run {
 
     /// The summary of the run so far.
     pub fn summary(&self) -> RunSummary {
-        self.judge
-            .summary(&self.name, self.seed, self.control_dt, self.invalid.clone())
+        let mut s =
+            self.judge
+                .summary(&self.name, self.seed, self.control_dt, self.invalid.clone());
+        s.source_notes = self.robot.source_notes();
+        s.recording = self.robot.data_end_s().is_some();
+        s
     }
 }
 

@@ -186,6 +186,11 @@ pub struct Outputs {
     pub summary: bool,
     /// A picture of the run, `run.png` (default true).
     pub plot: bool,
+    /// The run as MCAP for Foxglove and Lichtblick, `run.mcap`: every signal, the
+    /// link poses and the 3D scene (docs/mcap_output.md; default false, and
+    /// `upright run --mcap` turns it on). For an experiment: each condition's
+    /// example trial, `example/<k>/run.mcap`.
+    pub mcap: bool,
 }
 
 impl Default for Outputs {
@@ -194,6 +199,7 @@ impl Default for Outputs {
             signals_csv: true,
             summary: true,
             plot: true,
+            mcap: false,
         }
     }
 }

@@ -91,6 +91,16 @@ pub struct RunSummary {
     pub indicators: BTreeMap<String, IndicatorSummary>,
     /// Per reflex id.
     pub reflexes: BTreeMap<String, ReflexSummary>,
+    /// Notes on the robot's data source ([`crate::Robot::source_notes`]: a replayed
+    /// recording's gaps and rate changes); absent from `summary.json` when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub source_notes: Vec<String>,
+    /// The run replayed a recording ([`crate::Robot::data_end_s`]): there is no ground
+    /// truth, so falls are not judged, and an indicator's `false_alarm_ticks` are its
+    /// alarms on every tick after the settle time (a recording's pushes are not
+    /// known). Absent from `summary.json` when false.
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub recording: bool,
 }
 
 #[derive(Clone, Debug)]
@@ -332,6 +342,8 @@ impl RunJudge {
             pushes: self.pushes.clone(),
             indicators,
             reflexes,
+            source_notes: Vec::new(),
+            recording: false,
         }
     }
 }

@@ -407,6 +407,9 @@ impl Robot for CsvLogRobot {
     fn apply(&mut self, disturbance: &Disturbance) -> Result<(), RobotError> {
         self.inner.apply(disturbance)
     }
+    fn data_end_s(&self) -> Option<f64> {
+        self.inner.data_end_s()
+    }
 }
 
 /// Factory of the `csv_log` robot.

@@ -16,7 +16,8 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use upright_core::{
-    Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError, RobotInfo, Wall,
+    AppliedPush, Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError,
+    RobotInfo, SceneLink, Wall,
 };
 
 use crate::error::RobotBuildError;
@@ -96,6 +97,8 @@ struct Shared {
     joint_links: Vec<usize>,
     /// Body handle of each URDF link (tree order of the kinematic tree).
     link_bodies: Vec<RigidBodyHandle>,
+    /// Name of each link of `link_bodies`, same order.
+    link_names: Vec<String>,
     trunk_body: RigidBodyHandle,
     foot_bodies: [RigidBodyHandle; 2],
     soles: [ColliderHandle; 2],
@@ -135,7 +138,8 @@ pub struct JuppRobot {
     rapier_time: std::time::Duration,
 }
 
-fn iso(p: &Pose) -> Isometry3<f64> {
+/// A rapier pose as an f64 isometry.
+pub(crate) fn iso(p: &Pose) -> Isometry3<f64> {
     Isometry3::from_parts(
         Translation3::new(
             f64::from(p.translation.x),
@@ -224,6 +228,7 @@ impl JuppRobot {
         let (ground_body, ground) = build::insert_ground(&mut world, opts.ground_half_size, mu)?;
         let handles = build::insert_urdf(&mut world, &urdf, stand_height, out.lean, mu);
         let link_bodies = build::link_bodies(&mut world, &tree, &urdf, &handles, urdf_file)?;
+        let link_names = tree.links.iter().map(|l| l.name.clone()).collect();
         let trunk_body = link_bodies[0];
         let foot_bodies = [link_bodies[tree.feet[0]], link_bodies[tree.feet[1]]];
         let soles = build::sole_colliders(&world, foot_bodies, &desc, urdf_file)?;
@@ -268,6 +273,7 @@ impl JuppRobot {
             specs,
             joint_links,
             link_bodies,
+            link_names,
             trunk_body,
             foot_bodies,
             soles,
@@ -853,6 +859,40 @@ impl Robot for JuppRobot {
 
     fn reseed(&mut self, seed: u64) {
         self.imu.reseed(seed);
+    }
+
+    /// Every link of the kinematic tree (trunk first, URDF link names) with the
+    /// shapes its colliders are simulated as.
+    fn scene_links(&self) -> Vec<SceneLink> {
+        self.sh
+            .link_bodies
+            .iter()
+            .zip(&self.sh.link_names)
+            .map(|(&h, name)| SceneLink {
+                name: name.clone(),
+                shapes: crate::scene_shapes::body_shapes(&self.world, h),
+            })
+            .collect()
+    }
+
+    fn link_poses(&self, out: &mut Vec<Isometry3<f64>>) {
+        out.clear();
+        out.extend(self.sh.link_bodies.iter().map(|&h| {
+            self.world
+                .bodies
+                .get(h)
+                .map_or_else(Isometry3::identity, |b| iso(b.position()))
+        }));
+    }
+
+    fn active_push(&self) -> Option<AppliedPush> {
+        let p = self.push.as_ref()?;
+        let b = self.world.bodies.get(*self.sh.link_bodies.get(p.link)?)?;
+        let at = iso(b.position()) * p.point;
+        Some(AppliedPush {
+            point: at.coords.into(),
+            force: p.force.into(),
+        })
     }
 }
 

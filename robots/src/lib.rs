@@ -45,6 +45,7 @@ pub mod leg_ik;
 pub mod physics_world;
 pub mod push;
 pub mod robot_summary;
+mod scene_shapes;
 pub mod servo;
 pub mod urdf_prepare;
 

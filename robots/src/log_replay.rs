@@ -128,6 +128,17 @@ impl ReplayRobot {
         self.log.duration()
     }
 
+    /// Takes the body of the logged robot from its description's `body` info: the
+    /// kinematics (from the logged joint positions, which must be in the order of
+    /// `body.joint_names`), the sole, the centre-of-mass height and the speed limits.
+    /// The log's own fields (name, model key, gait frequency, joint names) stay.
+    pub fn set_body(&mut self, body: &RobotInfo) {
+        self.info.kinematics.clone_from(&body.kinematics);
+        self.info.sole.clone_from(&body.sole);
+        self.info.com_height = body.com_height;
+        self.info.max_speed = body.max_speed;
+    }
+
     /// The log being replayed.
     pub fn log(&self) -> &ReplayLog {
         &self.log
@@ -193,6 +204,10 @@ impl ReplayRobot {
 impl Robot for ReplayRobot {
     fn info(&self) -> &RobotInfo {
         &self.info
+    }
+
+    fn data_end_s(&self) -> Option<f64> {
+        Some(self.duration())
     }
 
     fn readings(&self) -> &RawReadings {

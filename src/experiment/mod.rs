@@ -615,17 +615,26 @@ fn record_example(
         let Some(w) = warm.get(&t.group) else {
             continue;
         };
-        let (r, series) = trial::run_trial_recorded(w, scenario, spec, t, true);
-        let Some(series) = series else { continue };
+        let record = if scenario.outputs.mcap {
+            trial::Record::SignalsAndScene
+        } else {
+            trial::Record::Signals
+        };
+        let (r, recording) = trial::run_trial_recorded(w, scenario, spec, t, record);
+        let Some(trial::TrialRecording { series, scene }) = recording else {
+            continue;
+        };
         let dir = out_dir.join("example").join(format!("{c}"));
         let mut single = scenario.clone();
         single.name = cond.name.clone();
+        single.seed = r.seed;
         single.outputs.plot = false;
         single.outputs.summary = false;
         crate::single_run::write_outputs(
             &single,
             &upright_core::RunSummary::default(),
             &series,
+            scene.as_ref(),
             &dir,
         )?;
         crate::output_files::write_json(&dir.join("trial.json"), &r)?;

@@ -371,20 +371,44 @@ pub fn run_trial(
     spec: &ExperimentSpec,
     t: &TrialSpec,
 ) -> TrialResult {
-    run_trial_recorded(warm, scenario, spec, t, false).0
+    run_trial_recorded(warm, scenario, spec, t, Record::Nothing).0
 }
 
-/// [`run_trial`], optionally recording every signal of the trial.
+/// What [`run_trial_recorded`] records of a trial.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Record {
+    /// Nothing (the experiment's trials).
+    Nothing,
+    /// Every signal of every tick (`signals.csv`).
+    Signals,
+    /// The signals and the 3D scene (`run.mcap`; [`upright_core::SceneSeries`]).
+    SignalsAndScene,
+}
+
+/// What a recorded trial recorded.
+pub struct TrialRecording {
+    /// Every signal of every tick.
+    pub series: upright_core::TimeSeries,
+    /// The 3D scene, if asked for ([`Record::SignalsAndScene`]).
+    pub scene: Option<upright_core::SceneSeries>,
+}
+
+/// [`run_trial`], optionally recording the trial's signals and scene (`record`).
+/// Recording changes no result.
 pub fn run_trial_recorded(
     warm: &Run,
     scenario: &Scenario,
     spec: &ExperimentSpec,
     t: &TrialSpec,
-    record: bool,
-) -> (TrialResult, Option<upright_core::TimeSeries>) {
+    record: Record,
+) -> (TrialResult, Option<TrialRecording>) {
     let mut run = warm.clone();
-    if record {
-        run.record((t.duration / run.control_dt()) as usize + 2);
+    let capacity = (t.duration / run.control_dt()) as usize + 2;
+    if record != Record::Nothing {
+        run.record(capacity);
+    }
+    if record == Record::SignalsAndScene {
+        run.record_scene(capacity);
     }
     run.robot_mut().reseed(t.seed);
     let mut judge = scenario.judge.clone();
@@ -479,7 +503,10 @@ pub fn run_trial_recorded(
         })
         .collect();
     let invalid_reason = setup_error.or(s.invalid_reason.clone());
-    let series = run.take_series();
+    let recording = run.take_series().map(|series| TrialRecording {
+        series,
+        scene: run.take_scene(),
+    });
     let result = TrialResult {
         trial: t.index,
         condition: spec.conditions[t.condition].name.clone(),
@@ -509,7 +536,7 @@ pub fn run_trial_recorded(
             .map(|(id, r)| (id.clone(), r.activations, r.max_activation))
             .collect(),
     };
-    (result, series)
+    (result, recording)
 }
 
 #[cfg(test)]

@@ -127,6 +127,7 @@ pub fn align(
     let report = BagReport {
         path: path.to_path_buf(),
         streams: reports,
+        unchecked_definitions: streams.unchecked_definitions.clone(),
     };
     (log, report)
 }

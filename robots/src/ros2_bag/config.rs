@@ -20,6 +20,12 @@ pub struct Ros2BagConfig {
     /// Which IMU axes the robot's sensor really has (a dual-axis accelerometer or a
     /// roll/pitch gyro publishes 0 on the others); default: all.
     pub imu_axes: ImuAxes,
+    /// How the IMU is mounted: the orientation of the IMU message's frame in the
+    /// trunk frame, as roll, pitch, yaw in rad (the URDF `rpy` convention: about the
+    /// trunk's x, then y, then z; a board turned 90° to the left is `(0, 0, 1.5708)`).
+    /// Default `(0, 0, 0)`: the IMU frame is the trunk frame (REP 103 axes). With a
+    /// missing axis (`imu_axes`) only a turn about z is possible.
+    pub imu_mount_rpy: [f64; 3],
     /// Topic of the joint encoders, `sensor_msgs/msg/JointState` (default
     /// `/joint_states`); read only when `joint_names` is not empty.
     pub joint_states_topic: String,
@@ -29,6 +35,11 @@ pub struct Ros2BagConfig {
     pub joint_names: Vec<String>,
     /// Where the gait phase and speed are published.
     pub gait: GaitMapping,
+    /// The robot the bag was recorded on, for its kinematics (the `zmp` and
+    /// `capture_point` indicators need them): its joints are read from the
+    /// `JointState` messages by their URDF names. Default: none (no kinematics;
+    /// `joint_names` alone reads joint positions without a body).
+    pub body: Option<BagBody>,
     /// Name of the robot the bag comes from; learned models are checked against
     /// `model_key` (default "jupp-v2", a recording of the Jupp robot's gait).
     pub model_key: String,
@@ -45,8 +56,34 @@ impl Default for Ros2BagConfig {
             joint_states_topic: "/joint_states".into(),
             joint_names: Vec::new(),
             gait: GaitMapping::default(),
+            imu_mount_rpy: [0.0; 3],
+            body: None,
             model_key: "jupp-v2".into(),
             gait_frequency: 1.75,
+        }
+    }
+}
+
+/// The robot description a bag was recorded on: a shipped robot, or a team's own
+/// URDF and description (as the `humanoid` robot type takes them).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BagBody {
+    /// A shipped robot (`jupp`, `op3`), whose files are used where `description` and
+    /// `urdf` give none (default `jupp`).
+    pub robot: String,
+    /// The RON description file, relative to the scenario's directory.
+    pub description: Option<String>,
+    /// The URDF file, relative to the scenario's directory.
+    pub urdf: Option<String>,
+}
+
+impl Default for BagBody {
+    fn default() -> Self {
+        Self {
+            robot: "jupp".into(),
+            description: None,
+            urdf: None,
         }
     }
 }
@@ -158,7 +195,41 @@ impl Validate for Ros2BagConfig {
                 format!("is also the index of gait.{}", fields[j].0),
             ));
         }
+        for (i, v) in self.imu_mount_rpy.iter().enumerate() {
+            check::in_range(&format!("imu_mount_rpy[{i}]"), *v, -7.0, 7.0)?;
+        }
+        let tilted = self.imu_mount_rpy[0] != 0.0 || self.imu_mount_rpy[1] != 0.0;
+        if tilted && !(self.imu_axes.accel_z && self.imu_axes.gyro_yaw) {
+            return Err(FieldError::new(
+                "imu_mount_rpy",
+                format!("{:?}", self.imu_mount_rpy),
+                "a mount tilted in roll or pitch mixes the z axes into x and y: it needs \
+                 imu_axes (accel_z: true, gyro_yaw: true); a turn about z alone needs no z axis",
+            ));
+        }
+        if let Some(b) = &self.body
+            && !crate::jupp_plugin::PRESETS
+                .iter()
+                .any(|(n, _)| *n == b.robot)
+        {
+            let names: Vec<&str> = crate::jupp_plugin::PRESETS.iter().map(|p| p.0).collect();
+            return Err(FieldError::new(
+                "body.robot",
+                &b.robot,
+                format!("not a shipped robot; one of {}", names.join(", ")),
+            ));
+        }
         check::positive("gait_frequency", self.gait_frequency)
+    }
+}
+
+impl Ros2BagConfig {
+    /// The IMU mount as the rotation from the IMU frame into the trunk frame;
+    /// `None` for the identity (the default), which is then not applied at all.
+    pub fn imu_mount(&self) -> Option<nalgebra::UnitQuaternion<f64>> {
+        let [r, p, y] = self.imu_mount_rpy;
+        (self.imu_mount_rpy != [0.0; 3])
+            .then(|| nalgebra::UnitQuaternion::from_euler_angles(r, p, y))
     }
 }
 

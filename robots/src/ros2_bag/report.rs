@@ -55,6 +55,8 @@ pub struct BagReport {
     /// The IMU stream (it drives the replay), then the gait state, then the joint
     /// states if read.
     pub streams: Vec<StreamReport>,
+    /// Topics whose schema text was empty: their field layout was not checked.
+    pub unchecked_definitions: Vec<String>,
 }
 
 impl BagReport {
@@ -63,6 +65,7 @@ impl BagReport {
         self.streams
             .iter()
             .any(|s| !s.gaps.is_empty() || !s.rate_changes.is_empty() || s.imu_samples_held > 0)
+            || !self.unchecked_definitions.is_empty()
     }
 }
 
@@ -135,6 +138,67 @@ pub fn stream_report(topic: &str, t: &[f64]) -> StreamReport {
     }
 }
 
+/// At most this many gaps and rate changes each are listed per stream in
+/// [`BagReport::notes`]; the rest are counted.
+pub const NOTES_LISTED: usize = 5;
+
+impl BagReport {
+    /// One line per stream for the run's summary (`Robot::source_notes`): messages,
+    /// span and median period, then the first [`NOTES_LISTED`] gaps and rate changes
+    /// (and how many more), and the IMU samples held outside the stream's span.
+    pub fn notes(&self) -> Vec<String> {
+        use std::fmt::Write as _;
+        self.streams
+            .iter()
+            .map(|s| {
+                let mut o = format!(
+                    "{} {}: {} messages, {:.3}..{:.3} s, median period {:.4} s",
+                    self.path.display(),
+                    s.topic,
+                    s.messages,
+                    s.span[0],
+                    s.span[1],
+                    s.median_period
+                );
+                for g in s.gaps.iter().take(NOTES_LISTED) {
+                    let _ = write!(o, "; gap {:.3}..{:.3} s", g.from, g.to);
+                }
+                if s.gaps.len() > NOTES_LISTED {
+                    let _ = write!(o, "; {} more gaps", s.gaps.len() - NOTES_LISTED);
+                }
+                for r in s.rate_changes.iter().take(NOTES_LISTED) {
+                    let _ = write!(
+                        o,
+                        "; period {:.4} s in {:.3}..{:.3} s",
+                        r.period, r.from, r.to
+                    );
+                }
+                if s.rate_changes.len() > NOTES_LISTED {
+                    let _ = write!(
+                        o,
+                        "; {} more rate changes",
+                        s.rate_changes.len() - NOTES_LISTED
+                    );
+                }
+                if s.imu_samples_held > 0 {
+                    let _ = write!(
+                        o,
+                        "; {} IMU samples outside its span hold its first/last value",
+                        s.imu_samples_held
+                    );
+                }
+                o
+            })
+            .chain(self.unchecked_definitions.iter().map(|t| {
+                format!(
+                    "{} {t}: the schema text is empty, so its field layout was not checked",
+                    self.path.display()
+                )
+            }))
+            .collect()
+    }
+}
+
 impl fmt::Display for BagReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}:", self.path.display())?;
@@ -193,5 +257,33 @@ mod tests {
         assert!((c.period - 0.02).abs() < 1e-9);
         let steady = stream_report("/imu", &t[..200]);
         assert!(steady.gaps.is_empty() && steady.rate_changes.is_empty());
+    }
+
+    #[test]
+    fn notes_list_a_few_gaps_and_count_the_rest() {
+        // 100 Hz with a 0.1 s gap after every 20 messages: 9 gaps.
+        let mut t = Vec::new();
+        let mut now = 0.0;
+        for block in 0..10 {
+            if block > 0 {
+                now += 0.1;
+            }
+            for _ in 0..20 {
+                t.push(now);
+                now += 0.01;
+            }
+        }
+        let r = BagReport {
+            path: "walk.mcap".into(),
+            streams: vec![stream_report("/imu/data", &t)],
+            unchecked_definitions: Vec::new(),
+        };
+        assert_eq!(r.streams[0].gaps.len(), 9);
+        let notes = r.notes();
+        assert_eq!(notes.len(), 1);
+        let n = &notes[0];
+        assert!(n.starts_with("walk.mcap /imu/data: 200 messages"), "{n}");
+        assert_eq!(n.matches("; gap ").count(), NOTES_LISTED, "{n}");
+        assert!(n.contains("; 4 more gaps"), "{n}");
     }
 }

@@ -86,6 +86,14 @@ impl Ros2BagRobot {
         self.inner.log()
     }
 
+    /// Gives the replay the body of the robot the bag was recorded on: its
+    /// kinematics, sole, centre-of-mass height and speed limits (`body`, the
+    /// description's [`RobotInfo`]); the bag's joint positions must be read in the
+    /// order of `body.joint_names`.
+    pub fn set_body(&mut self, body: &RobotInfo) {
+        self.inner.set_body(body);
+    }
+
     /// Duration of the bag (last IMU stamp − first), s.
     pub fn duration(&self) -> f64 {
         self.inner.duration()
@@ -115,5 +123,12 @@ impl Robot for Ros2BagRobot {
 
     fn apply(&mut self, disturbance: &Disturbance) -> Result<(), RobotError> {
         self.inner.apply(disturbance)
+    }
+
+    fn source_notes(&self) -> Vec<String> {
+        self.report.notes()
+    }
+    fn data_end_s(&self) -> Option<f64> {
+        self.inner.data_end_s()
     }
 }

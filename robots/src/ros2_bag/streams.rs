@@ -16,6 +16,7 @@ use upright_core::ImuReading;
 use super::config::Ros2BagConfig;
 use super::error::BagError;
 use super::frames::imu_to_trunk;
+use super::msg_definition;
 use super::msgs::{self, Float64MultiArray, Imu, JointState};
 
 /// A value with its time, ns of ROS time.
@@ -47,6 +48,9 @@ pub struct BagStreams {
     pub gait: Vec<Stamped<GaitValues>>,
     /// Joint positions in the order of `joint_names`; empty if `joint_names` is.
     pub joints: Vec<Stamped<Vec<f64>>>,
+    /// Topics read whose schema text was empty, so that their field layout could not
+    /// be checked.
+    pub unchecked_definitions: Vec<String>,
 }
 
 #[derive(Clone, Copy, PartialEq, Eq)]
@@ -107,7 +111,10 @@ impl At<'_> {
     }
 }
 
-fn check_channel(path: &Path, channel: &Channel<'_>, role: Role) -> Result<(), BagError> {
+/// Checks a channel's encodings, schema name and schema text (its field layout,
+/// [`msg_definition::check_definition`]); `Ok(false)` if the schema text is empty,
+/// so that the layout could not be checked.
+fn check_channel(path: &Path, channel: &Channel<'_>, role: Role) -> Result<bool, BagError> {
     let err = |expected: String, found: String| BagError::Schema {
         path: path.to_path_buf(),
         topic: channel.topic.clone(),
@@ -138,7 +145,18 @@ fn check_channel(path: &Path, channel: &Channel<'_>, role: Role) -> Result<(), B
             format!("{:?}", schema.name),
         ));
     }
-    Ok(())
+    let Ok(text) = std::str::from_utf8(&schema.data) else {
+        return Err(err(
+            format!("{} definition text", role.schema()),
+            "schema data that is not UTF-8".into(),
+        ));
+    };
+    msg_definition::check_definition(role.schema(), text).map_err(|found| {
+        err(
+            format!("the {} field layout upright decodes", role.schema()),
+            format!("a definition that differs: {found}"),
+        )
+    })
 }
 
 /// Maps `joint_names` to positions in a `JointState`, reusing the last message's map
@@ -243,7 +261,7 @@ fn imu_reading(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<ImuReading
     for (field, v) in used {
         at.finite(field, v)?;
     }
-    Ok(imu_to_trunk(w, a, cfg.imu_axes))
+    Ok(imu_to_trunk(w, a, cfg.imu_axes, cfg.imu_mount().as_ref()))
 }
 
 /// Appends `value` at `ns` after checking the stamp increases.
@@ -292,6 +310,7 @@ pub fn read_streams(
         imu: Vec::new(),
         gait: Vec::new(),
         joints: Vec::new(),
+        unchecked_definitions: Vec::new(),
     };
     let mut counts = [0usize; 3];
     let mut joint_map = JointMap::default();
@@ -315,7 +334,9 @@ pub fn read_streams(
             continue;
         };
         if !checked.contains(&channel.id) {
-            check_channel(path, channel, role)?;
+            if !check_channel(path, channel, role)? {
+                streams.unchecked_definitions.push(channel.topic.clone());
+            }
             checked.push(channel.id);
         }
         let count = &mut counts[role as usize];

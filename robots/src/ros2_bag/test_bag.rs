@@ -1,5 +1,9 @@
-//! Test helper: writes small ROS 2 bags (MCAP, CDR) in memory with `mcap::Writer`,
-//! encoding the messages with the serde structs of [`super::msgs`].
+//! Writes ROS 2 bags (MCAP, CDR) in memory with `mcap::Writer`, encoding the
+//! messages with the serde structs of [`super::msgs`] and the canonical definitions
+//! of [`super::msg_definition`]: for tests and benchmarks (`benches/bag_replay.rs`).
+//! Not an API for recordings: it panics where writing into memory fails, which only
+//! a bug can make it do. Real fixtures come from an independent writer
+//! (`tests/fixtures/ros2_bag/write_bag.py`).
 
 use std::collections::BTreeMap;
 use std::io::Cursor;
@@ -116,8 +120,9 @@ impl TestBag {
         }
     }
 
-    /// Adds a channel on `topic` with schema `schema` (encoding `schema_encoding`)
-    /// and message encoding `message_encoding`; returns its id.
+    /// Adds a channel on `topic` with schema `schema` (encoding `schema_encoding`,
+    /// its canonical definition text, empty for types the robot does not decode) and
+    /// message encoding `message_encoding`; returns its id.
     pub fn channel_as(
         &mut self,
         topic: &str,
@@ -125,7 +130,19 @@ impl TestBag {
         schema_encoding: &str,
         message_encoding: &str,
     ) -> u16 {
-        let text = format!("# {schema} (test schema text)\n");
+        let text = super::msg_definition::canonical_definition(schema);
+        self.channel_with_text(topic, schema, schema_encoding, message_encoding, &text)
+    }
+
+    /// As [`Self::channel_as`] with the schema text `text`.
+    pub fn channel_with_text(
+        &mut self,
+        topic: &str,
+        schema: &str,
+        schema_encoding: &str,
+        message_encoding: &str,
+        text: &str,
+    ) -> u16 {
         let schema_id = self
             .writer
             .add_schema(schema, schema_encoding, text.as_bytes())

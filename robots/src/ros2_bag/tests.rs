@@ -5,6 +5,7 @@ use std::path::Path;
 
 use mcap::Compression;
 use upright_core::angle::wrap_angle;
+use upright_core::config::Validate;
 use upright_core::{BuildContext, MotionCommand, PluginFactory, Robot, RobotError};
 
 use super::msgs::{self, Float64MultiArray, Imu};
@@ -321,6 +322,52 @@ fn a_wrong_schema_or_encoding_names_topic_expected_and_found() {
     }
 }
 
+#[test]
+fn a_definition_with_another_field_layout_is_refused_naming_the_field() {
+    // A fork of Imu with float32 vectors: CDR would decode it into wrong numbers.
+    let text = msg_definition::canonical_definition(msgs::IMU).replace(
+        "float64 x\nfloat64 y\nfloat64 z\n",
+        "float32 x\nfloat32 y\nfloat32 z\n",
+    );
+    let mut bag = TestBag::new(None);
+    let imu_ch = bag.channel_with_text("/imu/data", msgs::IMU, "ros2msg", "cdr", &text);
+    let gait_ch = bag.channel("/gait/state", msgs::FLOAT64_MULTI_ARRAY);
+    bag.write(imu_ch, START, &cdr(&imu(START, [0.0; 3], [0.0; 3])));
+    bag.write(gait_ch, START, &cdr(&array(vec![0.0; 5])));
+    let e = read(&bag.finish(), &cfg()).expect_err("float32 vectors");
+    assert!(
+        matches!(&e, BagError::Schema { topic, .. } if topic == "/imu/data"),
+        "{e}"
+    );
+    let m = e.to_string();
+    assert!(
+        m.contains("Vector3 field 0: expected `float64 x`, found `float32 x`"),
+        "{m}"
+    );
+}
+
+#[test]
+fn an_empty_definition_is_accepted_and_reported() {
+    let mut bag = TestBag::new(None);
+    let imu_ch = bag.channel_with_text("/imu/data", msgs::IMU, "ros2msg", "cdr", "");
+    let gait_ch = bag.channel("/gait/state", msgs::FLOAT64_MULTI_ARRAY);
+    for k in 0..3 {
+        let ns = START + k * IMU_NS;
+        bag.write(imu_ch, ns, &cdr(&imu(ns, [0.0; 3], [0.0, 0.0, 9.81])));
+        bag.write(gait_ch, ns, &cdr(&array(vec![0.0; 5])));
+    }
+    let r = read(&bag.finish(), &cfg()).expect("an empty schema text is accepted");
+    assert_eq!(r.report().unchecked_definitions, ["/imu/data"]);
+    assert!(r.report().has_findings());
+    let notes = r.source_notes();
+    assert!(
+        notes
+            .iter()
+            .any(|n| n == "walk.mcap /imu/data: the schema text is empty, so its field layout was not checked"),
+        "{notes:?}"
+    );
+}
+
 /// A bag of 10 IMU and gait messages where `edit(k, imu, gait)` may change message k.
 fn edited_bag(edit: impl Fn(i128, &mut Imu, &mut Float64MultiArray)) -> Vec<u8> {
     let mut bag = TestBag::new(None);
@@ -577,4 +624,110 @@ fn a_bag_from_the_python_writer_replays_the_recorded_readings() {
         r.step(&MotionCommand::default()).is_err(),
         "the bag ends with the CSV"
     );
+}
+
+/// A bag of Jupp's joint states (every joint of its description, by URDF name) beside
+/// the IMU and gait state, in a temporary directory; and Jupp's joint names.
+fn jupp_bag_dir() -> (tempfile::TempDir, Vec<String>, BuildContext<'static>) {
+    let ctx = BuildContext {
+        seed: 1,
+        control_dt: 0.012,
+        physics_dt: 0.001,
+        base_dir: Path::new("."),
+    };
+    let jupp = crate::jupp_plugin::JuppConfig::default()
+        .build_robot(&ctx)
+        .expect("jupp");
+    let names = jupp.info().joint_names.clone();
+    let mut bag = TestBag::new(Some(Compression::Zstd));
+    let imu_ch = bag.channel("/imu/data", msgs::IMU);
+    let gait_ch = bag.channel("/gait/state", msgs::FLOAT64_MULTI_ARRAY);
+    let joint_ch = bag.channel("/joint_states", msgs::JOINT_STATE);
+    let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+    for k in 0..30 {
+        let ns = START + k * IMU_NS;
+        let t = secs(ns);
+        bag.write(imu_ch, ns, &cdr(&imu(ns, gyro(t), accel(t))));
+        bag.write(
+            gait_ch,
+            ns,
+            &cdr(&array(vec![phase(t), 0.0, 0.0, 0.0, 1.0])),
+        );
+        bag.write(
+            joint_ch,
+            ns,
+            &cdr(&joints(ns, &refs, &vec![0.0; names.len()])),
+        );
+    }
+    let dir = tempfile::tempdir().expect("tempdir");
+    std::fs::write(dir.path().join(PATH), bag.finish()).expect("write");
+    (dir, names, ctx)
+}
+
+#[test]
+fn a_body_gives_the_replay_its_joints_and_kinematics() {
+    let (dir, names, ctx) = jupp_bag_dir();
+    let ctx = BuildContext {
+        base_dir: dir.path(),
+        ..ctx
+    };
+    let with_body = Ros2BagConfig {
+        body: Some(BagBody::default()),
+        ..cfg()
+    };
+    let robot = Ros2BagFactory::build(with_body.clone(), &ctx).expect("builds");
+    let info = robot.info();
+    assert_eq!(info.joint_names, names, "the body's joints, read by name");
+    let kin = info.kinematics.as_ref().expect("the body's kinematics");
+    let q = &robot.readings().joint_positions;
+    assert_eq!(q.len(), names.len());
+    let com = kin.com_in_trunk(q);
+    assert!(com.iter().all(|c| c.is_finite()), "{com:?}");
+    assert!(info.sole.is_some() && info.com_height > 0.0);
+
+    // Without a body: no kinematics.
+    let robot = Ros2BagFactory::build(cfg(), &ctx).expect("builds");
+    assert!(robot.info().kinematics.is_none());
+
+    // Joint names other than the body's are refused, naming the first difference.
+    let mut reversed = names.clone();
+    reversed.reverse();
+    let bad = Ros2BagConfig {
+        joint_names: reversed.clone(),
+        ..with_body
+    };
+    let e = Ros2BagFactory::build(bad, &ctx).err().expect("other order");
+    let text = e.to_string();
+    assert!(
+        text.contains("joint_names[0]") && text.contains(&reversed[0]),
+        "{text}"
+    );
+}
+
+#[test]
+fn a_tilted_mount_needs_every_axis_and_an_unknown_body_is_named() {
+    let tilted = Ros2BagConfig {
+        imu_mount_rpy: [0.1, 0.0, 0.0],
+        imu_axes: ImuAxes {
+            accel_z: false,
+            gyro_yaw: true,
+        },
+        ..cfg()
+    };
+    let e = tilted.validate().expect_err("tilted without accel z");
+    assert_eq!(e.field, "imu_mount_rpy");
+    let turned = Ros2BagConfig {
+        imu_mount_rpy: [0.0, 0.0, 1.0],
+        ..tilted
+    };
+    turned.validate().expect("a turn about z needs no z axis");
+    let unknown = Ros2BagConfig {
+        body: Some(BagBody {
+            robot: "nao".into(),
+            ..BagBody::default()
+        }),
+        ..cfg()
+    };
+    let e = unknown.validate().expect_err("no such robot");
+    assert_eq!(e.field, "body.robot");
 }

@@ -176,11 +176,17 @@ pub fn format_summary(s: &RunSummary) -> String {
         let _ = writeln!(o, "  invalid: {r}");
     }
     match s.fall_time_s {
-        _ if s.recording => {
+        Some(t) if s.recording => {
             let _ = writeln!(
                 o,
-                "  a replayed recording: no ground truth, so falls are not judged and \
-                 alarms are counted on every tick after the settle time"
+                "  the recording's reference attitude tilts past the fall limit at t = {t:.2} s"
+            );
+        }
+        None if s.recording => {
+            let _ = writeln!(
+                o,
+                "  a replayed recording: falls are judged only on a reference attitude it \
+                 carries, and alarms are counted on every tick after the settle time"
             );
         }
         Some(t) => {

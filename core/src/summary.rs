@@ -95,10 +95,11 @@ pub struct RunSummary {
     /// recording's gaps and rate changes); absent from `summary.json` when empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub source_notes: Vec<String>,
-    /// The run replayed a recording ([`crate::Robot::data_end_s`]): there is no ground
-    /// truth, so falls are not judged, and an indicator's `false_alarm_ticks` are its
-    /// alarms on every tick after the settle time (a recording's pushes are not
-    /// known). Absent from `summary.json` when false.
+    /// The run replayed a recording ([`crate::Robot::data_end_s`]): its only ground
+    /// truth is a reference attitude it may carry (falls are judged on that alone),
+    /// and an indicator's `false_alarm_ticks` are its alarms on every tick after the
+    /// settle time (a recording's pushes are not known). Absent from `summary.json`
+    /// when false.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub recording: bool,
 }

@@ -81,7 +81,8 @@ pub fn align(
     let samples = streams
         .imu
         .iter()
-        .map(|imu| {
+        .enumerate()
+        .map(|(k, imu)| {
             let g = gait.bracket(&streams.gait, imu.ns);
             held[0] += usize::from(g.held);
             let (ga, gb) = (&streams.gait[g.a].value, &streams.gait[g.b].value);
@@ -100,7 +101,7 @@ pub fn align(
                 speed: std::array::from_fn(|i| lerp(ga.speed[i], gb.speed[i], g.u)),
                 walking: if g.u < 0.5 { ga.walking } else { gb.walking },
                 feet: None,
-                truth: None,
+                truth: streams.imu_attitude.get(k).copied().flatten(),
                 joints: q,
             }
         })

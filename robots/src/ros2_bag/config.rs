@@ -26,6 +26,12 @@ pub struct Ros2BagConfig {
     /// Default `(0, 0, 0)`: the IMU frame is the trunk frame (REP 103 axes). With a
     /// missing axis (`imu_axes`) only a turn about z is possible.
     pub imu_mount_rpy: [f64; 3],
+    /// Read the IMU's own orientation estimate, in the messages that carry one, as
+    /// the reference attitude of the replay (the `truth.roll` and `truth.pitch`
+    /// columns, for the fusion's error against it; a recording's reference, never
+    /// shown to plugins). Default true; REP 145's `orientation_covariance[0] = -1`
+    /// marks a message without one.
+    pub imu_orientation: bool,
     /// Topic of the joint encoders, `sensor_msgs/msg/JointState` (default
     /// `/joint_states`); read only when `joint_names` is not empty.
     pub joint_states_topic: String,
@@ -57,6 +63,7 @@ impl Default for Ros2BagConfig {
             joint_names: Vec::new(),
             gait: GaitMapping::default(),
             imu_mount_rpy: [0.0; 3],
+            imu_orientation: true,
             body: None,
             model_key: "jupp-v2".into(),
             gait_frequency: 1.75,

@@ -5,7 +5,7 @@
 //!
 //! | topic (config) | type | read |
 //! | --- | --- | --- |
-//! | `imu_topic` (`/imu/data`) | `sensor_msgs/msg/Imu` | `header.stamp`, `angular_velocity`, `linear_acceleration` |
+//! | `imu_topic` (`/imu/data`) | `sensor_msgs/msg/Imu` | `header.stamp`, `angular_velocity`, `linear_acceleration`; `orientation` if present (REP 145) and `imu_orientation`, as the reference attitude |
 //! | `gait.topic` (`/gait/state`) | `std_msgs/msg/Float64MultiArray` | `data[gait.phase]` (Θ, rad, in [-π, π]), `data[gait.v_x]`, `data[gait.v_y]`, `data[gait.v_theta]` (normalised commanded speed), `data[gait.walking]` (non-zero: stepping); its time is the message's publish time |
 //! | `joint_states_topic` (`/joint_states`), only if `joint_names` is set | `sensor_msgs/msg/JointState` | `header.stamp`, `position` of each joint of `joint_names` |
 //!

@@ -44,6 +44,10 @@ pub struct GaitValues {
 pub struct BagStreams {
     /// IMU readings in upright's trunk frame (at least one).
     pub imu: Vec<Stamped<ImuReading>>,
+    /// The IMU's own attitude estimate of each IMU message, as the trunk's roll and
+    /// pitch relative to gravity (rad, the signs of `GroundTruth`), where the message
+    /// carries one and `imu_orientation` asks for it; one per `imu` entry.
+    pub imu_attitude: Vec<Option<[f64; 2]>>,
     /// Gait state (at least one).
     pub gait: Vec<Stamped<GaitValues>>,
     /// Joint positions in the order of `joint_names`; empty if `joint_names` is.
@@ -243,6 +247,37 @@ fn gait_values(
     })
 }
 
+/// The trunk's roll and pitch (rad) from the IMU's orientation estimate, if the
+/// message has one: REP 145's `orientation_covariance[0] = -1` says it has none, and
+/// so does an all-zero quaternion (drivers without a filter publish it). The
+/// orientation is the IMU frame's in a z-up world; the trunk's is that turned back
+/// by the mount.
+fn imu_attitude(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<Option<[f64; 2]>, BagError> {
+    if msg.orientation_covariance[0] == -1.0 {
+        return Ok(None);
+    }
+    let o = msg.orientation;
+    let q = [
+        at.finite("orientation.w", o.w)?,
+        at.finite("orientation.x", o.x)?,
+        at.finite("orientation.y", o.y)?,
+        at.finite("orientation.z", o.z)?,
+    ];
+    let norm = q.iter().map(|c| c * c).sum::<f64>().sqrt();
+    if norm < 0.5 {
+        return Ok(None);
+    }
+    let world_imu = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+        q[0], q[1], q[2], q[3],
+    ));
+    let world_trunk = match cfg.imu_mount() {
+        Some(mount) => world_imu * mount.inverse(),
+        None => world_imu,
+    };
+    let (roll, pitch, _) = crate::ground_truth::attitude(&world_trunk);
+    Ok(Some([roll, pitch]))
+}
+
 fn imu_reading(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<ImuReading, BagError> {
     let w = msg.angular_velocity;
     let a = msg.linear_acceleration;
@@ -308,6 +343,7 @@ pub fn read_streams(
     let mut checked: Vec<u16> = Vec::new();
     let mut streams = BagStreams {
         imu: Vec::new(),
+        imu_attitude: Vec::new(),
         gait: Vec::new(),
         joints: Vec::new(),
         unchecked_definitions: Vec::new(),
@@ -350,7 +386,13 @@ pub fn read_streams(
             Role::Imu => {
                 let m: Imu = at.decode(&msg.data)?;
                 let reading = imu_reading(&m, cfg, &at)?;
+                let attitude = if cfg.imu_orientation {
+                    imu_attitude(&m, cfg, &at)?
+                } else {
+                    None
+                };
                 push_stamped(&mut streams.imu, m.header.stamp.nanos(), reading, &at)?;
+                streams.imu_attitude.push(attitude);
             }
             Role::Gait => {
                 let m: Float64MultiArray = at.decode(&msg.data)?;

@@ -731,3 +731,62 @@ fn a_tilted_mount_needs_every_axis_and_an_unknown_body_is_named() {
     let e = unknown.validate().expect_err("no such robot");
     assert_eq!(e.field, "body.robot");
 }
+
+#[test]
+fn the_imus_own_orientation_is_the_reference_attitude() {
+    // The IMU (mounted as the trunk) turned by 0.1 rad about its x axis; its roll
+    // and pitch are those of ground_truth::attitude, as for a simulated trunk.
+    let lean = nalgebra::UnitQuaternion::from_euler_angles(0.1, 0.0, 0.0);
+    let bytes = edited_bag(|_, m, _| {
+        m.orientation = msgs::Quaternion {
+            x: lean.i,
+            y: lean.j,
+            z: lean.k,
+            w: lean.w,
+        };
+        m.orientation_covariance[0] = 0.01;
+    });
+    let r = read(&bytes, &cfg()).expect("reads");
+    let (roll, pitch, _) = crate::ground_truth::attitude(&lean);
+    let truth = r.ground_truth();
+    assert!(
+        (truth.roll - roll).abs() < 1e-12 && roll.abs() > 0.09,
+        "{}",
+        truth.roll
+    );
+    assert!((truth.pitch - pitch).abs() < 1e-12);
+
+    // Not read when switched off, nor where the message says it has none.
+    let off = Ros2BagConfig {
+        imu_orientation: false,
+        ..cfg()
+    };
+    assert!(
+        read(&bytes, &off)
+            .expect("reads")
+            .ground_truth()
+            .roll
+            .is_nan()
+    );
+    let none = edited_bag(|_, _, _| {});
+    assert!(
+        read(&none, &cfg())
+            .expect("reads")
+            .ground_truth()
+            .roll
+            .is_nan()
+    );
+
+    // A NaN in an orientation the message claims to have is named.
+    let bad = edited_bag(|k, m, _| {
+        m.orientation_covariance[0] = 0.01;
+        if k == 4 {
+            m.orientation.z = f64::NAN;
+        }
+    });
+    let e = read(&bad, &cfg()).expect_err("NaN orientation");
+    assert!(
+        e.to_string().contains("message 4") && e.to_string().contains("orientation.z"),
+        "{e}"
+    );
+}

@@ -18,6 +18,7 @@ pub mod disturbance;
 pub mod error;
 pub mod ground_truth;
 pub mod held_standing;
+pub mod impact;
 pub mod observation;
 pub mod pipeline;
 pub mod plugin;
@@ -43,6 +44,7 @@ pub use error::{
     CoreError, FieldError, Location, PluginError, RegistryError, RobotError, ScenarioError,
 };
 pub use ground_truth::GroundTruth;
+pub use impact::{Damage, ImpactSample, JointPeak};
 pub use observation::{AttitudeEstimate, Observation};
 pub use pipeline::Pipeline;
 pub use plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};

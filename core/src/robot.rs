@@ -11,6 +11,7 @@ use crate::command::MotionCommand;
 use crate::disturbance::Disturbance;
 use crate::error::RobotError;
 use crate::ground_truth::GroundTruth;
+use crate::impact::ImpactSample;
 use crate::readings::RawReadings;
 use crate::scene::{AppliedPush, SceneLink};
 
@@ -207,6 +208,14 @@ pub trait Robot: DynClone + Send {
     /// [`RobotError::EndOfData`]). `None` (the default) for a robot without an end,
     /// a simulated one. A single run records no more ticks than this allows.
     fn data_end_s(&self) -> Option<f64> {
+        None
+    }
+
+    /// The last control tick's impact peaks ([`crate::impact`]: contact force on
+    /// the top links, trunk acceleration, first touch, joint torques and speeds;
+    /// ground truth, for the judge only). `None` (the default) for a robot that does
+    /// not measure them.
+    fn impact(&self) -> Option<&ImpactSample> {
         None
     }
 }

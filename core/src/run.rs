@@ -461,6 +461,9 @@ impl Run {
         }
         self.judge
             .observe(&truth, self.pipeline.tau(), self.pipeline.reflex_outputs());
+        if let Some(sample) = self.robot.impact() {
+            self.judge.observe_impact(t, sample);
+        }
 
         if let Err(reason) = self.fire_pushes(t, phase) {
             self.invalid = Some(reason);
@@ -629,6 +632,7 @@ impl Run {
                 .summary(&self.name, self.seed, self.control_dt, self.invalid.clone());
         s.source_notes = self.robot.source_notes();
         s.recording = self.robot.data_end_s().is_some();
+        s.damage = self.judge.damage(&self.robot.info().joint_names);
         s
     }
 }

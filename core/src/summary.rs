@@ -6,6 +6,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use crate::ground_truth::GroundTruth;
+use crate::impact::{Damage, ImpactJudge, ImpactSample};
 use crate::reflex_output::ReflexOutput;
 use crate::scenario::Judge;
 
@@ -102,6 +103,10 @@ pub struct RunSummary {
     /// when false.
     #[serde(default, skip_serializing_if = "std::ops::Not::not")]
     pub recording: bool,
+    /// What the run's impacts did to the robot ([`crate::impact`]; ground truth);
+    /// absent for a robot that does not measure them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<Damage>,
 }
 
 #[derive(Clone, Debug)]
@@ -142,6 +147,7 @@ pub struct RunJudge {
     rate_ticks: u64,
     com_first: Option<[f64; 2]>,
     com_last: [f64; 2],
+    impact: ImpactJudge,
 }
 
 impl RunJudge {
@@ -174,6 +180,7 @@ impl RunJudge {
             rate_ticks: 0,
             com_first: None,
             com_last: [0.0; 2],
+            impact: ImpactJudge::default(),
         }
     }
 
@@ -192,6 +199,20 @@ impl RunJudge {
             }
         }
         self.pushes.push(push);
+    }
+
+    /// Takes a tick's impact peaks ([`crate::Robot::impact`]) at time `t`, s: kept
+    /// from the settle time on ([`crate::impact`]).
+    pub fn observe_impact(&mut self, t: f64, sample: &ImpactSample) {
+        if t >= self.cfg.settle_time {
+            self.impact.observe(sample);
+        }
+    }
+
+    /// The impact measures observed so far, joints named by `joint_names`; `None`
+    /// for a robot without them.
+    pub fn damage(&self, joint_names: &[String]) -> Option<Damage> {
+        self.impact.damage(joint_names)
     }
 
     /// Observes one tick.
@@ -345,6 +366,7 @@ impl RunJudge {
             reflexes,
             source_notes: Vec::new(),
             recording: false,
+            damage: None,
         }
     }
 }

@@ -16,14 +16,15 @@ use std::sync::Arc;
 use nalgebra::{Isometry3, Point3, Quaternion, Translation3, UnitQuaternion, Vector3};
 use rapier3d::prelude::*;
 use upright_core::{
-    AppliedPush, Disturbance, GroundTruth, MotionCommand, RawReadings, Robot, RobotError,
-    RobotInfo, SceneLink, Wall,
+    AppliedPush, Disturbance, GroundTruth, ImpactSample, MotionCommand, RawReadings, Robot,
+    RobotError, RobotInfo, SceneLink, Wall,
 };
 
 use crate::error::RobotBuildError;
 use crate::foot_sensors::{ContactSum, contact_sum, foot_reading};
 use crate::gait_engine::{GaitEngine, GaitOutput, GaitParams};
 use crate::ground_truth::{attitude, convex_hull, sole_support_part};
+use crate::impact_meter::{ImpactMeter, ImpactParts};
 use crate::imu_model::ImuModel;
 use crate::jupp_build as build;
 use crate::jupp_description::JuppDescription;
@@ -115,6 +116,8 @@ struct Shared {
     stand_height: f64,
     substeps: u32,
     opts: JuppOptions,
+    /// What the impact measures watch.
+    impact: ImpactParts,
 }
 
 /// The simulated Jupp robot. `Clone` copies the whole simulation.
@@ -134,6 +137,8 @@ pub struct JuppRobot {
     ticks: u64,
     readings: RawReadings,
     feet: [ContactSum; 2],
+    /// The impact measures of the last control tick.
+    impact: ImpactMeter,
     /// Wall-clock time spent inside rapier's `PhysicsPipeline::step` (profiling).
     rapier_time: std::time::Duration,
 }
@@ -152,6 +157,15 @@ pub(crate) fn iso(p: &Pose) -> Isometry3<f64> {
             f64::from(p.rotation.y),
             f64::from(p.rotation.z),
         )),
+    )
+}
+
+/// An f64 isometry as a rapier pose.
+pub(crate) fn pose_f32(p: &Isometry3<f64>) -> Pose {
+    let (t, q) = (p.translation.vector, p.rotation);
+    Pose::from_parts(
+        rv(&t),
+        Rotation::from_xyzw(q.i as Real, q.j as Real, q.k as Real, q.w as Real),
     )
 }
 
@@ -228,7 +242,7 @@ impl JuppRobot {
         let (ground_body, ground) = build::insert_ground(&mut world, opts.ground_half_size, mu)?;
         let handles = build::insert_urdf(&mut world, &urdf, stand_height, out.lean, mu);
         let link_bodies = build::link_bodies(&mut world, &tree, &urdf, &handles, urdf_file)?;
-        let link_names = tree.links.iter().map(|l| l.name.clone()).collect();
+        let link_names: Vec<String> = tree.links.iter().map(|l| l.name.clone()).collect();
         let trunk_body = link_bodies[0];
         let foot_bodies = [link_bodies[tree.feet[0]], link_bodies[tree.feet[1]]];
         let soles = build::sole_colliders(&world, foot_bodies, &desc, urdf_file)?;
@@ -266,6 +280,18 @@ impl JuppRobot {
         let imu_pose = desc.imu_pose();
         let sole_offset = tree.sole_offset;
         let servos = build::servo_states(&goals);
+        let impact = ImpactParts::new(
+            &world,
+            ground,
+            link_bodies
+                .iter()
+                .copied()
+                .zip(link_names.iter().cloned())
+                .collect(),
+            &tree.feet,
+            &poses,
+        );
+        let meter = ImpactMeter::new(&impact, n);
         let sh = Shared {
             desc,
             legs,
@@ -288,6 +314,7 @@ impl JuppRobot {
             stand_height,
             substeps,
             opts,
+            impact,
         };
         let mut r = Self {
             sh: Arc::new(sh),
@@ -308,6 +335,7 @@ impl JuppRobot {
                 ..RawReadings::default()
             },
             feet: [ContactSum::default(); 2],
+            impact: meter,
             rapier_time: std::time::Duration::ZERO,
         };
         r.imu_vel = r.imu_point_velocity();
@@ -317,6 +345,13 @@ impl JuppRobot {
         r.imu.filter(sf, rate, dt);
         r.update_readings();
         Ok(r)
+    }
+
+    /// The links whose ground contacts are the impact measures' top force
+    /// (`upright_core::impact`): the trunk link, and the link reaching highest in
+    /// the standing pose if that is not the trunk.
+    pub fn top_links(&self) -> &[String] {
+        &self.sh.impact.top_links
     }
 
     /// The default Jupp (embedded description files) with `opts`.
@@ -529,6 +564,7 @@ impl JuppRobot {
         let t0 = std::time::Instant::now();
         self.world.step();
         self.rapier_time += t0.elapsed();
+        self.impact.after_physics_step(&self.world, &sh.impact, dt);
         // IMU: acceleration of the sensor point by finite differences.
         let v = self.imu_point_velocity();
         let a = (v - self.imu_vel) / dt;
@@ -611,6 +647,7 @@ impl JuppRobot {
                     self.readings.joint_positions[i] = if sh.opts.noise { s.encode(q) } else { q };
                     let sv = &self.servos[i];
                     self.readings.joint_torques[i] = s.torque(sv.setpoint, sv.setpoint_vel, q, qd);
+                    self.impact.end_tick(i, self.readings.joint_torques[i], qd);
                 }
             }
         }
@@ -795,6 +832,7 @@ impl Robot for JuppRobot {
         for i in 0..self.goal.len() {
             self.goal_vel[i] = (self.goal[i] - self.prev_goal[i]) / sh.opts.control_dt;
         }
+        self.impact.begin_tick();
         for _ in 0..sh.substeps {
             self.physics_step()?;
         }
@@ -883,6 +921,10 @@ impl Robot for JuppRobot {
                 .get(h)
                 .map_or_else(Isometry3::identity, |b| iso(b.position()))
         }));
+    }
+
+    fn impact(&self) -> Option<&ImpactSample> {
+        Some(self.impact.sample())
     }
 
     fn active_push(&self) -> Option<AppliedPush> {

@@ -36,6 +36,7 @@ pub mod fk_pass;
 pub mod foot_sensors;
 pub mod gait_engine;
 pub mod ground_truth;
+mod impact_meter;
 pub mod imu_model;
 mod jupp_build;
 pub mod jupp_description;

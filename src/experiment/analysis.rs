@@ -549,6 +549,7 @@ mod tests {
                 max_tau: 0.0,
             }],
             reflexes: Vec::new(),
+            damage: None,
         }
     }
 

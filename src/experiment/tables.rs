@@ -13,7 +13,7 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// Column names of `trials.csv`.
-pub const TRIAL_COLUMNS: [&str; 23] = [
+pub const TRIAL_COLUMNS: [&str; 32] = [
     "trial",
     "condition",
     "speed_x",
@@ -37,6 +37,15 @@ pub const TRIAL_COLUMNS: [&str; 23] = [
     "mean_speed_m_s",
     "duration_s",
     "end",
+    "top_peak_force_n",
+    "top_peak_impulse_ns",
+    "trunk_peak_accel_m_s2",
+    "first_touch_link",
+    "first_touch_speed_m_s",
+    "peak_joint_torque_nm",
+    "peak_torque_joint",
+    "peak_joint_speed_rad_s",
+    "peak_speed_joint",
 ];
 
 /// Writes `trials.csv`.
@@ -48,6 +57,7 @@ pub fn write_trials_csv(path: &Path, results: &[TrialResult]) -> Result<(), AppE
         let mut c = csv::Writer::from_writer(w);
         c.write_record(TRIAL_COLUMNS)?;
         for r in results {
+            let d = r.damage.as_ref();
             c.write_record([
                 r.trial.to_string(),
                 r.condition.clone(),
@@ -72,6 +82,18 @@ pub fn write_trials_csv(path: &Path, results: &[TrialResult]) -> Result<(), AppE
                 r.mean_speed_m_s.to_string(),
                 r.duration_s.to_string(),
                 r.end.clone(),
+                opt(d.map(|d| d.top_peak_force_n)),
+                opt(d.map(|d| d.top_peak_impulse_ns)),
+                opt(d.map(|d| d.trunk_peak_accel_m_s2)),
+                d.and_then(|d| d.first_touch_link.clone())
+                    .unwrap_or_default(),
+                opt(d.and_then(|d| d.first_touch_speed_m_s)),
+                opt(d.and_then(|d| d.peak_joint_torque.as_ref().map(|p| p.value))),
+                d.and_then(|d| d.peak_joint_torque.as_ref().map(|p| p.joint.clone()))
+                    .unwrap_or_default(),
+                opt(d.and_then(|d| d.peak_joint_speed.as_ref().map(|p| p.value))),
+                d.and_then(|d| d.peak_joint_speed.as_ref().map(|p| p.joint.clone()))
+                    .unwrap_or_default(),
             ])?;
         }
         c.flush()

@@ -309,6 +309,10 @@ pub struct TrialResult {
     pub detections: Vec<Detection>,
     /// Per reflex: (id, activations, max activation).
     pub reflexes: Vec<(String, u64, f64)>,
+    /// What the trial's impacts did to the robot (`upright_core::impact`); `None`
+    /// for a robot without impact measures, and in journals written before them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<upright_core::Damage>,
 }
 
 /// One indicator's figures in one trial.
@@ -535,6 +539,10 @@ pub fn run_trial_recorded(
             .iter()
             .map(|(id, r)| (id.clone(), r.activations, r.max_activation))
             .collect(),
+        damage: s
+            .damage
+            .clone()
+            .map(upright_core::Damage::without_joint_maps),
     };
     (result, recording)
 }

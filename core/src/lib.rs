@@ -61,7 +61,7 @@ pub use scene::{AppliedPush, LinkShape, SceneLink, ShapeKind};
 pub use scene_series::{PushMark, SceneSeries};
 pub use signals::{SignalId, SignalLayout};
 pub use step_request::{Leg, StepLimits, StepRequest};
-pub use summary::RunSummary;
+pub use summary::{FallDirection, RunSummary};
 pub use tick_shared::TickShared;
 
 /// Re-exported so plugin crates can register without naming `inventory` themselves.

@@ -107,6 +107,56 @@ pub struct RunSummary {
     /// absent for a robot that does not measure them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damage: Option<Damage>,
+    /// Which way the trunk leaned when the run fell ([`FallDirection::of`] at the
+    /// fall's tick); absent if it did not fall or the attitude was not known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fall_direction: Option<FallDirection>,
+}
+
+/// The direction of a fall: the axis the trunk leaned furthest along when it fell.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FallDirection {
+    /// Pitch positive: onto the front.
+    Forward,
+    /// Pitch negative: onto the back.
+    Backward,
+    /// Roll negative: onto the left side.
+    Left,
+    /// Roll positive: onto the right side.
+    Right,
+}
+
+impl FallDirection {
+    /// The direction of a trunk at `roll` and `pitch` relative to gravity, rad (the
+    /// signs of [`GroundTruth`]): along pitch if `|pitch| ≥ |roll|`, else along
+    /// roll; `None` if either is not finite.
+    pub fn of(roll: f64, pitch: f64) -> Option<Self> {
+        if !(roll.is_finite() && pitch.is_finite()) {
+            return None;
+        }
+        Some(if pitch.abs() >= roll.abs() {
+            if pitch >= 0.0 {
+                Self::Forward
+            } else {
+                Self::Backward
+            }
+        } else if roll > 0.0 {
+            Self::Right
+        } else {
+            Self::Left
+        })
+    }
+
+    /// Its name as in `trials.csv` (`forward`, `backward`, `left`, `right`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Forward => "forward",
+            Self::Backward => "backward",
+            Self::Left => "left",
+            Self::Right => "right",
+        }
+    }
 }
 
 #[derive(Clone, Debug)]
@@ -148,6 +198,7 @@ pub struct RunJudge {
     com_first: Option<[f64; 2]>,
     com_last: [f64; 2],
     impact: ImpactJudge,
+    fall_direction: Option<FallDirection>,
 }
 
 impl RunJudge {
@@ -181,6 +232,7 @@ impl RunJudge {
             com_first: None,
             com_last: [0.0; 2],
             impact: ImpactJudge::default(),
+            fall_direction: None,
         }
     }
 
@@ -230,6 +282,7 @@ impl RunJudge {
         }
         if self.fall_time.is_none() && (tilt_deg > self.cfg.fall_tilt_deg || truth.fallen) {
             self.fall_time = Some(t);
+            self.fall_direction = FallDirection::of(truth.roll, truth.pitch);
         }
         if self.fall_time.is_none() {
             let r2 = truth.roll_rate.powi(2) + truth.pitch_rate.powi(2);
@@ -367,6 +420,7 @@ impl RunJudge {
             source_notes: Vec::new(),
             recording: false,
             damage: None,
+            fall_direction: self.fall_direction,
         }
     }
 }
@@ -374,6 +428,22 @@ impl RunJudge {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_fall_has_the_direction_of_the_larger_lean() {
+        assert_eq!(FallDirection::of(0.1, 0.5), Some(FallDirection::Forward));
+        assert_eq!(FallDirection::of(0.1, -0.5), Some(FallDirection::Backward));
+        assert_eq!(FallDirection::of(0.6, -0.5), Some(FallDirection::Right));
+        assert_eq!(FallDirection::of(-0.6, 0.5), Some(FallDirection::Left));
+        assert_eq!(FallDirection::of(f64::NAN, 0.5), None);
+        let mut j = judge();
+        let mut t = truth(2.0, 60.0);
+        t.roll = -1.0;
+        j.observe(&t, &[], &[]);
+        let s = j.summary("x", 1, 0.012, None);
+        assert_eq!(s.fall_direction, Some(FallDirection::Left));
+        assert_eq!(FallDirection::Left.name(), "left");
+    }
 
     fn truth(t: f64, tilt_deg: f64) -> GroundTruth {
         GroundTruth {

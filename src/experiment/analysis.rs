@@ -9,8 +9,8 @@ use upright_core::Scenario;
 
 use super::spec::{ExperimentKind, ExperimentSpec};
 use super::summary::{
-    ConditionFalls, ExperimentSummary, FallFigures, FallLevel, ForewarnPoint, OverspeedRow,
-    SpeedFalls, TableRow, WallRow,
+    ConditionFalls, DamageRow, ExperimentSummary, FallFigures, FallLevel, ForewarnPoint,
+    OverspeedRow, SpeedFalls, TableRow, WallRow,
 };
 use super::trial::{TrialResult, sweep_variants};
 use crate::error::AppError;
@@ -302,6 +302,7 @@ pub fn summarise(
         curves: None,
         wall: None,
         overspeed: None,
+        damage: None,
         shard: None,
     };
     match spec.kind {
@@ -309,12 +310,79 @@ pub fn summarise(
             let (pooled, per_speed) = falls_summary(spec, results);
             s.falls = Some(pooled);
             s.per_speed = per_speed;
+            s.damage = damage_rows(spec, results);
         }
         ExperimentKind::Forewarn => s.curves = Some(forewarn_curves(spec, results)?),
         ExperimentKind::Wall => s.wall = Some(wall_rows(spec, results)),
         ExperimentKind::Overspeed => s.overspeed = Some(overspeed(spec, results)),
     }
     Ok(s)
+}
+
+/// What the falls did per condition and fall direction (and all directions), over
+/// the fallen valid trials with impact measures; `None` if there is none.
+fn damage_rows(spec: &ExperimentSpec, results: &[TrialResult]) -> Option<Vec<DamageRow>> {
+    use upright_core::FallDirection as D;
+    let mut rows = Vec::new();
+    for c in &spec.conditions {
+        let fallen: Vec<&TrialResult> = results
+            .iter()
+            .filter(|r| r.condition == c.name && r.valid && r.fell && r.damage.is_some())
+            .collect();
+        for dir in [
+            None,
+            Some(D::Forward),
+            Some(D::Backward),
+            Some(D::Left),
+            Some(D::Right),
+        ] {
+            let of: Vec<&upright_core::Damage> = fallen
+                .iter()
+                .filter(|r| dir.is_none() || r.fall_direction == dir)
+                .filter_map(|r| r.damage.as_ref())
+                .collect();
+            if of.is_empty() {
+                continue;
+            }
+            let med = |f: &dyn Fn(&upright_core::Damage) -> Option<f64>| {
+                median(&mut of.iter().filter_map(|d| f(d)).collect::<Vec<f64>>())
+            };
+            rows.push(DamageRow {
+                condition: c.name.clone(),
+                direction: dir.map_or("all", D::name).to_string(),
+                falls: of.len(),
+                trunk_peak_accel_m_s2: med(&|d| Some(d.trunk_peak_accel_m_s2)),
+                first_touch_speed_m_s: med(&|d| d.first_touch_speed_m_s),
+                top_peak_force_n: med(&|d| Some(d.top_peak_force_n)),
+                peak_joint_torque_nm: med(&|d| d.peak_joint_torque.as_ref().map(|p| p.value)),
+                peak_joint_speed_rad_s: med(&|d| d.peak_joint_speed.as_ref().map(|p| p.value)),
+            });
+        }
+    }
+    (!rows.is_empty()).then_some(rows)
+}
+
+/// `damage.md`: the damage rows as a Markdown table.
+pub fn damage_markdown(rows: &[DamageRow]) -> String {
+    let f =
+        |v: Option<f64>, digits: usize| v.map_or("–".to_string(), |x| format!("{x:.digits$}"));
+    let mut o = String::from(
+        "| condition | fall direction | falls | trunk peak accel m/s² | first touch m/s | top peak force N | peak joint torque N·m | peak joint speed rad/s |\n| --- | --- | --- | --- | --- | --- | --- | --- |\n",
+    );
+    for r in rows {
+        o.push_str(&format!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} |\n",
+            r.condition,
+            r.direction,
+            r.falls,
+            f(r.trunk_peak_accel_m_s2, 0),
+            f(r.first_touch_speed_m_s, 2),
+            f(r.top_peak_force_n, 0),
+            f(r.peak_joint_torque_nm, 2),
+            f(r.peak_joint_speed_rad_s, 1),
+        ));
+    }
+    o
 }
 
 /// The fall figures of a `Falls` or `Matrix` experiment, pooled over its gait
@@ -550,6 +618,7 @@ mod tests {
             }],
             reflexes: Vec::new(),
             damage: None,
+            fall_direction: None,
         }
     }
 
@@ -570,6 +639,55 @@ mod tests {
         assert_eq!(detection_stats(set.iter(), "a").false_alarm_rate, Some(0.1));
         let walls = [trial("wall", 50, 40)];
         assert_eq!(detection_stats(walls.iter(), "a").false_alarm_rate, None);
+    }
+
+    #[test]
+    fn damage_rows_take_medians_per_condition_and_direction() {
+        use upright_core::{Damage, FallDirection};
+        let scenario = crate::load_scenario(Some(std::path::Path::new("scenarios/lateral.ron")))
+            .expect("lateral.ron");
+        let spec = crate::experiment::experiment_of(&scenario, false).expect("spec");
+        let name = spec.conditions[0].name.clone();
+        let fallen = |dir: FallDirection, accel: f64, touch: Option<f64>| {
+            let mut r = trial("push", 10, 0);
+            r.condition = name.clone();
+            r.fell = true;
+            r.fall_direction = Some(dir);
+            r.damage = Some(Damage {
+                trunk_peak_accel_m_s2: accel,
+                first_touch_speed_m_s: touch,
+                ..Damage::default()
+            });
+            r
+        };
+        let mut standing = trial("push", 10, 0);
+        standing.condition = name.clone();
+        standing.damage = Some(Damage {
+            trunk_peak_accel_m_s2: 1e6,
+            ..Damage::default()
+        });
+        let results = [
+            fallen(FallDirection::Left, 100.0, Some(1.0)),
+            fallen(FallDirection::Left, 300.0, None),
+            fallen(FallDirection::Forward, 1000.0, Some(2.0)),
+            standing,
+        ];
+        let rows = damage_rows(&spec, &results).expect("rows");
+        let row = |d: &str| rows.iter().find(|r| r.direction == d).expect(d);
+        assert_eq!(rows.len(), 3, "all, forward, left: {rows:?}");
+        assert_eq!(
+            (row("all").falls, row("all").trunk_peak_accel_m_s2),
+            (3, Some(300.0))
+        );
+        assert_eq!(row("left").trunk_peak_accel_m_s2, Some(200.0));
+        assert_eq!(
+            row("left").first_touch_speed_m_s,
+            Some(1.0),
+            "over the touches"
+        );
+        assert_eq!(row("forward").falls, 1);
+        assert!(damage_markdown(&rows).contains("| left | 2 | 200 | 1.00 |"));
+        assert_eq!(damage_rows(&spec, &results[3..]), None, "no falls, no rows");
     }
 
     #[test]

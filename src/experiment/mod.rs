@@ -386,6 +386,12 @@ pub fn write_experiment_outputs(
         w.write_all(summary.matrix_markdown.as_bytes())
     })?;
     tables::write_matrix_csv(&out_dir.join("matrix.csv"), &summary.table)?;
+    if let Some(rows) = &summary.damage {
+        let md = analysis::damage_markdown(rows);
+        crate::output_files::write_atomic(&out_dir.join("damage.md"), |w| {
+            w.write_all(md.as_bytes())
+        })?;
+    }
     plots::plot_experiment(spec, &summary, out_dir)?;
     Ok(summary)
 }

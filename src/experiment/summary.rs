@@ -162,6 +162,29 @@ pub struct OverspeedRow {
     pub max_tilt_deg: Option<f64>,
 }
 
+/// What the falls of one condition in one direction did to the robot: medians over
+/// its fallen valid trials with impact measures (`upright_core::impact`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DamageRow {
+    /// Condition name.
+    pub condition: String,
+    /// Fall direction (`forward`, `backward`, `left`, `right`), or `all`.
+    pub direction: String,
+    /// Falls counted.
+    pub falls: usize,
+    /// Median peak trunk specific force, m/s².
+    pub trunk_peak_accel_m_s2: Option<f64>,
+    /// Median speed of the first link other than the feet to touch the ground, m/s
+    /// (over the falls where one did).
+    pub first_touch_speed_m_s: Option<f64>,
+    /// Median peak contact force on the top links, N.
+    pub top_peak_force_n: Option<f64>,
+    /// Median peak servo torque (over the joints), N·m.
+    pub peak_joint_torque_nm: Option<f64>,
+    /// Median peak joint speed (over the joints), rad/s.
+    pub peak_joint_speed_rad_s: Option<f64>,
+}
+
 /// The summary of an experiment (`summary.json`).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExperimentSummary {
@@ -200,6 +223,10 @@ pub struct ExperimentSummary {
     /// `Overspeed`: per speed and condition.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub overspeed: Option<Vec<OverspeedRow>>,
+    /// `Falls` and `Matrix`: what the falls did, per condition and fall direction
+    /// (`damage.md`); absent without impact measures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub damage: Option<Vec<DamageRow>>,
     /// The shard `[k, n]` these figures are of (`[1, 1]`: the whole experiment).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shard: Option<[usize; 2]>,
@@ -260,6 +287,7 @@ mod tests {
             curves: None,
             wall: None,
             overspeed: None,
+            damage: None,
             shard: Some([1, 1]),
         }
     }

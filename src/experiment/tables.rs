@@ -13,7 +13,7 @@ fn opt(v: Option<f64>) -> String {
 }
 
 /// Column names of `trials.csv`.
-pub const TRIAL_COLUMNS: [&str; 32] = [
+pub const TRIAL_COLUMNS: [&str; 33] = [
     "trial",
     "condition",
     "speed_x",
@@ -37,6 +37,7 @@ pub const TRIAL_COLUMNS: [&str; 32] = [
     "mean_speed_m_s",
     "duration_s",
     "end",
+    "fall_direction",
     "top_peak_force_n",
     "top_peak_impulse_ns",
     "trunk_peak_accel_m_s2",
@@ -82,6 +83,7 @@ pub fn write_trials_csv(path: &Path, results: &[TrialResult]) -> Result<(), AppE
                 r.mean_speed_m_s.to_string(),
                 r.duration_s.to_string(),
                 r.end.clone(),
+                r.fall_direction.map_or("", |f| f.name()).to_string(),
                 opt(d.map(|d| d.top_peak_force_n)),
                 opt(d.map(|d| d.top_peak_impulse_ns)),
                 opt(d.map(|d| d.trunk_peak_accel_m_s2)),

@@ -313,6 +313,9 @@ pub struct TrialResult {
     /// for a robot without impact measures, and in journals written before them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub damage: Option<upright_core::Damage>,
+    /// Which way it fell (`None`: it did not, or a journal written before).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fall_direction: Option<upright_core::FallDirection>,
 }
 
 /// One indicator's figures in one trial.
@@ -543,6 +546,7 @@ pub fn run_trial_recorded(
             .damage
             .clone()
             .map(upright_core::Damage::without_joint_maps),
+        fall_direction: s.fall_direction,
     };
     (result, recording)
 }

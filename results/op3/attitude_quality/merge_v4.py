@@ -1,16 +1,26 @@
 """Joins the 10-minute support-speed run of the OP3 (model of learning_passes/) from a
 run cut after 18 speeds and per-speed runs of the other 42 (speed k with noise seed
 1000 + k, as one run gives speed k), into support_10min_v4.csv (speed order) and the
-example's table (support_10min_v4.txt)."""
+example's table (support_10min_v4.txt).
+
+    python3 merge_v4.py ORDER.csv CUT.csv PER_SPEED_DIR OUT.csv OUT.txt
+
+ORDER.csv: any table of the 60 support speeds in speed order (support_10min_v3.csv);
+CUT.csv: the cut run's table; PER_SPEED_DIR/k.csv: speed k's own run, made by
+`attitude_quality --robot-type op3 --speeds "VX,VY,VT" --minutes 10 --noise-seed
+$((1000 + k)) --threads 1 --csv k.csv`."""
 import csv, math, sys
-order = [l.strip().split(',', 1) for l in open('/work/exp/speeds.txt')]
+order_csv, cut_csv, per_dir, out_csv, out_txt = sys.argv[1:6]
+with open(order_csv) as f:
+    r = csv.reader(f); next(r)
+    order = [(str(k), ','.join(row[:3])) for k, row in enumerate(r)]
 rows = {}
-with open(sys.argv[1]) as f:  # the cut run
+with open(cut_csv) as f:  # the cut run
     r = csv.reader(f); header = next(r)
     for row in r: rows[','.join(row[:3])] = row
 for k, s in order:
     try:
-        with open(f'/work/exp/v4/aq/{k}.csv') as f:
+        with open(f'{per_dir}/{k}.csv') as f:
             r = csv.reader(f); h = next(r); assert h == header
             row = next(r)
             key = ','.join(row[:3]); assert key == s, (key, s)
@@ -21,7 +31,7 @@ for k, s in order:
     except FileNotFoundError:
         pass
 assert len(rows) == 60, len(rows)
-with open(sys.argv[2], 'w', newline='') as f:
+with open(out_csv, 'w', newline='') as f:
     w = csv.writer(f, lineterminator='\n'); w.writerow(header)
     for k, s in order: w.writerow(rows[s])
 H = {n: i for i, n in enumerate(header)}
@@ -41,5 +51,5 @@ fell = sum(1 for k, s in order if rows[s][H['fell_at_s']] != '')
 rr = sum(float(rows[s][H['rms_roll_deg']]) for _, s in order) / 60
 rp = sum(float(rows[s][H['rms_pitch_deg']]) for _, s in order) / 60
 out.append(f"60 speeds, 600 s each: {n_over} with false alarms > 0.5 %, {fell} fell; worst {worst[0]:.2f} % at [{worst[1]}]; above 0.1 %: {n_01}; summed {sum(x for x, _ in fa):.2f} points; mean RMS roll {rr:.2f}°, pitch {rp:.2f}°")
-open(sys.argv[3], 'w').write('\n'.join(out) + '\n')
+open(out_txt, 'w').write('\n'.join(out) + '\n')
 print(out[-1])

@@ -1,7 +1,8 @@
 //! Writing result files so that nothing is ever left half-written: every file is
 //! written to a temporary file in its directory, flushed, and renamed into place.
 
-use std::io::Write;
+use std::fs::File;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use crate::error::AppError;
@@ -14,6 +15,19 @@ pub fn write_atomic<F>(path: &Path, fill: F) -> Result<(), AppError>
 where
     F: FnOnce(&mut dyn Write) -> std::io::Result<()>,
 {
+    write_atomic_seekable(path, |w| fill(w))
+}
+
+/// [`write_atomic`] for writers that need to seek back in the file (an MCAP
+/// file's summary offsets): `fill` gets the buffered temporary file itself.
+///
+/// # Errors
+/// [`AppError::Io`] naming the path: the directory or temporary file cannot be
+/// made, `fill` fails, or the file cannot be flushed or renamed.
+pub fn write_atomic_seekable<F>(path: &Path, fill: F) -> Result<(), AppError>
+where
+    F: FnOnce(&mut BufWriter<&mut File>) -> std::io::Result<()>,
+{
     let io = |e: std::io::Error| AppError::Io {
         path: path.to_path_buf(),
         source: e,
@@ -25,7 +39,7 @@ where
     std::fs::create_dir_all(&dir).map_err(io)?;
     let mut tmp = temp_file_builder().tempfile_in(&dir).map_err(io)?;
     {
-        let mut buf = std::io::BufWriter::new(tmp.as_file_mut());
+        let mut buf = BufWriter::new(tmp.as_file_mut());
         fill(&mut buf).map_err(io)?;
         buf.flush().map_err(io)?;
     }

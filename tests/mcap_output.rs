@@ -11,22 +11,14 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use upright_test_support::cli::arg as s;
+
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
 fn upright(args: &[&str]) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_upright"))
-        .current_dir(repo())
-        .args(args)
-        .output()
-        .expect("run upright");
-    assert!(
-        out.status.success(),
-        "upright {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    upright_test_support::cli::run_upright(env!("CARGO_BIN_EXE_upright"), &repo(), args)
 }
 
 /// Runs the independent reader on `dir/run.mcap` against `dir/signals.csv` and
@@ -46,10 +38,6 @@ fn read_back(python: &Path, dir: &Path) -> String {
         String::from_utf8_lossy(&out.stderr)
     );
     report
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
 }
 
 #[test]

@@ -25,19 +25,9 @@ fn repo() -> PathBuf {
 }
 
 fn upright(args: &[&str], dir: &Path) -> String {
-    let out = Command::new(env!("CARGO_BIN_EXE_upright"))
-        .current_dir(repo())
-        .args(args)
-        .arg("--out")
-        .arg(dir)
-        .output()
-        .expect("run upright");
-    assert!(
-        out.status.success(),
-        "upright {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    String::from_utf8_lossy(&out.stdout).into_owned()
+    let mut all = args.to_vec();
+    all.extend(["--out", upright_test_support::cli::arg(dir)]);
+    upright_test_support::cli::run_upright(env!("CARGO_BIN_EXE_upright"), &repo(), &all)
 }
 
 /// The columns of a `signals.csv` by name.

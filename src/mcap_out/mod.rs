@@ -71,7 +71,7 @@ struct Out<W: Write + Seek> {
 /// # Errors
 /// [`AppError::Io`] naming the path.
 pub fn write_run_mcap(path: &Path, run: &McapRun<'_>) -> Result<(), AppError> {
-    file::write_atomic_seekable(path, |w| {
+    crate::output_files::write_atomic_seekable(path, |w| {
         write_mcap(w, run)
             .map(|_| ())
             .map_err(std::io::Error::other)

@@ -6,12 +6,14 @@
 //!   capture-step chain against a known answer;
 //! - [`counting_alloc`]: a global allocator that counts the current thread's
 //!   allocations, for the tests that per-tick paths do not allocate;
+//! - [`cli`]: running the `upright` binary from an integration test;
 //! - [`python`]: the Python interpreter of the tests against independent readers
 //!   and writers (MCAP, ROS 2 bags).
 //!
 //! The physics-free `synthetic` robot is not here: it is a registered robot type
 //! that scenarios and the examples use (`upright_core::synthetic_robot`).
 
+pub mod cli;
 pub mod counting_alloc;
 pub mod lipm_double;
 pub mod python;

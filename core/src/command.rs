@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::protective::ProtectiveFall;
 use crate::step_request::StepRequest;
 
 /// Gait target vector, normalised: each component in [-1, 1], 1 being the robot's
@@ -99,6 +100,12 @@ pub struct MotionCommand {
     /// `None`.
     #[serde(default)]
     pub step: Option<StepRequest>,
+    /// A protective fall (see [`ProtectiveFall`]): the robot stops its gait, takes its
+    /// protective pose for the direction and holds its servos at the asked stiffness.
+    /// Honoured by robots whose `RobotInfo::protective` is set; `None` (default): no
+    /// protective fall. Invalid requests count as `None`.
+    #[serde(default)]
+    pub protective: Option<ProtectiveFall>,
 }
 
 impl Default for MotionCommand {
@@ -110,6 +117,7 @@ impl Default for MotionCommand {
             crouch: 0.0,
             step_target: None,
             step: None,
+            protective: None,
         }
     }
 }
@@ -141,6 +149,7 @@ impl MotionCommand {
             crouch: sanitize_unit(self.crouch, 0.0),
             step_target: self.step_target.filter(StepTarget::is_finite),
             step: self.step.filter(StepRequest::is_valid),
+            protective: self.protective.filter(ProtectiveFall::is_valid),
         }
     }
 }
@@ -199,12 +208,17 @@ mod tests {
                 shift: [0.1, f64::NAN],
             }),
             step: None,
+            protective: Some(ProtectiveFall {
+                direction: crate::FallDirection::Left,
+                stiffness: f64::NAN,
+            }),
         }
         .sanitized();
         assert_eq!(c.speed_scale, 1.0);
         assert_eq!(c.crouch, 1.0);
         assert!(c.stop);
         assert_eq!(c.step_target, None);
+        assert_eq!(c.protective, None, "a NaN stiffness is no request");
         let t = Some(StepTarget {
             shift: [0.03, -0.02],
         });

@@ -16,12 +16,14 @@ pub mod config;
 pub mod config_patch;
 pub mod disturbance;
 pub mod error;
+pub mod fall_direction;
 pub mod ground_truth;
 pub mod held_standing;
 pub mod impact;
 pub mod observation;
 pub mod pipeline;
 pub mod plugin;
+pub mod protective;
 pub mod readings;
 pub mod recorder;
 pub mod reflex_output;
@@ -43,11 +45,13 @@ pub use disturbance::{Disturbance, Push, Wall};
 pub use error::{
     CoreError, FieldError, Location, PluginError, RegistryError, RobotError, ScenarioError,
 };
+pub use fall_direction::FallDirection;
 pub use ground_truth::GroundTruth;
 pub use impact::{Damage, ImpactSample, JointPeak};
 pub use observation::{AttitudeEstimate, Observation};
 pub use pipeline::Pipeline;
 pub use plugin::{InitContext, InstabilityIndicator, Reflex, Sensor};
+pub use protective::{ProtectiveFall, ProtectiveSupport};
 pub use readings::{FootForceReading, GaitReading, ImuReading, RawReadings};
 pub use recorder::TimeSeries;
 pub use reflex_output::ReflexOutput;
@@ -61,7 +65,7 @@ pub use scene::{AppliedPush, LinkShape, SceneLink, ShapeKind};
 pub use scene_series::{PushMark, SceneSeries};
 pub use signals::{SignalId, SignalLayout};
 pub use step_request::{Leg, StepLimits, StepRequest};
-pub use summary::{FallDirection, RunSummary};
+pub use summary::RunSummary;
 pub use tick_shared::TickShared;
 
 /// Re-exported so plugin crates can register without naming `inventory` themselves.

@@ -1,6 +1,7 @@
 //! What one reflex asks of the gait in one tick, and the rule that combines several.
 
 use crate::command::{MotionCommand, StepTarget};
+use crate::protective::ProtectiveFall;
 use crate::step_request::StepRequest;
 
 /// One reflex's request for one tick.
@@ -28,6 +29,9 @@ pub struct ReflexOutput {
     /// Where and when the current or next swing foot should land (see
     /// [`StepRequest`]); asked while walking or stopping. `None`: no request.
     pub step: Option<StepRequest>,
+    /// A protective fall (see [`ProtectiveFall`]); overrides every other request.
+    /// `None`: no request.
+    pub protective: Option<ProtectiveFall>,
 }
 
 impl ReflexOutput {
@@ -41,6 +45,7 @@ impl ReflexOutput {
         crouch: 0.0,
         step_target: None,
         step: None,
+        protective: None,
     };
 
     /// Combines the requests of several reflexes into `cmd`, whose `target` is the
@@ -64,7 +69,13 @@ impl ReflexOutput {
     /// - the step request is that of the most activated reflex that makes a valid
     ///   one, stopping or not (on equal activation, [`StepRequest::key`] decides); a
     ///   step request neither stops the robot nor cancels a stop: the requested
-    ///   steps come first, then the stop (the robot's gait defers it).
+    ///   steps come first, then the stop (the robot's gait defers it);
+    /// - a protective fall overrides everything: if any reflex asks for a valid one,
+    ///   the command carries that of the most activated (on equal activation the
+    ///   more relaxed, then [`crate::FallDirection`]'s order), stops, asks for no
+    ///   step, no step target, no crouch and speed 0. A fall that can no longer be
+    ///   prevented is not helped by a step or a crouch, and a reflex that still
+    ///   asked for one must not pull the robot out of its protective pose.
     ///
     /// Non-finite requests are ignored (treated as idle).
     pub fn combine(outputs: &[ReflexOutput], cmd: &mut MotionCommand) {
@@ -74,7 +85,22 @@ impl ReflexOutput {
         let mut crouch: f64 = 0.0;
         let mut target: Option<(f64, StepTarget)> = None;
         let mut step: Option<(f64, StepRequest)> = None;
+        let mut protective: Option<(f64, ProtectiveFall)> = None;
         for o in outputs {
+            if let Some(p) = o.protective.filter(ProtectiveFall::is_valid) {
+                let a = if o.activation.is_finite() {
+                    o.activation
+                } else {
+                    0.0
+                };
+                let better = match &protective {
+                    None => true,
+                    Some((b, q)) => (a, p.key()) > (*b, q.key()),
+                };
+                if better {
+                    protective = Some((a, p));
+                }
+            }
             if let Some(r) = o.step.filter(StepRequest::is_valid) {
                 let a = if o.activation.is_finite() {
                     o.activation
@@ -121,6 +147,14 @@ impl ReflexOutput {
         cmd.crouch = crouch;
         cmd.step_target = target.map(|(_, t)| t);
         cmd.step = step.map(|(_, r)| r);
+        cmd.protective = protective.map(|(_, p)| p);
+        if cmd.protective.is_some() {
+            cmd.stop = true;
+            cmd.speed_scale = 0.0;
+            cmd.crouch = 0.0;
+            cmd.step_target = None;
+            cmd.step = None;
+        }
     }
 }
 
@@ -337,5 +371,49 @@ mod tests {
         assert_eq!(c.speed_scale, 1.0);
         assert_eq!(c.crouch, 0.0);
         assert!(c.stop);
+    }
+
+    fn protect(activation: f64, direction: crate::FallDirection, stiffness: f64) -> ReflexOutput {
+        ReflexOutput {
+            activation,
+            protective: Some(ProtectiveFall {
+                direction,
+                stiffness,
+            }),
+            ..ReflexOutput::IDLE
+        }
+    }
+
+    #[test]
+    fn a_protective_fall_overrides_everything_in_any_order() {
+        use crate::FallDirection::{Backward, Left};
+        let stepping = ReflexOutput {
+            activation: 1.0,
+            step_target: target(0.05),
+            ..out(0.5, true, 0.8)
+        };
+        let weak = protect(0.4, Backward, 0.0);
+        let strong = protect(0.9, Left, 1.0);
+        let mut a = MotionCommand::walk([0.5, 0.0, 0.0]);
+        let mut b = a;
+        ReflexOutput::combine(&[stepping, weak, strong], &mut a);
+        ReflexOutput::combine(&[strong, stepping, weak], &mut b);
+        assert_eq!(a, b);
+        assert_eq!(
+            a.protective.map(|p| p.direction),
+            Some(Left),
+            "the most activated"
+        );
+        assert!(a.stop && a.speed_scale == 0.0 && a.crouch == 0.0);
+        assert_eq!((a.step_target, a.step), (None, None));
+        // On equal activation the more relaxed; an invalid request is no request.
+        let relaxed = protect(0.9, Backward, 0.2);
+        let bad = protect(1.0, Left, f64::NAN);
+        let mut c = MotionCommand::walk([0.5, 0.0, 0.0]);
+        ReflexOutput::combine(&[strong, bad, relaxed], &mut c);
+        assert_eq!(c.protective.map(|p| p.direction), Some(Backward));
+        let mut d = MotionCommand::walk([0.5, 0.0, 0.0]);
+        ReflexOutput::combine(&[bad], &mut d);
+        assert_eq!(d, MotionCommand::walk([0.5, 0.0, 0.0]));
     }
 }

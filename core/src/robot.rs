@@ -125,6 +125,9 @@ pub struct RobotInfo {
     /// Whether and within which limits the gait honours
     /// [`crate::MotionCommand::step`] requests (`None`: it ignores them).
     pub stepping: Option<crate::step_request::StepLimits>,
+    /// Whether and how the robot honours [`crate::MotionCommand::protective`]
+    /// requests (`None`: it ignores them).
+    pub protective: Option<crate::protective::ProtectiveSupport>,
     /// The trunk IMU's ranges, if the robot knows them (`None`: unknown, e.g.
     /// a replayed log that does not say).
     pub imu: Option<ImuInfo>,

@@ -106,6 +106,7 @@ impl SyntheticRobot {
             gait_frequency: cfg.gait_frequency,
             com_height: cfg.length,
             stepping: None,
+            protective: None,
             imu: None,
         };
         let mut r = Self {

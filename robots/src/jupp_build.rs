@@ -622,6 +622,7 @@ pub(crate) fn robot_info(
         gait_frequency: desc.gait.frequency_hz,
         com_height: com0,
         stepping: desc.gait.step_limits(),
+        protective: None,
         imu: Some(upright_core::ImuInfo {
             accel_range: desc.imu.accel.range,
             gyro_range: desc.imu.gyro.range,

@@ -107,6 +107,7 @@ impl ReplayRobot {
             gait_frequency: source.gait_frequency,
             com_height: f64::NAN,
             stepping: None,
+            protective: None,
             imu: None,
         };
         let mut r = Self {

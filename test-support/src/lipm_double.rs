@@ -201,6 +201,7 @@ impl LipmDouble {
                 max_step_time: p.step_time,
                 swing_share: 1.0,
             }),
+            protective: None,
             imu: None,
         };
         let w = (9.81 / p.com_height).sqrt();

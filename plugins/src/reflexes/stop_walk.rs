@@ -305,6 +305,7 @@ impl Reflex for StopWalk {
             crouch: alpha * self.depth,
             step_target,
             step: None,
+            protective: None,
             speed_floor: if self.profile.phase() == StopWalkPhase::Idle
                 && self.since_ahead <= self.cfg.forward_hold_s
             {

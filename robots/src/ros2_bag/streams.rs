@@ -11,6 +11,7 @@ use std::f64::consts::PI;
 use std::path::Path;
 
 use mcap::{Channel, MessageStream, read::Options};
+use nalgebra::UnitQuaternion;
 use upright_core::ImuReading;
 
 use super::config::Ros2BagConfig;
@@ -252,7 +253,11 @@ fn gait_values(
 /// so does an all-zero quaternion (drivers without a filter publish it). The
 /// orientation is the IMU frame's in a z-up world; the trunk's is that turned back
 /// by the mount.
-fn imu_attitude(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<Option<[f64; 2]>, BagError> {
+fn imu_attitude(
+    msg: &Imu,
+    mount: Option<&UnitQuaternion<f64>>,
+    at: &At<'_>,
+) -> Result<Option<[f64; 2]>, BagError> {
     if msg.orientation_covariance[0] == -1.0 {
         return Ok(None);
     }
@@ -267,10 +272,9 @@ fn imu_attitude(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<Option<[f
     if norm < 0.5 {
         return Ok(None);
     }
-    let world_imu = nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
-        q[0], q[1], q[2], q[3],
-    ));
-    let world_trunk = match cfg.imu_mount() {
+    let world_imu =
+        UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(q[0], q[1], q[2], q[3]));
+    let world_trunk = match mount {
         Some(mount) => world_imu * mount.inverse(),
         None => world_imu,
     };
@@ -278,7 +282,12 @@ fn imu_attitude(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<Option<[f
     Ok(Some([roll, pitch]))
 }
 
-fn imu_reading(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<ImuReading, BagError> {
+fn imu_reading(
+    msg: &Imu,
+    cfg: &Ros2BagConfig,
+    mount: Option<&UnitQuaternion<f64>>,
+    at: &At<'_>,
+) -> Result<ImuReading, BagError> {
     let w = msg.angular_velocity;
     let a = msg.linear_acceleration;
     let mut used = vec![
@@ -296,7 +305,7 @@ fn imu_reading(msg: &Imu, cfg: &Ros2BagConfig, at: &At<'_>) -> Result<ImuReading
     for (field, v) in used {
         at.finite(field, v)?;
     }
-    Ok(imu_to_trunk(w, a, cfg.imu_axes, cfg.imu_mount().as_ref()))
+    Ok(imu_to_trunk(w, a, cfg.imu_axes, mount))
 }
 
 /// Appends `value` at `ns` after checking the stamp increases.
@@ -350,6 +359,8 @@ pub fn read_streams(
     };
     let mut counts = [0usize; 3];
     let mut joint_map = JointMap::default();
+    // The IMU mount, turned into a rotation once for the whole bag.
+    let mount = cfg.imu_mount();
     for msg in stream {
         let msg = msg.map_err(mcap_err)?;
         let channel = &msg.channel;
@@ -385,9 +396,9 @@ pub fn read_streams(
         match role {
             Role::Imu => {
                 let m: Imu = at.decode(&msg.data)?;
-                let reading = imu_reading(&m, cfg, &at)?;
+                let reading = imu_reading(&m, cfg, mount.as_ref(), &at)?;
                 let attitude = if cfg.imu_orientation {
-                    imu_attitude(&m, cfg, &at)?
+                    imu_attitude(&m, mount.as_ref(), &at)?
                 } else {
                     None
                 };
